@@ -1,0 +1,19 @@
+# JSON scene file -> validated rt::Scene. No Vulkan here; tests/scene covers it.
+add_library(rt_scene STATIC
+  json_document.cpp
+  json_reader.cpp
+  key_suggestion.cpp
+  methods.cpp
+  parse_lights_materials.cpp
+  parse_objects.cpp
+  parse_settings.cpp
+  scene_loader.cpp
+  scene_location.cpp
+  text_position.cpp
+)
+target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(rt_scene PUBLIC cxx_std_20)
+target_link_libraries(rt_scene
+  PUBLIC glm::glm
+  PRIVATE nlohmann_json::nlohmann_json rt_warnings
+)

@@ -1,0 +1,128 @@
+// objects: the geometry. Each entry is dispatched on its "type" to one parser
+// below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string_view>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include "json_reader.h"
+#include "scene_sections.h"
+
+namespace rt {
+
+namespace {
+
+struct ObjectContext {
+    Scene& scene;
+    std::vector<std::string>& warnings;
+    std::unordered_map<std::string, uint32_t> materialIndex;
+    // Exact center and radius of each sphere seen so far -> path of the first one.
+    std::map<std::array<float, 4>, std::string> firstSphereAt;
+};
+
+uint32_t readMaterialIndex(const ObjectReader& reader, const ObjectContext& context) {
+    const std::string name = readString(reader.require("material"), reader.at("material"));
+    const auto found = context.materialIndex.find(name);
+    if (found != context.materialIndex.end()) return found->second;
+    std::vector<std::string> defined;
+    for (const Material& material : context.scene.materials) defined.push_back(material.name);
+    const std::string quoted = Json(name).dump();
+    if (defined.empty()) {
+        reader.at("material")
+            .fail("undefined material " + quoted + "; no materials are defined (add them under \"materials\")");
+    }
+    reader.at("material").fail("undefined material " + quoted + "; defined materials: " + quotedList(defined));
+}
+
+void requirePositive(const ObjectReader& reader, std::string_view key, float value) {
+    if (!(value > 0.0f)) reader.at(key).fail("expected a number > 0, found " + reader.require(key).dump());
+}
+
+// type "sphere": center, radius (> 0), material.
+void parseSphere(const Json& entry, const Location& where, ObjectContext& context) {
+    const ObjectReader reader(entry, where, {"type", "center", "radius", "material"});
+    Sphere sphere;
+    reader.readRequired("center", sphere.center);
+    reader.readRequired("radius", sphere.radius);
+    requirePositive(reader, "radius", sphere.radius);
+    sphere.material = readMaterialIndex(reader, context);
+
+    const std::array<float, 4> key{sphere.center.x, sphere.center.y, sphere.center.z, sphere.radius};
+    const auto [first, isNew] = context.firstSphereAt.try_emplace(key, displayPath(where.path()));
+    if (!isNew) {
+        context.warnings.push_back(
+            where.describe("sphere has the same center and radius as " + first->second + "; both are kept"));
+    }
+    context.scene.spheres.push_back(sphere);
+}
+
+// type "triangle": vertices [v0, v1, v2] (each [x, y, z]), material.
+void parseTriangle(const Json& entry, const Location& where, ObjectContext& context) {
+    const ObjectReader reader(entry, where, {"type", "vertices", "material"});
+    const Json& vertices = reader.require("vertices");
+    const Location at = reader.at("vertices");
+    if (!vertices.is_array() || vertices.size() != 3) {
+        at.fail("expected an array of 3 vertices, each [x, y, z], found " + describeValue(vertices));
+    }
+    Triangle triangle;
+    triangle.v0 = readVec3(vertices[0], at.index(0));
+    triangle.v1 = readVec3(vertices[1], at.index(1));
+    triangle.v2 = readVec3(vertices[2], at.index(2));
+    triangle.material = readMaterialIndex(reader, context);
+
+    // In double the edge cross product of float vertices is zero only for
+    // (numerically) collinear vertices, not because a tiny area underflowed.
+    const glm::dvec3 v0(triangle.v0);
+    if (glm::cross(glm::dvec3(triangle.v1) - v0, glm::dvec3(triangle.v2) - v0) == glm::dvec3(0.0)) {
+        context.warnings.push_back(
+            where.describe("triangle has zero area (its vertices are collinear or repeated); it is kept"));
+    }
+    context.scene.triangles.push_back(triangle);
+}
+
+// type "cylinder": base, top (axis end points), radius (> 0), caps (closed
+// ends, default true), material.
+void parseCylinder(const Json& entry, const Location& where, ObjectContext& context) {
+    const ObjectReader reader(entry, where, {"type", "base", "top", "radius", "caps", "material"});
+    Cylinder cylinder;
+    reader.readRequired("base", cylinder.base);
+    reader.readRequired("top", cylinder.top);
+    reader.readRequired("radius", cylinder.radius);
+    requirePositive(reader, "radius", cylinder.radius);
+    reader.read("caps", cylinder.caps);
+    cylinder.material = readMaterialIndex(reader, context);
+
+    if (cylinder.base == cylinder.top) {
+        context.warnings.push_back(where.describe("cylinder has zero length (base equals top); it is kept"));
+    }
+    context.scene.cylinders.push_back(cylinder);
+}
+
+struct ObjectKind {
+    std::string_view type;
+    void (*parse)(const Json& entry, const Location& where, ObjectContext& context);
+};
+constexpr ObjectKind kObjectKinds[] = {
+    {"sphere", parseSphere},
+    {"triangle", parseTriangle},
+    {"cylinder", parseCylinder},
+};
+
+}  // namespace
+
+void parseObjects(const Json& section, const Location& where, Scene& scene, std::vector<std::string>& warnings) {
+    requireArray(section, where);
+    ObjectContext context{scene, warnings, {}, {}};
+    for (uint32_t i = 0; i < scene.materials.size(); ++i) context.materialIndex.emplace(scene.materials[i].name, i);
+    for (std::size_t i = 0; i < section.size(); ++i) {
+        const ObjectKind& kind = readKind<ObjectKind>(kObjectKinds, section[i], where.index(i), "object");
+        kind.parse(section[i], where.index(i), context);
+    }
+}
+
+}  // namespace rt

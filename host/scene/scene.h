@@ -1,0 +1,93 @@
+// The validated, in-memory scene: plain C++ values, no JSON and no Vulkan.
+// Everything downstream (GPU packing, specialization, export tools) reads only this.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace rt {
+
+using point3 = glm::vec3;
+using vec3 = glm::vec3;
+using color = glm::vec3;
+
+struct Camera {
+    point3 eye{0.0f, 0.0f, 0.0f};
+    point3 lookAt{0.0f, 0.0f, 1.0f};
+    vec3 up{0.0f, 1.0f, 0.0f};
+    float fovYDeg = 45.0f;  // full vertical field of view, degrees
+};
+
+struct RenderSettings {
+    int width = 640;
+    int height = 480;
+    int maxDepth = 5;  // reflection bounces after the primary hit; 0 = none
+    color background{0.0f, 0.0f, 0.0f};
+    color ambient{1.0f, 1.0f, 1.0f};  // I_a
+};
+
+struct PointLight {
+    point3 position{0.0f};
+    color intensity{1.0f};
+};
+
+struct Material {
+    std::string name;
+    color ka{0.1f};
+    color kd{0.7f};
+    color ks{0.0f};
+    float shininess = 32.0f;
+    float reflectivity = 0.0f;  // in [0, 1]
+};
+
+struct Sphere {
+    point3 center{0.0f};
+    float radius = 1.0f;
+    uint32_t material = 0;  // index into Scene::materials
+};
+
+struct Triangle {
+    point3 v0{0.0f}, v1{0.0f}, v2{0.0f};
+    uint32_t material = 0;
+};
+
+struct Cylinder {
+    point3 base{0.0f};
+    point3 top{0.0f, 1.0f, 0.0f};
+    float radius = 1.0f;
+    bool caps = true;
+    uint32_t material = 0;
+};
+
+// Numerical method selection (see the accuracy issue). Each family keeps the
+// assignment's baseline selectable; the defaults are the robust methods.
+enum class TriangleMethod : uint32_t { Cramer = 0, MollerTrumbore = 1, Watertight = 2 };
+enum class SphereMethod : uint32_t { Naive = 0, Stable = 1 };
+enum class CylinderMethod : uint32_t { Basic = 0, Robust = 1 };
+enum class OffsetMethod : uint32_t { Fixed = 0, Normal = 1, Scaled = 2, WachterBinder = 3 };
+enum class Precision : uint32_t { Float32 = 0, Float64 = 1 };
+
+struct Methods {
+    TriangleMethod triangle = TriangleMethod::Watertight;
+    SphereMethod sphere = SphereMethod::Stable;
+    CylinderMethod cylinder = CylinderMethod::Robust;
+    OffsetMethod offset = OffsetMethod::WachterBinder;
+    float epsilon = 1e-4f;  // used by the fixed, normal and scaled offsets
+    Precision precision = Precision::Float32;
+};
+
+struct Scene {
+    Camera camera;
+    RenderSettings render;
+    Methods methods;
+    std::vector<PointLight> lights;
+    std::vector<Material> materials;
+    std::vector<Sphere> spheres;
+    std::vector<Triangle> triangles;
+    std::vector<Cylinder> cylinders;
+};
+
+}  // namespace rt

@@ -1,0 +1,33 @@
+// JSON scene file (version 1) -> validated rt::Scene.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene.h"
+
+namespace rt {
+
+// A problem with the scene input. what() is "<file>: <where>: <message>", where
+// <where> is a JSON path such as objects[2].radius or a line:column.
+class SceneError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct LoadedScene {
+    Scene scene;
+    std::vector<std::string> warnings;  // e.g. degenerate geometry; each names file and path
+};
+
+// Reads and validates a scene file. path "-" reads standard input (display name "<stdin>").
+LoadedScene loadSceneFile(const std::filesystem::path& path);
+
+// Parses scene text; displayName is used in messages, baseDir resolves relative paths.
+LoadedScene parseScene(std::string_view text, const std::string& displayName,
+                       const std::filesystem::path& baseDir);
+
+}  // namespace rt

@@ -1,0 +1,35 @@
+// Helpers shared by the scene tests.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <gtest/gtest.h>
+
+#include "scene_loader.h"
+
+namespace rt::test {
+
+inline LoadedScene parseText(std::string_view text) {
+    return parseScene(text, "test.json", ".");
+}
+
+// The SceneError message for text, or a test failure if it parses.
+inline std::string errorFor(std::string_view text) {
+    try {
+        parseText(text);
+    } catch (const SceneError& error) {
+        return error.what();
+    }
+    ADD_FAILURE() << "expected a SceneError for:\n" << text;
+    return {};
+}
+
+// A minimal valid scene with `extra` spliced in as further top-level members
+// (each starting with a comma) and `objects` as the objects array body.
+inline std::string sceneWith(std::string_view extra, std::string_view objects = "") {
+    return std::string(R"({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]},)") +
+           R"( "materials": {"m": {}}, "objects": [)" + std::string(objects) + "]" + std::string(extra) + "}";
+}
+
+}  // namespace rt::test
