@@ -1,0 +1,22 @@
+add_subdirectory(scene)
+
+add_library(rt_gpu STATIC gpu/gpu_scene.cpp)
+target_include_directories(rt_gpu PUBLIC gpu)
+target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
+
+add_library(rt_image STATIC image/image.cpp)
+target_include_directories(rt_image PUBLIC image)
+target_link_libraries(rt_image PRIVATE PkgConfig::OIIO rt_warnings)
+
+add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp)
+target_include_directories(rt_vk PUBLIC vk)
+target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image PRIVATE rt_shaders rt_warnings)
+
+add_library(rt_cli STATIC cli/render_report.cpp)
+target_include_directories(rt_cli PUBLIC cli)
+target_link_libraries(rt_cli PUBLIC rt_vk PRIVATE nlohmann_json::nlohmann_json rt_warnings)
+
+add_executable(raytrace main.cpp)
+target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
+set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+install(TARGETS raytrace RUNTIME DESTINATION bin)

@@ -1,0 +1,32 @@
+// What a render reports: the one-line summary, --stats for people and
+// --stats-json for tools.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "context.h"
+#include "gpu_scene.h"
+#include "renderer.h"
+
+namespace rt {
+
+struct PhaseTimes {
+    double load = 0, pack = 0, device = 0, write = 0, total = 0;
+};
+
+struct RenderReport {
+    std::string sceneFile;
+    std::string outputFile;
+    uint32_t width = 0, height = 0;
+    const vk::DeviceInfo* device = nullptr;
+    std::string specialization;
+    vk::RenderStats stats;
+    PhaseTimes times;
+};
+
+std::string summaryLine(const RenderReport& report);
+std::string statsText(const RenderReport& report);
+void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
+
+}  // namespace rt

@@ -1,0 +1,112 @@
+#include "gpu_scene.h"
+
+#include <cmath>
+#include <cstddef>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "methods.h"
+
+namespace rt {
+namespace {
+
+// The GLSL side reads these as std430 arrays of vec4/uint; any drift in the
+// C++ layout must fail to compile.
+static_assert(sizeof(gpu::GpuSphere) == 32 && offsetof(gpu::GpuSphere, material) == 16);
+static_assert(sizeof(gpu::GpuTriangle) == 64 && offsetof(gpu::GpuTriangle, material) == 48);
+static_assert(sizeof(gpu::GpuCylinder) == 48 && offsetof(gpu::GpuCylinder, material) == 32);
+static_assert(sizeof(gpu::GpuMaterial) == 48);
+static_assert(sizeof(gpu::GpuLight) == 32);
+static_assert(sizeof(gpu::FrameParams) == 128 && offsetof(gpu::FrameParams, imageSize) == 112);
+static_assert(sizeof(gpu::TileParams) == 16);
+static_assert(sizeof(gpu::RayCounters) == 16);
+
+static_assert(uint32_t(TriangleMethod::Cramer) == RT_TRIANGLE_CRAMER);
+static_assert(uint32_t(TriangleMethod::MollerTrumbore) == RT_TRIANGLE_MOLLER_TRUMBORE);
+static_assert(uint32_t(TriangleMethod::Watertight) == RT_TRIANGLE_WATERTIGHT);
+static_assert(uint32_t(SphereMethod::Naive) == RT_SPHERE_NAIVE);
+static_assert(uint32_t(SphereMethod::Stable) == RT_SPHERE_STABLE);
+static_assert(uint32_t(CylinderMethod::Basic) == RT_CYLINDER_BASIC);
+static_assert(uint32_t(CylinderMethod::Robust) == RT_CYLINDER_ROBUST);
+static_assert(uint32_t(OffsetMethod::Fixed) == RT_OFFSET_FIXED);
+static_assert(uint32_t(OffsetMethod::Normal) == RT_OFFSET_NORMAL);
+static_assert(uint32_t(OffsetMethod::Scaled) == RT_OFFSET_SCALED);
+static_assert(uint32_t(OffsetMethod::WachterBinder) == RT_OFFSET_WACHTER_BINDER);
+
+gpu::vec4 point4(const vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
+
+}  // namespace
+
+CameraBasis cameraBasis(const Camera& camera, int width, int height) {
+    vec3 forward = glm::normalize(camera.lookAt - camera.eye);
+    vec3 right = glm::normalize(glm::cross(forward, camera.up));
+    vec3 up = glm::cross(right, forward);
+    float tanHalf = std::tan(camera.fovYDeg * 0.5f * 3.14159265358979f / 180.0f);
+    float aspect = float(width) / float(height);
+    return {forward, right * (tanHalf * aspect), up * tanHalf};
+}
+
+GpuScene packScene(const Scene& scene, const PackOptions& options) {
+    GpuScene out;
+    const RenderSettings& r = scene.render;
+    out.width = uint32_t(r.width);
+    out.height = uint32_t(r.height);
+    out.precision = scene.methods.precision;
+
+    CameraBasis basis = cameraBasis(scene.camera, r.width, r.height);
+    out.frame.eye = point4(scene.camera.eye);
+    out.frame.forward = point4(basis.forward);
+    out.frame.rightScaled = point4(basis.rightScaled);
+    out.frame.upScaled = point4(basis.upScaled);
+    out.frame.background = point4(r.background, 1.0f);
+    out.frame.ambient = point4(r.ambient);
+    out.frame.offsetParams = {scene.methods.epsilon, 0.0f, 0.0f, 0.0f};
+    out.frame.imageSize = {out.width, out.height, 0u, 0u};
+
+    for (const Sphere& s : scene.spheres)
+        out.spheres.push_back({point4(s.center, s.radius), s.material, 0, 0, 0});
+    for (const Triangle& t : scene.triangles)
+        out.triangles.push_back({point4(t.v0), point4(t.v1), point4(t.v2), t.material, 0, 0, 0});
+    for (const Cylinder& c : scene.cylinders)
+        out.cylinders.push_back(
+            {point4(c.base, c.radius), point4(c.top, c.caps ? 1.0f : 0.0f), c.material, 0, 0, 0});
+    bool anyReflective = false;
+    for (const Material& m : scene.materials) {
+        out.materials.push_back(
+            {point4(m.ka, m.shininess), point4(m.kd, m.reflectivity), point4(m.ks)});
+        anyReflective = anyReflective || m.reflectivity > 0.0f;
+    }
+    for (const PointLight& l : scene.lights)
+        out.lights.push_back({point4(l.position), point4(l.intensity)});
+
+    Specialization& spec = out.specialization;
+    spec[RT_SPEC_SPHERE_COUNT] = uint32_t(out.spheres.size());
+    spec[RT_SPEC_TRIANGLE_COUNT] = uint32_t(out.triangles.size());
+    spec[RT_SPEC_CYLINDER_COUNT] = uint32_t(out.cylinders.size());
+    spec[RT_SPEC_LIGHT_COUNT] = uint32_t(out.lights.size());
+    // No reflective material: the bounce loop compiles away entirely.
+    spec[RT_SPEC_MAX_DEPTH] = anyReflective ? uint32_t(r.maxDepth) : 0u;
+    spec[RT_SPEC_TRIANGLE_METHOD] = uint32_t(scene.methods.triangle);
+    spec[RT_SPEC_SPHERE_METHOD] = uint32_t(scene.methods.sphere);
+    spec[RT_SPEC_CYLINDER_METHOD] = uint32_t(scene.methods.cylinder);
+    spec[RT_SPEC_OFFSET_METHOD] = uint32_t(scene.methods.offset);
+    spec[RT_SPEC_COUNT_RAYS] = options.countRays ? 1u : 0u;
+    return out;
+}
+
+std::string describeSpecialization(const GpuScene& g) {
+    const Specialization& s = g.specialization;
+    std::ostringstream os;
+    os << "spheres=" << s[RT_SPEC_SPHERE_COUNT] << " triangles=" << s[RT_SPEC_TRIANGLE_COUNT]
+       << " cylinders=" << s[RT_SPEC_CYLINDER_COUNT] << " lights=" << s[RT_SPEC_LIGHT_COUNT]
+       << " depth=" << s[RT_SPEC_MAX_DEPTH]
+       << " triangle=" << toString(TriangleMethod(s[RT_SPEC_TRIANGLE_METHOD]))
+       << " sphere=" << toString(SphereMethod(s[RT_SPEC_SPHERE_METHOD]))
+       << " cylinder=" << toString(CylinderMethod(s[RT_SPEC_CYLINDER_METHOD]))
+       << " offset=" << toString(OffsetMethod(s[RT_SPEC_OFFSET_METHOD]))
+       << " precision=" << toString(g.precision);
+    return os.str();
+}
+
+}  // namespace rt

@@ -1,0 +1,46 @@
+// rt::Scene -> the std430 arrays, frame parameters and specialization
+// constants the render kernel consumes. Pure: no Vulkan calls here.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "host_device.h"
+#include "scene.h"
+
+namespace rt {
+
+using Specialization = std::array<uint32_t, RT_SPEC_COUNT>;
+
+struct GpuScene {
+    gpu::FrameParams frame{};
+    std::vector<gpu::GpuSphere> spheres;
+    std::vector<gpu::GpuTriangle> triangles;
+    std::vector<gpu::GpuCylinder> cylinders;
+    std::vector<gpu::GpuMaterial> materials;
+    std::vector<gpu::GpuLight> lights;
+    Specialization specialization{};
+    Precision precision = Precision::Float32;
+    uint32_t width = 0;
+    uint32_t height = 0;
+};
+
+struct PackOptions {
+    bool countRays = false;
+};
+
+GpuScene packScene(const Scene& scene, const PackOptions& options);
+
+// Camera basis as the scene format defines it (forward, right, up'), scaled
+// by the field of view; exposed for tests and tools.
+struct CameraBasis {
+    vec3 forward, rightScaled, upScaled;
+};
+CameraBasis cameraBasis(const Camera& camera, int width, int height);
+
+// One line naming what the kernel was specialized to, e.g.
+// "spheres=3 triangles=2 cylinders=0 lights=1 depth=5 triangle=watertight ...".
+std::string describeSpecialization(const GpuScene& gpuScene);
+
+}  // namespace rt

@@ -1,0 +1,54 @@
+// A rendered image in linear light and how it is written to disk.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rt {
+
+// Linear RGBA float, row-major, top row first.
+struct Image {
+    uint32_t width = 0;
+    uint32_t height = 0;
+    std::vector<float> rgba;
+
+    float* pixel(uint32_t x, uint32_t y) { return &rgba[(size_t(y) * width + x) * 4]; }
+    const float* pixel(uint32_t x, uint32_t y) const { return &rgba[(size_t(y) * width + x) * 4]; }
+};
+
+class ImageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// IEC 61966-2-1 sRGB encoding of a linear value clamped to [0, 1], rounded to
+// the nearest 8-bit level. NaN encodes as 0.
+uint8_t encodeSrgb8(float linear);
+float decodeSrgb8(uint8_t encoded);
+
+struct WriteOptions {
+    int jpegQuality = 95;
+    bool exrHalf = false;  // EXR channels as half instead of float32
+    std::string software;  // written as metadata where the format has a place for it
+    std::string description;
+};
+
+// The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
+// linear float for exr/hdr.
+bool isSupportedOutputExtension(const std::filesystem::path& path);
+bool isFloatFormat(const std::filesystem::path& path);
+
+// Reasons the output cannot be written, checked before any rendering starts:
+// unsupported extension, a directory, a missing or unwritable directory.
+std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
+
+// Writes atomically: a temporary file in the same directory, synced, then
+// renamed over the target, so the target is either the old file or the whole
+// new image. Throws ImageError naming the path.
+void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
+
+}  // namespace rt

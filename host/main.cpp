@@ -1,0 +1,227 @@
+// raytrace: the command line. Exit codes: 0 success, 2 for every problem found
+// before rendering starts (usage, scene, output path), 1 for failures during
+// or after rendering (device, memory, write), 130 when interrupted.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "check.h"
+#include "context.h"
+#include "gpu_scene.h"
+#include "image.h"
+#include "methods.h"
+#include "render_report.h"
+#include "renderer.h"
+#include "scene_loader.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitInterrupted = 130;
+constexpr const char* kVersion = "raytrace 0.1.0";
+
+std::atomic<bool> gCancel{false};
+extern "C" void onInterrupt(int) { gCancel = true; }
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int fail(int code, const std::string& message) {
+    std::cerr << "error: " << message << "\n";
+    return code;
+}
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    std::optional<int> width, height, maxDepth;
+    std::string device;
+    std::optional<std::string> triangle, sphere, cylinder, offset, precision;
+    std::optional<float> epsilon;
+    int quality = 95;
+    bool exrHalf = false;
+    bool quiet = false;
+    bool stats = false;
+    std::string statsJson;
+};
+
+// The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
+std::string devicePreference(const std::string& flag) {
+    if (!flag.empty()) return flag;
+    const char* env = std::getenv("RAYTRACE_DEVICE");
+    return env ? env : "";
+}
+
+bool validationRequested() {
+    const char* env = std::getenv("RAYTRACE_VALIDATION");
+    return env && std::string(env) == "1";
+}
+
+// Command-line values override the scene's after the scene itself validated.
+void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
+    if (a.width) scene.render.width = *a.width;
+    if (a.height) scene.render.height = *a.height;
+    if (a.maxDepth) scene.render.maxDepth = *a.maxDepth;
+    if (a.triangle) scene.methods.triangle = *rt::parseTriangleMethod(*a.triangle);
+    if (a.sphere) scene.methods.sphere = *rt::parseSphereMethod(*a.sphere);
+    if (a.cylinder) scene.methods.cylinder = *rt::parseCylinderMethod(*a.cylinder);
+    if (a.offset) scene.methods.offset = *rt::parseOffsetMethod(*a.offset);
+    if (a.precision) scene.methods.precision = *rt::parsePrecision(*a.precision);
+    if (a.epsilon) scene.methods.epsilon = *a.epsilon;
+}
+
+int runRender(const RenderArgs& a) {
+    auto start = Clock::now();
+    rt::RenderReport report;
+    report.sceneFile = a.scene;
+    report.outputFile = a.output;
+
+    // 1. Everything that can be checked before rendering: output path, scene.
+    if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
+    rt::LoadedScene loaded;
+    try {
+        loaded = rt::loadSceneFile(a.scene);
+    } catch (const rt::SceneError& e) {
+        return fail(kExitUsage, e.what());
+    }
+    for (const std::string& w : loaded.warnings)
+        if (!a.quiet) std::cerr << "warning: " << w << "\n";
+    rt::Scene& scene = loaded.scene;
+    applyOverrides(a, scene);
+    if (uint64_t(scene.render.width) * uint64_t(scene.render.height) > (1ull << 28))
+        return fail(kExitUsage, "image of " + std::to_string(scene.render.width) + "x" +
+                                    std::to_string(scene.render.height) + " exceeds 268435456 pixels");
+    report.times.load = secondsSince(start);
+
+    // 2. Scene -> GPU arrays and specialization constants.
+    auto phase = Clock::now();
+    rt::PackOptions packOptions;
+    packOptions.countRays = a.stats || !a.statsJson.empty();
+    rt::GpuScene gpuScene = rt::packScene(scene, packOptions);
+    report.width = gpuScene.width;
+    report.height = gpuScene.height;
+    report.specialization = rt::describeSpecialization(gpuScene);
+    report.times.pack = secondsSince(phase);
+
+    // 3. Device, render, write.
+    rt::vk::Context ctx;
+    try {
+        phase = Clock::now();
+        ctx = rt::vk::createContext({devicePreference(a.device), validationRequested()});
+        report.times.device = secondsSince(phase);
+        report.device = &ctx.info;
+
+        rt::vk::RenderOptions options;
+        options.cancel = &gCancel;
+        std::signal(SIGINT, onInterrupt);
+        std::signal(SIGTERM, onInterrupt);
+        rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats);
+
+        phase = Clock::now();
+        rt::WriteOptions writeOptions;
+        writeOptions.jpegQuality = a.quality;
+        writeOptions.exrHalf = a.exrHalf;
+        writeOptions.software = kVersion;
+        writeOptions.description = "scene " + a.scene;
+        rt::writeImage(a.output, image, writeOptions);
+        report.times.write = secondsSince(phase);
+    } catch (const rt::vk::RenderCancelled&) {
+        rt::vk::destroyContext(ctx);
+        return fail(kExitInterrupted, "interrupted; no image written");
+    } catch (const std::exception& e) {
+        rt::vk::destroyContext(ctx);
+        return fail(kExitRuntime, e.what());
+    }
+    report.times.total = secondsSince(start);
+
+    if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
+    if (a.stats) std::cout << rt::statsText(report);
+    int code = kExitOk;
+    try {
+        if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
+    } catch (const std::exception& e) {
+        code = fail(kExitRuntime, e.what());
+    }
+    rt::vk::destroyContext(ctx);
+    uint32_t validationMessages = rt::vk::validationMessageCount();
+    if (validationMessages > 0)
+        code = fail(kExitRuntime, "Vulkan validation reported " + std::to_string(validationMessages) + " message(s)");
+    return code;
+}
+
+int runDevices() {
+    try {
+        VkInstance instance = rt::vk::createInstance(false, nullptr);
+        std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
+        vkDestroyInstance(instance, nullptr);
+        std::string reason;
+        auto chosen = rt::vk::chooseDevice(devices, devicePreference(""), reason);
+        for (const rt::vk::DeviceInfo& d : devices) {
+            std::cout << d.index << ": " << d.name << "\n"
+                      << "   type:    " << rt::vk::deviceTypeName(d.type) << "\n"
+                      << "   driver:  " << d.driver << "\n"
+                      << "   vulkan:  " << rt::vk::versionString(d.apiVersion) << "\n"
+                      << "   float64: " << (d.hasFloat64 ? "yes" : "no") << "\n"
+                      << "   usable:  " << (d.unsuitableReason.empty() ? "yes" : "no: " + d.unsuitableReason)
+                      << (chosen && *chosen == d.index ? " (default)" : "") << "\n";
+        }
+        if (devices.empty()) std::cout << "no Vulkan devices found\n";
+    } catch (const std::exception& e) {
+        return fail(kExitRuntime, e.what());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)"};
+    app.set_version_flag("--version", kVersion);
+    app.require_subcommand(1, 1);
+
+    RenderArgs r;
+    CLI::App* render = app.add_subcommand("render", "Render a scene file to an image");
+    render->add_option("scene", r.scene, "Scene file (JSON, version 1)")->required();
+    render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
+        ->required();
+    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
+    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
+    render->add_option("--max-depth", r.maxDepth, "Reflection bounces after the primary hit")->check(CLI::Range(0, 64));
+    render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
+    render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
+    render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));
+    render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(rt::cylinderMethodNames()));
+    render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(rt::offsetMethodNames()));
+    render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
+        ->check(CLI::PositiveNumber);
+    render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
+    render->add_option("--quality", r.quality, "JPEG quality")->check(CLI::Range(1, 100));
+    render->add_flag("--exr-half", r.exrHalf, "Write EXR channels as half floats");
+    render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
+    render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
+    render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");
+
+    app.add_subcommand("devices", "List Vulkan devices and whether the renderer can use them");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
+    }
+    if (render->parsed()) return runRender(r);
+    return runDevices();
+}

@@ -1,0 +1,247 @@
+#include "context.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdio>
+#include <stdexcept>
+
+#include "check.h"
+
+namespace rt::vk {
+namespace {
+
+std::atomic<uint32_t> gValidationMessages{0};
+
+VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                   VkDebugUtilsMessageTypeFlagsEXT,
+                                                   const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                   void*) {
+    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+        ++gValidationMessages;
+        std::fprintf(stderr, "vulkan validation: %s\n", data->pMessage);
+    }
+    return VK_FALSE;
+}
+
+bool hasLayer(const char* name) {
+    uint32_t count = 0;
+    vkEnumerateInstanceLayerProperties(&count, nullptr);
+    std::vector<VkLayerProperties> layers(count);
+    vkEnumerateInstanceLayerProperties(&count, layers.data());
+    return std::any_of(layers.begin(), layers.end(),
+                       [&](const VkLayerProperties& l) { return std::string(l.layerName) == name; });
+}
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return s;
+}
+
+bool isRealGpu(VkPhysicalDeviceType type) {
+    return type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU || type == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ||
+           type == VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU;
+}
+
+}  // namespace
+
+uint32_t validationMessageCount() { return gValidationMessages.load(); }
+
+const char* deviceTypeName(VkPhysicalDeviceType type) {
+    switch (type) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
+        default: return "other";
+    }
+}
+
+std::string versionString(uint32_t v) {
+    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+           std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+std::optional<size_t> chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& preference,
+                                   std::string& reason) {
+    if (devices.empty()) {
+        reason = "no Vulkan device found (install mesa-vulkan-drivers for the lavapipe CPU device)";
+        return std::nullopt;
+    }
+    auto usable = [&](size_t i) -> std::optional<size_t> {
+        if (!devices[i].unsuitableReason.empty()) {
+            reason = "device " + std::to_string(i) + " (" + devices[i].name + ") cannot be used: " +
+                     devices[i].unsuitableReason;
+            return std::nullopt;
+        }
+        return i;
+    };
+    if (!preference.empty() && std::all_of(preference.begin(), preference.end(), ::isdigit)) {
+        size_t index = std::stoul(preference);
+        if (index >= devices.size()) {
+            reason = "device index " + preference + " out of range: " + std::to_string(devices.size()) +
+                     " device(s) found (see `raytrace devices`)";
+            return std::nullopt;
+        }
+        return usable(index);
+    }
+    if (!preference.empty()) {
+        for (size_t i = 0; i < devices.size(); ++i)
+            if (lower(devices[i].name).find(lower(preference)) != std::string::npos) return usable(i);
+        std::string names;
+        for (const DeviceInfo& d : devices) names += (names.empty() ? "" : ", ") + d.name;
+        reason = "no device matches \"" + preference + "\"; available: " + names;
+        return std::nullopt;
+    }
+    for (int pass = 0; pass < 2; ++pass)
+        for (size_t i = 0; i < devices.size(); ++i)
+            if (devices[i].unsuitableReason.empty() && (pass == 1 || isRealGpu(devices[i].type))) return i;
+    reason = "no usable Vulkan device: " + devices[0].name + ": " + devices[0].unsuitableReason;
+    return std::nullopt;
+}
+
+VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger) {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "raytrace";
+    app.apiVersion = VK_API_VERSION_1_1;
+    std::vector<const char*> layers;
+    std::vector<const char*> extensions;
+    if (validation) {
+        if (!hasLayer("VK_LAYER_KHRONOS_validation"))
+            throw std::runtime_error(
+                "validation requested but VK_LAYER_KHRONOS_validation is not installed "
+                "(apt-get install vulkan-validationlayers)");
+        layers.push_back("VK_LAYER_KHRONOS_validation");
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    }
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pApplicationInfo = &app;
+    info.enabledLayerCount = uint32_t(layers.size());
+    info.ppEnabledLayerNames = layers.data();
+    info.enabledExtensionCount = uint32_t(extensions.size());
+    info.ppEnabledExtensionNames = extensions.data();
+    VkInstance instance = VK_NULL_HANDLE;
+    RT_VK_CHECK(vkCreateInstance(&info, nullptr, &instance));
+    if (validation && messenger) {
+        VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+        m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                            VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                        VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                        VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+        m.pfnUserCallback = onValidationMessage;
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+        if (!create) {
+            vkDestroyInstance(instance, nullptr);
+            throw std::runtime_error("vkCreateDebugUtilsMessengerEXT is unavailable");
+        }
+        RT_VK_CHECK(create(instance, &m, nullptr, messenger));
+    }
+    return instance;
+}
+
+std::vector<DeviceInfo> listDevices(VkInstance instance) {
+    uint32_t count = 0;
+    RT_VK_CHECK(vkEnumeratePhysicalDevices(instance, &count, nullptr));
+    std::vector<VkPhysicalDevice> handles(count);
+    RT_VK_CHECK(vkEnumeratePhysicalDevices(instance, &count, handles.data()));
+    std::vector<DeviceInfo> devices;
+    for (uint32_t i = 0; i < count; ++i) {
+        VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+        VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+        subgroup.pNext = &driver;
+        VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        props.pNext = &subgroup;
+        vkGetPhysicalDeviceProperties2(handles[i], &props);
+        VkPhysicalDeviceFeatures features{};
+        vkGetPhysicalDeviceFeatures(handles[i], &features);
+
+        DeviceInfo d;
+        d.index = i;
+        d.name = props.properties.deviceName;
+        d.type = props.properties.deviceType;
+        d.driver = std::string(driver.driverName) + " " + driver.driverInfo;
+        d.apiVersion = props.properties.apiVersion;
+        d.hasFloat64 = features.shaderFloat64 == VK_TRUE;
+        d.hasSubgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                                  (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+        uint32_t familyCount = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(handles[i], &familyCount, nullptr);
+        std::vector<VkQueueFamilyProperties> families(familyCount);
+        vkGetPhysicalDeviceQueueFamilyProperties(handles[i], &familyCount, families.data());
+        for (const VkQueueFamilyProperties& f : families)
+            d.hasComputeQueue = d.hasComputeQueue || (f.queueFlags & VK_QUEUE_COMPUTE_BIT);
+        if (d.apiVersion < VK_API_VERSION_1_1)
+            d.unsuitableReason = "Vulkan " + versionString(d.apiVersion) + " < 1.1";
+        else if (!d.hasComputeQueue)
+            d.unsuitableReason = "no compute queue";
+        else if (!d.hasSubgroupArithmetic)
+            d.unsuitableReason = "no subgroup arithmetic in compute shaders";
+        devices.push_back(d);
+    }
+    return devices;
+}
+
+Context createContext(const ContextOptions& options) {
+    Context ctx;
+    ctx.instance = createInstance(options.validation, &ctx.messenger);
+    try {
+        std::vector<DeviceInfo> devices = listDevices(ctx.instance);
+        std::string reason;
+        std::optional<size_t> chosen = chooseDevice(devices, options.devicePreference, reason);
+        if (!chosen) throw std::runtime_error(reason);
+        ctx.info = devices[*chosen];
+
+        uint32_t count = 0;
+        RT_VK_CHECK(vkEnumeratePhysicalDevices(ctx.instance, &count, nullptr));
+        std::vector<VkPhysicalDevice> handles(count);
+        RT_VK_CHECK(vkEnumeratePhysicalDevices(ctx.instance, &count, handles.data()));
+        ctx.physicalDevice = handles[*chosen];
+        vkGetPhysicalDeviceProperties(ctx.physicalDevice, &ctx.properties);
+        vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memoryProperties);
+
+        uint32_t familyCount = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
+        std::vector<VkQueueFamilyProperties> families(familyCount);
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, families.data());
+        for (uint32_t f = 0; f < familyCount; ++f)
+            if (families[f].queueFlags & VK_QUEUE_COMPUTE_BIT) {
+                ctx.queueFamily = f;
+                ctx.timestampValidBits = families[f].timestampValidBits;
+                break;
+            }
+
+        float priority = 1.0f;
+        VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+        queueInfo.queueFamilyIndex = ctx.queueFamily;
+        queueInfo.queueCount = 1;
+        queueInfo.pQueuePriorities = &priority;
+        VkPhysicalDeviceFeatures features{};
+        features.shaderFloat64 = ctx.info.hasFloat64 ? VK_TRUE : VK_FALSE;
+        ctx.float64Enabled = ctx.info.hasFloat64;
+        VkDeviceCreateInfo deviceInfo{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+        deviceInfo.queueCreateInfoCount = 1;
+        deviceInfo.pQueueCreateInfos = &queueInfo;
+        deviceInfo.pEnabledFeatures = &features;
+        RT_VK_CHECK(vkCreateDevice(ctx.physicalDevice, &deviceInfo, nullptr, &ctx.device));
+        vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);
+    } catch (...) {
+        destroyContext(ctx);
+        throw;
+    }
+    return ctx;
+}
+
+void destroyContext(Context& ctx) {
+    if (ctx.device) vkDestroyDevice(ctx.device, nullptr);
+    if (ctx.messenger) {
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(ctx.instance, "vkDestroyDebugUtilsMessengerEXT"));
+        if (destroy) destroy(ctx.instance, ctx.messenger, nullptr);
+    }
+    if (ctx.instance) vkDestroyInstance(ctx.instance, nullptr);
+    ctx = Context{};
+}
+
+}  // namespace rt::vk

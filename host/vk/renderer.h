@@ -1,0 +1,53 @@
+// Renders a packed scene on a Vulkan context: scene buffers, the specialized
+// pipeline, tiled dispatch (two tiles in flight) and readback into an Image.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <stdexcept>
+
+#include "context.h"
+#include "gpu_scene.h"
+#include "image.h"
+
+namespace rt::vk {
+
+// A window of the full image, in pixels; x1 and y1 exclusive.
+struct Region {
+    uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    uint32_t width() const { return x1 - x0; }
+    uint32_t height() const { return y1 - y0; }
+};
+
+struct RenderOptions {
+    Region region;                 // empty (x1 == 0) = the whole image
+    uint32_t maxTilePixels = 0;    // 0 = choose from device limits
+    std::function<void(double)> onProgress;  // fraction done, called after each tile
+    const std::atomic<bool>* cancel = nullptr;  // checked between tiles
+};
+
+struct RenderStats {
+    uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0;  // when counting was specialized in
+    double pipelineSeconds = 0;  // shader module + pipeline creation
+    double uploadSeconds = 0;    // scene buffers
+    double gpuSeconds = 0;       // sum of dispatch times from timestamp queries (or wall clock)
+    bool gpuTimeFromTimestamps = false;
+    double renderSeconds = 0;    // wall clock of the tile loop, readback included
+    double readbackSeconds = 0;  // copying tiles into the image
+    uint32_t tiles = 0;
+    uint64_t totalRays() const { return primaryRays + shadowRays + reflectionRays; }
+};
+
+class RenderCancelled : public std::runtime_error {
+public:
+    RenderCancelled() : std::runtime_error("render cancelled") {}
+};
+
+// The SPIR-V variant for a precision on this device; throws if unavailable.
+std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
+
+Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats);
+
+}  // namespace rt::vk

@@ -1,0 +1,133 @@
+// The one source of truth for everything C++ and GLSL share: struct layouts
+// (std430, vec4/scalar members only), binding numbers, specialization constant
+// ids and enum values. Included by shaders/*.comp and by host/gpu.
+#ifndef RT_HOST_DEVICE_H
+#define RT_HOST_DEVICE_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/vec4.hpp>
+#include <glm/vec2.hpp>
+namespace rt::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using uvec2 = glm::uvec2;
+using uint = uint32_t;
+#endif
+
+// Descriptor set 0 bindings of the render kernel.
+#define RT_BINDING_FRAME 0      // uniform FrameParams
+#define RT_BINDING_SPHERES 1    // readonly GpuSphere[]
+#define RT_BINDING_TRIANGLES 2  // readonly GpuTriangle[]
+#define RT_BINDING_CYLINDERS 3  // readonly GpuCylinder[]
+#define RT_BINDING_MATERIALS 4  // readonly GpuMaterial[]
+#define RT_BINDING_LIGHTS 5     // readonly GpuLight[]
+#define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
+#define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
+#define RT_BINDING_COUNT 8
+
+// Specialization constant ids. The host derives every value from the scene,
+// so each scene gets a kernel that contains only what it uses.
+#define RT_SPEC_SPHERE_COUNT 0
+#define RT_SPEC_TRIANGLE_COUNT 1
+#define RT_SPEC_CYLINDER_COUNT 2
+#define RT_SPEC_LIGHT_COUNT 3
+#define RT_SPEC_MAX_DEPTH 4        // 0 also when no material reflects
+#define RT_SPEC_TRIANGLE_METHOD 5  // RT_TRIANGLE_*
+#define RT_SPEC_SPHERE_METHOD 6    // RT_SPHERE_*
+#define RT_SPEC_CYLINDER_METHOD 7  // RT_CYLINDER_*
+#define RT_SPEC_OFFSET_METHOD 8    // RT_OFFSET_*
+#define RT_SPEC_COUNT_RAYS 9       // 1: accumulate RayCounters
+#define RT_SPEC_COUNT 10
+
+// Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
+#define RT_TRIANGLE_CRAMER 0
+#define RT_TRIANGLE_MOLLER_TRUMBORE 1
+#define RT_TRIANGLE_WATERTIGHT 2
+#define RT_SPHERE_NAIVE 0
+#define RT_SPHERE_STABLE 1
+#define RT_CYLINDER_BASIC 0
+#define RT_CYLINDER_ROBUST 1
+#define RT_OFFSET_FIXED 0
+#define RT_OFFSET_NORMAL 1
+#define RT_OFFSET_SCALED 2
+#define RT_OFFSET_WACHTER_BINDER 3
+
+// The part of a cylinder a hit lies on.
+#define RT_CYLINDER_PART_SIDE 0
+#define RT_CYLINDER_PART_BASE_CAP 1
+#define RT_CYLINDER_PART_TOP_CAP 2
+
+// 8x8 suits lavapipe's 8-wide SIMD and keeps neighbouring rays coherent.
+#define RT_WORKGROUP_X 8
+#define RT_WORKGROUP_Y 8
+
+struct GpuSphere {
+    vec4 centerRadius;  // xyz centre, w radius
+    uint material;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+struct GpuTriangle {
+    vec4 v0;  // xyz; w unused
+    vec4 v1;
+    vec4 v2;
+    uint material;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+struct GpuCylinder {
+    vec4 baseRadius;  // xyz base centre, w radius
+    vec4 topCaps;     // xyz top centre, w 1 = closed by flat caps, 0 = open
+    uint material;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+struct GpuMaterial {
+    vec4 kaShininess;     // rgb ka, w shininess
+    vec4 kdReflectivity;  // rgb kd, w reflectivity
+    vec4 ks;              // rgb ks, w unused
+};
+
+struct GpuLight {
+    vec4 position;   // xyz; w unused
+    vec4 intensity;  // rgb; w unused
+};
+
+// Per-frame values that stay constant over all tiles.
+struct FrameParams {
+    vec4 eye;          // xyz camera position
+    vec4 forward;      // xyz unit view direction
+    vec4 rightScaled;  // right * tan(fov/2) * width/height
+    vec4 upScaled;     // up' * tan(fov/2)
+    vec4 background;   // rgb colour of rays that hit nothing
+    vec4 ambient;      // rgb I_a
+    vec4 offsetParams; // x epsilon of the fixed/normal/scaled ray offsets
+    uvec4 imageSize;   // x width, y height of the full image
+};
+
+// Push constants: the tile this dispatch covers, in full-image pixels.
+struct TileParams {
+    uvec2 origin;
+    uvec2 size;
+};
+
+// Rays traced, by kind; only written when RT_SPEC_COUNT_RAYS is 1.
+struct RayCounters {
+    uint primary;
+    uint shadow;
+    uint reflection;
+    uint pad0;
+};
+
+#ifdef __cplusplus
+}  // namespace rt::gpu
+#endif
+
+#endif  // RT_HOST_DEVICE_H

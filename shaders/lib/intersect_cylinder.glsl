@@ -1,0 +1,124 @@
+// Ray/finite-cylinder intersection: axis from `base` to `top`, flat caps when
+// `caps` is true. Each returns true, the nearest t in (tMin, tMax) and the part
+// hit (CYLINDER_SIDE, CYLINDER_BASE_CAP or CYLINDER_TOP_CAP).
+#ifndef RT_INTERSECT_CYLINDER_GLSL
+#define RT_INTERSECT_CYLINDER_GLSL
+#include "../host_device.h"
+#include "ray.glsl"
+
+const int CYLINDER_SIDE = RT_CYLINDER_PART_SIDE;
+const int CYLINDER_BASE_CAP = RT_CYLINDER_PART_BASE_CAP;
+const int CYLINDER_TOP_CAP = RT_CYLINDER_PART_TOP_CAP;
+
+// Quilez's capped-cylinder intersector (iquilezles.org/articles/intersectors),
+// the usual straightforward derivation, kept as the baseline:
+// 1. Side: |ba × (oc + t d)|^2 = r^2 |ba|^2 written with dot products,
+//    k2 = |ba|^2 |d|^2 - (ba·d)^2 (cancels for rays near the axis direction).
+// 2. No real root: miss, before the caps are even looked at; for a ray parallel
+//    to the axis k2 = k1 = 0 and the root is 0/0.
+// 3. Near root on the side within the height: hit. Otherwise the one cap the
+//    near root's height points at; then the far side root (seen from inside).
+bool intersectCylinderBasic(Ray ray, rvec3 base, rvec3 top, real radius, bool caps,
+                            real tMin, real tMax, out real t, out int part) {
+    rvec3 ba = top - base;
+    rvec3 oc = ray.origin - base;
+    real baba = dot(ba, ba);
+    real bard = dot(ba, ray.dir);
+    real baoc = dot(ba, oc);
+    real k2 = baba * dot(ray.dir, ray.dir) - bard * bard;
+    real k1 = baba * dot(oc, ray.dir) - baoc * bard;
+    real k0 = baba * dot(oc, oc) - baoc * baoc - radius * radius * baba;
+    real h = k1 * k1 - k2 * k0;
+    t = tMax;
+    part = CYLINDER_SIDE;
+    if (h < real(0)) return false;
+    h = sqrt(h);
+    real tNear = (-k1 - h) / k2;
+    real y = baoc + tNear * bard;
+    if (y > real(0) && y < baba && inOpenRange(tNear, tMin, tMax)) {
+        t = tNear;
+        return true;
+    }
+    if (caps) {
+        real capY = y < real(0) ? real(0) : baba;
+        real tCap = (capY - baoc) / bard;
+        if (abs(k1 + k2 * tCap) < h && inOpenRange(tCap, tMin, tMax)) {
+            t = tCap;
+            part = capY == real(0) ? CYLINDER_BASE_CAP : CYLINDER_TOP_CAP;
+            return true;
+        }
+    }
+    real tFar = (-k1 + h) / k2;
+    real yFar = baoc + tFar * bard;
+    if (yFar > real(0) && yFar < baba && inOpenRange(tFar, tMin, tMax)) {
+        t = tFar;
+        return true;
+    }
+    return false;
+}
+
+// The robust variant:
+// 1. Side coefficients from cross products (Lagrange's identity gives the same
+//    quadratic): k2 = |ba × d|^2, k1 = (ba × oc)·(ba × d), k0 = |ba × oc|^2 - r^2|ba|^2,
+//    so k2 is never negative and is exactly 0 only for a ray parallel to the axis.
+// 2. k2 > 0: stable roots q = -(k1 + sign(k1) sqrt(h)), t = q / k2 and k0 / q;
+//    keep the nearest whose height lies on the segment.
+// 3. Each cap is its own plane test with a disk check, independent of the side,
+//    so parallel and near-parallel rays still hit the caps.
+bool intersectCylinderRobust(Ray ray, rvec3 base, rvec3 top, real radius, bool caps,
+                             real tMin, real tMax, out real t, out int part) {
+    rvec3 ba = top - base;
+    rvec3 oc = ray.origin - base;
+    real baba = dot(ba, ba);
+    real bard = dot(ba, ray.dir);
+    real baoc = dot(ba, oc);
+    rvec3 bxd = cross(ba, ray.dir);
+    rvec3 bxo = cross(ba, oc);
+    real k2 = dot(bxd, bxd);
+    real k1 = dot(bxo, bxd);
+    real k0 = dot(bxo, bxo) - radius * radius * baba;
+    t = tMax;
+    part = CYLINDER_SIDE;
+    bool found = false;
+    if (k2 > real(0)) {
+        real h = k1 * k1 - k2 * k0;
+        if (h >= real(0)) {
+            real q = -(k1 + (k1 >= real(0) ? sqrt(h) : -sqrt(h)));
+            real r0 = q / k2;
+            real r1 = q != real(0) ? k0 / q : r0;
+            real roots[2] = {min(r0, r1), max(r0, r1)};
+            for (int i = 0; i < 2 && !found; ++i) {
+                real y = baoc + roots[i] * bard;
+                if (y >= real(0) && y <= baba && inOpenRange(roots[i], tMin, t)) {
+                    t = roots[i];
+                    found = true;
+                }
+            }
+        }
+    }
+    if (caps && bard != real(0)) {
+        for (int cap = 0; cap < 2; ++cap) {
+            real capY = cap == 0 ? real(0) : baba;
+            real tCap = (capY - baoc) / bard;
+            if (!inOpenRange(tCap, tMin, t)) continue;
+            rvec3 p = oc + tCap * ray.dir - (cap == 0 ? rvec3(0) : ba);
+            if (dot(p, p) <= radius * radius) {
+                t = tCap;
+                part = cap == 0 ? CYLINDER_BASE_CAP : CYLINDER_TOP_CAP;
+                found = true;
+            }
+        }
+    }
+    return found;
+}
+
+// Unnormalized outward normal of the part hit.
+rvec3 cylinderNormal(rvec3 hitPoint, rvec3 base, rvec3 top, int part) {
+    rvec3 ba = top - base;
+    if (part == CYLINDER_BASE_CAP) return -ba;
+    if (part == CYLINDER_TOP_CAP) return ba;
+    rvec3 p = hitPoint - base;
+    return p - ba * (dot(p, ba) / dot(ba, ba));
+}
+
+#endif

@@ -1,0 +1,137 @@
+// Ray/triangle intersection. Each returns true, the t in (tMin, tMax) and the
+// barycentric weights (b1, b2) of v1 and v2 (v0 gets 1 - b1 - b2).
+// Degenerate (zero-area) triangles never report a hit.
+#ifndef RT_INTERSECT_TRIANGLE_GLSL
+#define RT_INTERSECT_TRIANGLE_GLSL
+#include "ray.glsl"
+
+// The assignment's method (Shirley, Fundamentals of Computer Graphics §4.4.2):
+// 1. e + t d = a + β(b - a) + γ(c - a) is the 3x3 system
+//    [a-b | a-c | d] (β, γ, t)^T = a - e.
+// 2. Solve by Cramer's rule: each unknown is a ratio of determinants, each
+//    determinant a triple product.
+// 3. Hit iff β > 0, γ > 0, β + γ < 1 (strict, as the assignment states) and t in range.
+bool intersectTriangleCramer(Ray ray, rvec3 a, rvec3 b, rvec3 c, real tMin, real tMax,
+                             out real t, out rvec2 bary) {
+    rvec3 col1 = a - b;
+    rvec3 col2 = a - c;
+    rvec3 rhs = a - ray.origin;
+    rvec3 c2xd = cross(col2, ray.dir);
+    real det = dot(col1, c2xd);
+    t = tMax;
+    bary = rvec2(0);
+    if (det == real(0)) return false;
+    real beta = dot(rhs, c2xd) / det;
+    real gamma = dot(col1, cross(rhs, ray.dir)) / det;
+    real tHit = dot(col1, cross(col2, rhs)) / det;
+    if (!(beta > real(0) && gamma > real(0) && beta + gamma < real(1))) return false;
+    if (!inOpenRange(tHit, tMin, tMax)) return false;
+    t = tHit;
+    bary = rvec2(beta, gamma);
+    return true;
+}
+
+// Möller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection",
+// JGT 2(1), 1997:
+// 1. Edges e1 = v1 - v0, e2 = v2 - v0; p = d × e2; det = e1·p.
+// 2. det == 0: the ray is parallel to the plane (or the triangle degenerate).
+// 3. u = (o - v0)·p / det, v = d·((o - v0) × e1) / det, t = e2·q / det,
+//    rejecting early on u and v outside [0, 1].
+bool intersectTriangleMollerTrumbore(Ray ray, rvec3 v0, rvec3 v1, rvec3 v2, real tMin, real tMax,
+                                     out real t, out rvec2 bary) {
+    rvec3 e1 = v1 - v0;
+    rvec3 e2 = v2 - v0;
+    rvec3 p = cross(ray.dir, e2);
+    real det = dot(e1, p);
+    t = tMax;
+    bary = rvec2(0);
+    if (det == real(0)) return false;
+    real invDet = real(1) / det;
+    rvec3 s = ray.origin - v0;
+    real u = dot(s, p) * invDet;
+    if (!(u >= real(0) && u <= real(1))) return false;
+    rvec3 q = cross(s, e1);
+    real v = dot(ray.dir, q) * invDet;
+    if (!(v >= real(0) && u + v <= real(1))) return false;
+    real tHit = dot(e2, q) * invDet;
+    if (!inOpenRange(tHit, tMin, tMax)) return false;
+    t = tHit;
+    bary = rvec2(u, v);
+    return true;
+}
+
+// Per-ray setup of the watertight test: the axis permutation that makes the
+// ray's dominant direction z, and the shear that maps the ray onto +z.
+struct WatertightRay {
+    ivec3 axes;   // kx, ky, kz
+    rvec3 shear;  // Sx, Sy, Sz
+};
+
+WatertightRay makeWatertightRay(rvec3 dir) {
+    rvec3 ad = abs(dir);
+    int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
+    int kx = kz == 2 ? 0 : kz + 1;
+    int ky = kx == 2 ? 0 : kx + 1;
+    // Swapping kx and ky keeps the winding, so the sign tests below stay valid.
+    if (dir[kz] < real(0)) {
+        int tmp = kx;
+        kx = ky;
+        ky = tmp;
+    }
+    WatertightRay wr;
+    wr.axes = ivec3(kx, ky, kz);
+    wr.shear = rvec3(dir[kx] / dir[kz], dir[ky] / dir[kz], real(1) / dir[kz]);
+    return wr;
+}
+
+// Woop, Benthin, Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013:
+// 1. Translate the vertices to the ray origin, permute so the ray runs along +z
+//    and shear so it becomes the z axis itself.
+// 2. The 2D edge functions U, V, W at the origin decide inside/outside. They are
+//    `precise` so no compiler fuses them into FMAs differently for two triangles
+//    sharing an edge; an edge function of exactly 0 is recomputed in double
+//    (where the device has it) so the sign of a shared edge is decided once.
+// 3. Mixed signs: miss (no backface culling). det = U + V + W = 0: degenerate.
+// 4. t from the scaled z of the vertices, interpolated with U, V, W.
+bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2,
+                                 real tMin, real tMax, out real t, out rvec2 bary) {
+    rvec3 A = v0 - ray.origin;
+    rvec3 B = v1 - ray.origin;
+    rvec3 C = v2 - ray.origin;
+    int kx = wr.axes.x, ky = wr.axes.y, kz = wr.axes.z;
+    precise real Ax = A[kx] - wr.shear.x * A[kz];
+    precise real Ay = A[ky] - wr.shear.y * A[kz];
+    precise real Bx = B[kx] - wr.shear.x * B[kz];
+    precise real By = B[ky] - wr.shear.y * B[kz];
+    precise real Cx = C[kx] - wr.shear.x * C[kz];
+    precise real Cy = C[ky] - wr.shear.y * C[kz];
+    precise real U = Cx * By - Cy * Bx;
+    precise real V = Ax * Cy - Ay * Cx;
+    precise real W = Bx * Ay - By * Ax;
+#if !RT_REAL_DOUBLE && RT_HAS_FLOAT64
+    if (U == 0.0 || V == 0.0 || W == 0.0) {
+        U = float(double(Cx) * double(By) - double(Cy) * double(Bx));
+        V = float(double(Ax) * double(Cy) - double(Ay) * double(Cx));
+        W = float(double(Bx) * double(Ay) - double(By) * double(Ax));
+    }
+#endif
+    t = tMax;
+    bary = rvec2(0);
+    if ((U < real(0) || V < real(0) || W < real(0)) && (U > real(0) || V > real(0) || W > real(0)))
+        return false;
+    real det = U + V + W;
+    if (det == real(0)) return false;
+    real Az = wr.shear.z * A[kz];
+    real Bz = wr.shear.z * B[kz];
+    real Cz = wr.shear.z * C[kz];
+    real tHit = (U * Az + V * Bz + W * Cz) / det;
+    if (!inOpenRange(tHit, tMin, tMax)) return false;
+    t = tHit;
+    bary = rvec2(V / det, W / det);
+    return true;
+}
+
+// Unnormalized geometric normal; its orientation follows the vertex order.
+rvec3 triangleNormal(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0); }
+
+#endif
