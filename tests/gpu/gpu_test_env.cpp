@@ -1,0 +1,113 @@
+#include "gpu_test_env.h"
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "buffer.h"
+#include "kernel.h"
+#include "test_shaders.h"
+
+namespace rt::test {
+namespace {
+
+struct SharedContext {
+    vk::Context ctx;
+    SharedContext() {
+        const char* device = std::getenv("RAYTRACE_DEVICE");
+        const char* validation = std::getenv("RAYTRACE_VALIDATION");
+        ctx = vk::createContext({device ? device : "", validation && std::string(validation) == "1"});
+    }
+    ~SharedContext() { vk::destroyContext(ctx); }
+};
+
+SharedContext& shared() {
+    static SharedContext s;
+    return s;
+}
+
+// Fails the test binary if the validation layer said anything during it.
+class ValidationEnvironment : public ::testing::Environment {
+public:
+    void TearDown() override { EXPECT_EQ(vk::validationMessageCount(), 0u) << "Vulkan validation messages"; }
+};
+const auto* gValidationEnv = ::testing::AddGlobalTestEnvironment(new ValidationEnvironment);
+
+gpu::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
+
+}  // namespace
+
+const vk::Context& gpuContext() { return shared().ctx; }
+
+std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries, Precision precision) {
+    const vk::Context& ctx = gpuContext();
+    vk::KernelDesc desc;
+    desc.spirv = precision == Precision::Float64 ? spirv::intersect_test_f64() : spirv::intersect_test_f32();
+    desc.bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    desc.pushConstantSize = sizeof(uint32_t);
+    vk::Kernel kernel = vk::createKernel(ctx, desc);
+    size_t count = std::max<size_t>(1, queries.size());
+    vk::Buffer in = vk::createBuffer(ctx, count * sizeof(gpu::TestQuery), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                     vk::BufferUse::Upload);
+    vk::Buffer out = vk::createBuffer(ctx, count * sizeof(gpu::TestResult), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                      vk::BufferUse::Readback);
+    std::memcpy(in.mapped, queries.data(), queries.size() * sizeof(gpu::TestQuery));
+    vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_QUERIES, in);
+    vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_RESULTS, out);
+    uint32_t n = uint32_t(queries.size());
+    vk::runOnce(ctx, kernel, vk::groupCount(n, 64), 1, &n, sizeof(n));
+    vk::invalidateForHost(ctx, out);
+    std::vector<gpu::TestResult> results(queries.size());
+    std::memcpy(results.data(), out.mapped, results.size() * sizeof(gpu::TestResult));
+    vk::destroyBuffer(ctx, in);
+    vk::destroyBuffer(ctx, out);
+    vk::destroyKernel(ctx, kernel);
+    return results;
+}
+
+gpu::TestQuery sphereQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 center, float radius, uint32_t method,
+                           float tMin, float tMax) {
+    gpu::TestQuery q{};
+    q.origin = v4(origin, tMin);
+    q.dir = v4(dir, tMax);
+    q.a = v4(center, radius);
+    q.select = {TEST_KIND_SPHERE, method, 0, 0};
+    return q;
+}
+
+gpu::TestQuery triangleQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 v1, glm::vec3 v2,
+                             uint32_t method, float tMin, float tMax) {
+    gpu::TestQuery q{};
+    q.origin = v4(origin, tMin);
+    q.dir = v4(dir, tMax);
+    q.a = v4(v0, 0);
+    q.b = v4(v1, 0);
+    q.c = v4(v2, 0);
+    q.select = {TEST_KIND_TRIANGLE, method, 0, 0};
+    return q;
+}
+
+gpu::TestQuery cylinderQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 base, glm::vec3 top, float radius,
+                             bool caps, uint32_t method, float tMin, float tMax) {
+    gpu::TestQuery q{};
+    q.origin = v4(origin, tMin);
+    q.dir = v4(dir, tMax);
+    q.a = v4(base, radius);
+    q.b = v4(top, caps ? 1.0f : 0.0f);
+    q.select = {TEST_KIND_CYLINDER, method, 0, 0};
+    return q;
+}
+
+gpu::TestQuery offsetQuery(glm::vec3 p, glm::vec3 n, glm::vec3 w, uint32_t method, float epsilon) {
+    gpu::TestQuery q{};
+    q.origin = v4(p, 0);
+    q.dir = v4(n, 0);
+    q.a = v4(w, epsilon);
+    q.select = {TEST_KIND_OFFSET, method, 0, 0};
+    return q;
+}
+
+}  // namespace rt::test

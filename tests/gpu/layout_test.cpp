@@ -1,0 +1,90 @@
+// The C++ and GLSL views of every shared struct agree: upload structs with
+// distinct field values, let the layout kernel read each field through the
+// GLSL declarations, and compare the bits it writes back with the C++ fields.
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "buffer.h"
+#include "gpu_test_env.h"
+#include "kernel.h"
+#include "test_shaders.h"
+
+namespace rt::test {
+namespace {
+
+struct Words {
+    std::vector<uint32_t> w;
+    void put(const gpu::vec4& v) { for (int i = 0; i < 4; ++i) w.push_back(bits(v[i])); }
+    void put(const gpu::uvec4& v) { for (int i = 0; i < 4; ++i) w.push_back(v[i]); }
+    void put(uint32_t v) { w.push_back(v); }
+    static uint32_t bits(float f) {
+        uint32_t u;
+        std::memcpy(&u, &f, 4);
+        return u;
+    }
+};
+
+float counter = 1.0f;
+gpu::vec4 next4() {
+    gpu::vec4 v{counter, counter + 0.25f, counter + 0.5f, counter + 0.75f};
+    counter += 1.0f;
+    return v;
+}
+
+template <typename T>
+vk::Buffer upload(const vk::Context& ctx, const T* data, size_t bytes, VkBufferUsageFlags usage) {
+    vk::Buffer b = vk::createBuffer(ctx, bytes, usage, vk::BufferUse::Upload);
+    std::memcpy(b.mapped, data, bytes);
+    return b;
+}
+
+TEST(SharedLayout, GlslReadsEveryFieldWhereCppWroteIt) {
+    const vk::Context& ctx = gpuContext();
+    gpu::FrameParams frame{next4(), next4(), next4(), next4(), next4(), next4(), next4(), {101, 102, 103, 104}};
+    gpu::GpuSphere spheres[2]{{next4(), 11}, {next4(), 12}};
+    gpu::GpuTriangle triangles[2]{{next4(), next4(), next4(), 21}, {next4(), next4(), next4(), 22}};
+    gpu::GpuCylinder cylinders[2]{{next4(), next4(), 31}, {next4(), next4(), 32}};
+    gpu::GpuMaterial materials[2]{{next4(), next4(), next4()}, {next4(), next4(), next4()}};
+    gpu::GpuLight lights[2]{{next4(), next4()}, {next4(), next4()}};
+
+    Words expected;
+    expected.put(frame.eye); expected.put(frame.forward); expected.put(frame.rightScaled);
+    expected.put(frame.upScaled); expected.put(frame.background); expected.put(frame.ambient);
+    expected.put(frame.offsetParams); expected.put(frame.imageSize);
+    expected.put(spheres[1].centerRadius); expected.put(spheres[1].material);
+    expected.put(triangles[1].v0); expected.put(triangles[1].v1); expected.put(triangles[1].v2);
+    expected.put(triangles[1].material);
+    expected.put(cylinders[1].baseRadius); expected.put(cylinders[1].topCaps); expected.put(cylinders[1].material);
+    expected.put(materials[1].kaShininess); expected.put(materials[1].kdReflectivity); expected.put(materials[1].ks);
+    expected.put(lights[1].position); expected.put(lights[1].intensity);
+
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    std::vector<vk::Buffer> buffers{
+        upload(ctx, &frame, sizeof frame, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+        upload(ctx, spheres, sizeof spheres, storage),
+        upload(ctx, triangles, sizeof triangles, storage),
+        upload(ctx, cylinders, sizeof cylinders, storage),
+        upload(ctx, materials, sizeof materials, storage),
+        upload(ctx, lights, sizeof lights, storage),
+        vk::createBuffer(ctx, expected.w.size() * 4, storage, vk::BufferUse::Readback)};
+
+    vk::KernelDesc desc;
+    desc.spirv = spirv::layout_test();
+    desc.bindings.assign(7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    desc.bindings[0] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    vk::Kernel kernel = vk::createKernel(ctx, desc);
+    for (uint32_t i = 0; i < buffers.size(); ++i) vk::bindBuffer(ctx, kernel, 0, i, buffers[i]);
+    vk::runOnce(ctx, kernel, 1, 1);
+    vk::invalidateForHost(ctx, buffers.back());
+    std::vector<uint32_t> got(expected.w.size());
+    std::memcpy(got.data(), buffers.back().mapped, got.size() * 4);
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], expected.w[i]) << "word " << i;
+
+    vk::destroyKernel(ctx, kernel);
+    for (vk::Buffer& b : buffers) vk::destroyBuffer(ctx, b);
+}
+
+}  // namespace
+}  // namespace rt::test

@@ -1,0 +1,72 @@
+#version 460
+// Runs one intersection or offset routine per invocation on queries read from
+// an SSBO: the very functions the renderer includes, selected at run time.
+#extension GL_GOOGLE_include_directive : require
+
+#include "host_device.h"
+#include "test_layout.h"
+#include "lib/real.glsl"
+#include "lib/ray.glsl"
+#include "lib/intersect_sphere.glsl"
+#include "lib/intersect_triangle.glsl"
+#include "lib/intersect_cylinder.glsl"
+#include "lib/offset.glsl"
+
+layout(local_size_x = 64) in;
+layout(std430, binding = TEST_BINDING_QUERIES) readonly buffer Queries { TestQuery queries[]; };
+layout(std430, binding = TEST_BINDING_RESULTS) writeonly buffer Results { TestResult results[]; };
+layout(push_constant) uniform Count { uint queryCount; };
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= queryCount) return;
+    TestQuery q = queries[i];
+    Ray ray;
+    ray.origin = rvec3(q.origin.xyz);
+    ray.dir = rvec3(q.dir.xyz);
+    real tMin = real(q.origin.w);
+    real tMax = real(q.dir.w);
+    real t = real(0);
+    bool found = false;
+    vec4 hit = vec4(0.0);
+    rvec3 n = rvec3(0);
+    uint method = q.select.y;
+
+    if (q.select.x == TEST_KIND_SPHERE) {
+        rvec3 center = rvec3(q.a.xyz);
+        real radius = real(q.a.w);
+        found = method == RT_SPHERE_NAIVE ? intersectSphereNaive(ray, center, radius, tMin, tMax, t)
+                                          : intersectSphereStable(ray, center, radius, tMin, tMax, t);
+        if (found) n = sphereNormal(rayAt(ray, t), center, radius);
+    } else if (q.select.x == TEST_KIND_TRIANGLE) {
+        rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
+        rvec2 bary;
+        if (method == RT_TRIANGLE_CRAMER)
+            found = intersectTriangleCramer(ray, v0, v1, v2, tMin, tMax, t, bary);
+        else if (method == RT_TRIANGLE_MOLLER_TRUMBORE)
+            found = intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, tMax, t, bary);
+        else
+            found = intersectTriangleWatertight(ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary);
+        hit.yz = vec2(bary);
+        if (found) n = triangleNormal(v0, v1, v2);
+    } else if (q.select.x == TEST_KIND_CYLINDER) {
+        rvec3 base = rvec3(q.a.xyz), top = rvec3(q.b.xyz);
+        real radius = real(q.a.w);
+        bool caps = q.b.w != 0.0;
+        int part;
+        found = method == RT_CYLINDER_BASIC
+                    ? intersectCylinderBasic(ray, base, top, radius, caps, tMin, tMax, t, part)
+                    : intersectCylinderRobust(ray, base, top, radius, caps, tMin, tMax, t, part);
+        hit.y = float(part);
+        if (found) n = cylinderNormal(rayAt(ray, t), base, top, part);
+    } else if (q.select.x == TEST_KIND_OFFSET) {
+        rvec3 origin = offsetRay(method, rvec3(q.origin.xyz), rvec3(q.dir.xyz), rvec3(q.a.xyz), real(q.a.w));
+        results[i].hit = vec4(0.0);
+        results[i].normal = vec4(vec3(origin), 0.0);
+        return;
+    }
+    hit.x = float(t);
+    hit.w = found ? 1.0 : 0.0;
+    results[i].hit = hit;
+    results[i].normal = vec4(found ? vec3(normalize(n)) : vec3(0.0), 0.0);
+}
