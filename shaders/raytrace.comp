@@ -49,6 +49,7 @@ struct SceneHit {
     uint kind;
     uint index;
     int cylinderPart;
+    rvec2 bary;  // triangles: weights of v1, v2
 };
 
 // Nearest hit in (tMin, tMax) over all primitives; with anyHit the first hit
@@ -58,6 +59,7 @@ bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     hit.kind = KIND_NONE;
     hit.index = 0;
     hit.cylinderPart = CYLINDER_SIDE;
+    hit.bary = rvec2(0);
     real t;
     for (uint i = 0; i < SPHERE_COUNT; ++i) {
         vec4 cr = spheres[i].centerRadius;
@@ -90,6 +92,7 @@ bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
                 hit.t = t;
                 hit.kind = KIND_TRIANGLE;
                 hit.index = i;
+                hit.bary = bary;
                 if (anyHit) return true;
             }
         }
@@ -114,21 +117,35 @@ bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     return hit.kind != KIND_NONE;
 }
 
-// Geometric normal and material of the nearest hit; computed once per hit, not per test.
-rvec3 hitNormal(SceneHit hit, rvec3 p, out uint material) {
+struct SurfacePoint {
+    rvec3 p;  // on the surface to a few ulps of the primitive's coordinates
+    rvec3 n;  // unnormalized geometric normal
+    uint material;
+};
+
+// Point, normal and material of the nearest hit; computed once per hit, not per test.
+SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
+    SurfacePoint s;
+    rvec3 p = rayAt(ray, hit.t);
     if (hit.kind == KIND_SPHERE) {
         vec4 cr = spheres[hit.index].centerRadius;
-        material = spheres[hit.index].material;
-        return sphereNormal(p, rvec3(cr.xyz), real(cr.w));
-    }
-    if (hit.kind == KIND_TRIANGLE) {
+        s.material = spheres[hit.index].material;
+        s.p = refineSphereHit(p, rvec3(cr.xyz), real(cr.w));
+        s.n = sphereNormal(s.p, rvec3(cr.xyz), real(cr.w));
+    } else if (hit.kind == KIND_TRIANGLE) {
         GpuTriangle tri = triangles[hit.index];
-        material = tri.material;
-        return triangleNormal(rvec3(tri.v0.xyz), rvec3(tri.v1.xyz), rvec3(tri.v2.xyz));
+        rvec3 v0 = rvec3(tri.v0.xyz), v1 = rvec3(tri.v1.xyz), v2 = rvec3(tri.v2.xyz);
+        s.material = tri.material;
+        s.p = triangleHitPoint(v0, v1, v2, hit.bary);
+        s.n = triangleNormal(v0, v1, v2);
+    } else {
+        GpuCylinder cyl = cylinders[hit.index];
+        rvec3 base = rvec3(cyl.baseRadius.xyz), top = rvec3(cyl.topCaps.xyz);
+        s.material = cyl.material;
+        s.p = refineCylinderHit(p, base, top, real(cyl.baseRadius.w), hit.cylinderPart);
+        s.n = cylinderNormal(s.p, base, top, hit.cylinderPart);
     }
-    GpuCylinder cyl = cylinders[hit.index];
-    material = cyl.material;
-    return cylinderNormal(p, rvec3(cyl.baseRadius.xyz), rvec3(cyl.topCaps.xyz), hit.cylinderPart);
+    return s;
 }
 
 void main() {
@@ -151,11 +168,11 @@ void main() {
                 color += throughput * frame.background.rgb;
                 break;
             }
-            rvec3 p = rayAt(ray, hit.t);
-            uint materialIndex;
-            rvec3 n = normalize(hitNormal(hit, p, materialIndex));
+            SurfacePoint surface = surfacePoint(ray, hit);
+            rvec3 p = surface.p;
+            rvec3 n = normalize(surface.n);
             if (dot(n, ray.dir) > real(0)) n = -n;  // two-sided: face the incoming ray
-            GpuMaterial m = materials[materialIndex];
+            GpuMaterial m = materials[surface.material];
             vec3 nf = vec3(n);
             vec3 v = -normalize(vec3(ray.dir));
 

@@ -112,6 +112,21 @@ bool intersectCylinderRobust(Ray ray, rvec3 base, rvec3 top, real radius, bool c
     return found;
 }
 
+// Moves a computed hit point onto the part it hit: radially onto the wall, or
+// along the axis onto a cap plane (pbrt-v3 §3.9.4), so the ulp-based ray
+// offsets see an error of a few ulps of the cylinder's own coordinates.
+rvec3 refineCylinderHit(rvec3 p, rvec3 base, rvec3 top, real radius, int part) {
+    rvec3 ba = top - base;
+    real baba = dot(ba, ba);
+    if (part == CYLINDER_BASE_CAP) return p - ba * (dot(p - base, ba) / baba);
+    if (part == CYLINDER_TOP_CAP) return p - ba * (dot(p - top, ba) / baba);
+    rvec3 rel = p - base;
+    rvec3 axial = ba * (dot(rel, ba) / baba);
+    rvec3 radial = rel - axial;
+    real len = length(radial);
+    return len > real(0) ? base + axial + radial * (radius / len) : p;
+}
+
 // Unnormalized outward normal of the part hit.
 rvec3 cylinderNormal(rvec3 hitPoint, rvec3 base, rvec3 top, int part) {
     rvec3 ba = top - base;

@@ -53,6 +53,15 @@ bool intersectSphereStable(Ray ray, rvec3 center, real radius, real tMin, real t
     return nearestRootInRange(c / q, q / a, tMin, tMax, t);
 }
 
+// Moves a computed hit point radially onto the sphere (pbrt-v3 §3.9.4), so its
+// error is a few ulps of the sphere's own coordinates, not of the ray's
+// travel: what the ulp-based ray offsets assume.
+rvec3 refineSphereHit(rvec3 p, rvec3 center, real radius) {
+    rvec3 d = p - center;
+    real len = length(d);
+    return len > real(0) ? center + d * (radius / len) : p;
+}
+
 rvec3 sphereNormal(rvec3 hitPoint, rvec3 center, real radius) {
     return (hitPoint - center) / radius;
 }

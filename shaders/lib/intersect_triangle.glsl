@@ -131,6 +131,12 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
     return true;
 }
 
+// The hit point from the barycentrics rather than from o + t d: its error is
+// then relative to the vertex coordinates (Wächter & Binder, RTG ch. 6).
+rvec3 triangleHitPoint(rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary) {
+    return v0 * (real(1) - bary.x - bary.y) + v1 * bary.x + v2 * bary.y;
+}
+
 // Unnormalized geometric normal; its orientation follows the vertex order.
 rvec3 triangleNormal(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0); }
 
