@@ -25,3 +25,16 @@ add_executable(test_gpu
   gpu/layout_test.cpp)
 target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
+
+# Whole renders checked against colours computed from the geometry.
+add_executable(test_render render/render_test.cpp)
+target_link_libraries(test_render PRIVATE rt_gpu_test_env rt_scene GTest::gtest_main rt_warnings)
+target_compile_definitions(test_render PRIVATE RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+
+# The POV-Ray exporter, checked against an independent Python model of the
+# shading equations (standard library only).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME scene2pov_matches_reference_model
+         COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tools -v)
+set_tests_properties(scene2pov_matches_reference_model PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
