@@ -51,6 +51,8 @@ struct RenderArgs {
     bool quiet = false;
     bool stats = false;
     std::string statsJson;
+    std::string accel = "auto";
+    bool noSpecialize = false;
 };
 
 // The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
@@ -105,11 +107,14 @@ int runRender(const RenderArgs& a) {
     auto phase = Clock::now();
     rt::PackOptions packOptions;
     packOptions.countRays = a.stats || !a.statsJson.empty();
+    packOptions.accel = a.accel == "bvh" ? rt::Accel::Bvh : a.accel == "none" ? rt::Accel::None : rt::Accel::Auto;
+    packOptions.specialize = !a.noSpecialize;
     rt::GpuScene gpuScene = rt::packScene(scene, packOptions);
     report.width = gpuScene.width;
     report.height = gpuScene.height;
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
+    report.times.bvhBuild = gpuScene.bvhBuildSeconds;
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
@@ -205,6 +210,12 @@ int main(int argc, char** argv) {
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality")->check(CLI::Range(1, 100));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR channels as half floats");
+    render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
+                                           std::to_string(rt::kBvhCrossoverPrimitives) +
+                                           " primitives), none (test every primitive), bvh")
+        ->check(CLI::IsMember({"auto", "none", "bvh"}));
+    render->add_flag("--no-specialize", r.noSpecialize,
+                     "Use the general kernel (counts and depth read at run time) instead of one specialized to the scene");
     render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
     render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
     render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");

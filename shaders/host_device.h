@@ -24,7 +24,10 @@ using uint = uint32_t;
 #define RT_BINDING_LIGHTS 5     // readonly GpuLight[]
 #define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
 #define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
-#define RT_BINDING_COUNT 8
+#define RT_BINDING_BVH_NODES 8  // readonly GpuBvhNode[] (one dummy node without a BVH)
+#define RT_BINDING_BVH_PRIMS 9  // readonly uint[]: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
+#define RT_BINDING_NORMALS 10   // readonly GpuVertexNormals[] of smooth-shaded triangles
+#define RT_BINDING_COUNT 11
 
 // Specialization constant ids. The host derives every value from the scene,
 // so each scene gets a kernel that contains only what it uses.
@@ -38,7 +41,9 @@ using uint = uint32_t;
 #define RT_SPEC_CYLINDER_METHOD 7  // RT_CYLINDER_*
 #define RT_SPEC_OFFSET_METHOD 8    // RT_OFFSET_*
 #define RT_SPEC_COUNT_RAYS 9       // 1: accumulate RayCounters
-#define RT_SPEC_COUNT 10
+#define RT_SPEC_USE_BVH 10         // 1: traverse the BVH, 0: loop over every primitive
+#define RT_SPEC_SPECIALIZED 11     // 0: the general kernel, counts and depth read from FrameParams
+#define RT_SPEC_COUNT 12
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
 #define RT_TRIANGLE_CRAMER 0
@@ -58,6 +63,16 @@ using uint = uint32_t;
 #define RT_CYLINDER_PART_BASE_CAP 1
 #define RT_CYLINDER_PART_TOP_CAP 2
 
+// Primitive references in BVH leaves: kind in the top bits, index below.
+#define RT_PRIM_SPHERE 0u
+#define RT_PRIM_TRIANGLE 1u
+#define RT_PRIM_CYLINDER 2u
+#define RT_PRIM_KIND_SHIFT 30
+#define RT_PRIM_INDEX_MASK 0x3FFFFFFFu
+
+// Entries of the kernel's BVH traversal stack; the builder bounds the tree depth below it.
+#define RT_BVH_STACK_SIZE 64
+
 // 8x8 suits lavapipe's 8-wide SIMD and keeps neighbouring rays coherent.
 #define RT_WORKGROUP_X 8
 #define RT_WORKGROUP_Y 8
@@ -75,9 +90,15 @@ struct GpuTriangle {
     vec4 v1;
     vec4 v2;
     uint material;
-    uint pad0;
+    uint normals;  // 1 + index into the GpuVertexNormals array; 0 = flat (geometric normal)
     uint pad1;
     uint pad2;
+};
+
+struct GpuVertexNormals {
+    vec4 n0;  // xyz unit normal at v0
+    vec4 n1;
+    vec4 n2;
 };
 
 struct GpuCylinder {
@@ -95,6 +116,16 @@ struct GpuMaterial {
     vec4 ks;              // rgb ks, w unused
 };
 
+// Flattened depth-first: an interior node's first child is the next node.
+struct GpuBvhNode {
+    vec4 boundsMin;     // xyz; w unused
+    vec4 boundsMax;     // xyz; w unused
+    uint childOrFirst;  // interior: index of the second child; leaf: first entry in the primitive list
+    uint count;         // 0: interior node; else primitives in the leaf
+    uint pad0;
+    uint pad1;
+};
+
 struct GpuLight {
     vec4 position;   // xyz; w unused
     vec4 intensity;  // rgb; w unused
@@ -109,7 +140,8 @@ struct FrameParams {
     vec4 background;   // rgb colour of rays that hit nothing
     vec4 ambient;      // rgb I_a
     vec4 offsetParams; // x epsilon of the fixed/normal/scaled ray offsets
-    uvec4 imageSize;   // x width, y height of the full image
+    uvec4 imageSize;   // x width, y height of the full image, z max depth (general kernel)
+    uvec4 sceneCounts; // spheres, triangles, cylinders, lights (general kernel)
 };
 
 // Push constants: the tile this dispatch covers, in full-image pixels.

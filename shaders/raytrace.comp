@@ -13,6 +13,7 @@
 #include "lib/intersect_sphere.glsl"
 #include "lib/intersect_triangle.glsl"
 #include "lib/intersect_cylinder.glsl"
+#include "lib/intersect_box.glsl"
 #include "lib/offset.glsl"
 #include "lib/shading.glsl"
 
@@ -28,6 +29,8 @@ layout(constant_id = RT_SPEC_SPHERE_METHOD) const uint SPHERE_METHOD = RT_SPHERE
 layout(constant_id = RT_SPEC_CYLINDER_METHOD) const uint CYLINDER_METHOD = RT_CYLINDER_ROBUST;
 layout(constant_id = RT_SPEC_OFFSET_METHOD) const uint OFFSET_METHOD = RT_OFFSET_WACHTER_BINDER;
 layout(constant_id = RT_SPEC_COUNT_RAYS) const uint COUNT_RAYS = 0;
+layout(constant_id = RT_SPEC_USE_BVH) const uint USE_BVH = 0;
+layout(constant_id = RT_SPEC_SPECIALIZED) const uint SPECIALIZED = 1;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
 layout(std430, binding = RT_BINDING_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
@@ -37,6 +40,9 @@ layout(std430, binding = RT_BINDING_MATERIALS) readonly buffer MaterialBlock { G
 layout(std430, binding = RT_BINDING_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
 layout(std430, binding = RT_BINDING_OUTPUT) writeonly buffer OutputBlock { vec4 pixels[]; };
 layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters counters; };
+layout(std430, binding = RT_BINDING_BVH_NODES) readonly buffer BvhNodeBlock { GpuBvhNode bvhNodes[]; };
+layout(std430, binding = RT_BINDING_BVH_PRIMS) readonly buffer BvhPrimBlock { uint bvhPrimitives[]; };
+layout(std430, binding = RT_BINDING_NORMALS) readonly buffer NormalBlock { GpuVertexNormals vertexNormals[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
 
 const uint KIND_NONE = 0;
@@ -52,80 +58,203 @@ struct SceneHit {
     rvec2 bary;  // triangles: weights of v1, v2
 };
 
-// Nearest hit in (tMin, tMax) over all primitives; with anyHit the first hit
-// found ends the walk (shadow feelers only need to know whether one exists).
-bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+// The specialized kernel sees the scene's counts and depth as constants; the
+// general kernel (for measuring what specialization gains) reads them.
+uint sphereCount() { return SPECIALIZED != 0 ? SPHERE_COUNT : frame.sceneCounts.x; }
+uint triangleCount() { return SPECIALIZED != 0 ? TRIANGLE_COUNT : frame.sceneCounts.y; }
+uint cylinderCount() { return SPECIALIZED != 0 ? CYLINDER_COUNT : frame.sceneCounts.z; }
+uint lightCount() { return SPECIALIZED != 0 ? LIGHT_COUNT : frame.sceneCounts.w; }
+uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.imageSize.z; }
+
+// One primitive against (tMin, tMax); on a hit, fills hit with it.
+bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    vec4 cr = spheres[i].centerRadius;
+    real t;
+    bool found = SPHERE_METHOD == RT_SPHERE_NAIVE
+                     ? intersectSphereNaive(ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t)
+                     : intersectSphereStable(ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t);
+    if (found) {
+        hit.t = t;
+        hit.kind = KIND_SPHERE;
+        hit.index = i;
+    }
+    return found;
+}
+
+bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
+    rvec3 v0 = rvec3(triangles[i].v0.xyz);
+    rvec3 v1 = rvec3(triangles[i].v1.xyz);
+    rvec3 v2 = rvec3(triangles[i].v2.xyz);
+    real t;
+    rvec2 bary;
+    bool found;
+    if (TRIANGLE_METHOD == RT_TRIANGLE_CRAMER)
+        found = intersectTriangleCramer(ray, v0, v1, v2, tMin, tMax, t, bary);
+    else if (TRIANGLE_METHOD == RT_TRIANGLE_MOLLER_TRUMBORE)
+        found = intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, tMax, t, bary);
+    else
+        found = intersectTriangleWatertight(ray, wr, v0, v1, v2, tMin, tMax, t, bary);
+    if (found) {
+        hit.t = t;
+        hit.kind = KIND_TRIANGLE;
+        hit.index = i;
+        hit.bary = bary;
+    }
+    return found;
+}
+
+bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    vec4 br = cylinders[i].baseRadius;
+    vec4 tc = cylinders[i].topCaps;
+    real t;
+    int part;
+    bool found = CYLINDER_METHOD == RT_CYLINDER_BASIC
+                     ? intersectCylinderBasic(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
+                                              tMax, t, part)
+                     : intersectCylinderRobust(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
+                                               tMax, t, part);
+    if (found) {
+        hit.t = t;
+        hit.kind = KIND_CYLINDER;
+        hit.index = i;
+        hit.cylinderPart = part;
+    }
+    return found;
+}
+
+SceneHit noHit(real tMax) {
+    SceneHit hit;
     hit.t = tMax;
     hit.kind = KIND_NONE;
     hit.index = 0;
     hit.cylinderPart = CYLINDER_SIDE;
     hit.bary = rvec2(0);
-    real t;
-    for (uint i = 0; i < SPHERE_COUNT; ++i) {
-        vec4 cr = spheres[i].centerRadius;
-        bool found = SPHERE_METHOD == RT_SPHERE_NAIVE
-                         ? intersectSphereNaive(ray, rvec3(cr.xyz), real(cr.w), tMin, hit.t, t)
-                         : intersectSphereStable(ray, rvec3(cr.xyz), real(cr.w), tMin, hit.t, t);
-        if (found) {
-            hit.t = t;
-            hit.kind = KIND_SPHERE;
-            hit.index = i;
-            if (anyHit) return true;
-        }
-    }
-    if (TRIANGLE_COUNT > 0) {
+    return hit;
+}
+
+// Every primitive in turn: spheres, triangles, cylinders, each by index. A
+// later primitive replaces the best hit only when strictly nearer, so equal
+// distances go to the earlier one — the order the BVH path reproduces.
+bool traceFlat(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+    hit = noHit(tMax);
+    for (uint i = 0; i < sphereCount(); ++i)
+        if (testSphere(ray, i, tMin, hit.t, hit) && anyHit) return true;
+    if (triangleCount() > 0) {
         WatertightRay wr;
         if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
-        for (uint i = 0; i < TRIANGLE_COUNT; ++i) {
-            rvec3 v0 = rvec3(triangles[i].v0.xyz);
-            rvec3 v1 = rvec3(triangles[i].v1.xyz);
-            rvec3 v2 = rvec3(triangles[i].v2.xyz);
-            rvec2 bary;
-            bool found;
-            if (TRIANGLE_METHOD == RT_TRIANGLE_CRAMER)
-                found = intersectTriangleCramer(ray, v0, v1, v2, tMin, hit.t, t, bary);
-            else if (TRIANGLE_METHOD == RT_TRIANGLE_MOLLER_TRUMBORE)
-                found = intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, hit.t, t, bary);
-            else
-                found = intersectTriangleWatertight(ray, wr, v0, v1, v2, tMin, hit.t, t, bary);
-            if (found) {
-                hit.t = t;
-                hit.kind = KIND_TRIANGLE;
-                hit.index = i;
-                hit.bary = bary;
-                if (anyHit) return true;
+        for (uint i = 0; i < triangleCount(); ++i)
+            if (testTriangle(ray, wr, i, tMin, hit.t, hit) && anyHit) return true;
+    }
+    for (uint i = 0; i < cylinderCount(); ++i)
+        if (testCylinder(ray, i, tMin, hit.t, hit) && anyHit) return true;
+    return hit.kind != KIND_NONE;
+}
+
+// The position of a primitive in traceFlat's order.
+uint flatOrder(SceneHit h) { return (h.kind << RT_PRIM_KIND_SHIFT) | h.index; }
+
+// BVH walk with a fixed stack, nearer child first, skipping subtrees that
+// start beyond the best hit. For nearest hits a candidate at exactly the best
+// distance wins when it comes earlier in traceFlat's order, so both paths pick
+// the same primitive; shadow feelers end at the first hit.
+bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+    hit = noHit(tMax);
+    rvec3 invDir = safeInverseDirection(ray.dir);
+    WatertightRay wr;
+    if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
+
+    uint stackNode[RT_BVH_STACK_SIZE];
+    real stackEnter[RT_BVH_STACK_SIZE];
+    uint stackSize = 0;
+    real tEnter;
+    if (!intersectAabb(ray.origin, invDir, rvec3(bvhNodes[0].boundsMin.xyz), rvec3(bvhNodes[0].boundsMax.xyz),
+                       tMin, tMax, tEnter))
+        return false;
+    uint nodeIndex = 0;
+    while (true) {
+        GpuBvhNode node = bvhNodes[nodeIndex];
+        if (node.count == 0) {
+            uint near = nodeIndex + 1;
+            uint far = node.childOrFirst;
+            real tNear, tFar;
+            bool hitNear = intersectAabb(ray.origin, invDir, rvec3(bvhNodes[near].boundsMin.xyz),
+                                         rvec3(bvhNodes[near].boundsMax.xyz), tMin, hit.t, tNear);
+            bool hitFar = intersectAabb(ray.origin, invDir, rvec3(bvhNodes[far].boundsMin.xyz),
+                                        rvec3(bvhNodes[far].boundsMax.xyz), tMin, hit.t, tFar);
+            if (hitNear && hitFar) {
+                if (tFar < tNear) {
+                    uint swapNode = near;
+                    near = far;
+                    far = swapNode;
+                    real swapT = tNear;
+                    tNear = tFar;
+                    tFar = swapT;
+                }
+                stackNode[stackSize] = far;
+                stackEnter[stackSize] = tFar;
+                ++stackSize;
+                nodeIndex = near;
+                continue;
+            }
+            if (hitNear || hitFar) {
+                nodeIndex = hitNear ? near : far;
+                continue;
+            }
+        } else {
+            real tLimit = nextUp(hit.t);
+            for (uint k = node.childOrFirst; k < node.childOrFirst + node.count; ++k) {
+                uint ref = bvhPrimitives[k];
+                uint kind = ref >> RT_PRIM_KIND_SHIFT;
+                uint index = ref & RT_PRIM_INDEX_MASK;
+                SceneHit candidate = noHit(tLimit);
+                bool found;
+                if (kind == RT_PRIM_SPHERE) found = testSphere(ray, index, tMin, tLimit, candidate);
+                else if (kind == RT_PRIM_TRIANGLE) found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
+                else found = testCylinder(ray, index, tMin, tLimit, candidate);
+                if (!found) continue;
+                if (anyHit && candidate.t < tMax) {
+                    hit = candidate;
+                    return true;
+                }
+                if (candidate.t < hit.t ||
+                    (hit.kind != KIND_NONE && candidate.t == hit.t && flatOrder(candidate) < flatOrder(hit))) {
+                    hit = candidate;
+                    tLimit = nextUp(hit.t);
+                }
             }
         }
-    }
-    for (uint i = 0; i < CYLINDER_COUNT; ++i) {
-        vec4 br = cylinders[i].baseRadius;
-        vec4 tc = cylinders[i].topCaps;
-        int part;
-        bool found = CYLINDER_METHOD == RT_CYLINDER_BASIC
-                         ? intersectCylinderBasic(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w),
-                                                  tc.w != 0.0, tMin, hit.t, t, part)
-                         : intersectCylinderRobust(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w),
-                                                   tc.w != 0.0, tMin, hit.t, t, part);
-        if (found) {
-            hit.t = t;
-            hit.kind = KIND_CYLINDER;
-            hit.index = i;
-            hit.cylinderPart = part;
-            if (anyHit) return true;
+        // Pop the next subtree that can still hold a hit no farther than the best.
+        bool resumed = false;
+        while (stackSize > 0 && !resumed) {
+            --stackSize;
+            if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
+                nodeIndex = stackNode[stackSize];
+                resumed = true;
+            }
         }
+        if (!resumed) break;
     }
     return hit.kind != KIND_NONE;
 }
 
+// Nearest hit in (tMin, tMax) over all primitives; with anyHit the first hit
+// found ends the walk (shadow feelers only need to know whether one exists).
+bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, anyHit, hit);
+    return traceFlat(ray, tMin, tMax, anyHit, hit);
+}
+
 struct SurfacePoint {
-    rvec3 p;  // on the surface to a few ulps of the primitive's coordinates
-    rvec3 n;  // unnormalized geometric normal
+    rvec3 p;        // on the surface to a few ulps of the primitive's coordinates
+    rvec3 n;        // unnormalized geometric normal
+    vec3 shadingN;  // unit interpolated normal of smooth triangles; 0 = use n
     uint material;
 };
 
 // Point, normal and material of the nearest hit; computed once per hit, not per test.
 SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
     SurfacePoint s;
+    s.shadingN = vec3(0.0);
     rvec3 p = rayAt(ray, hit.t);
     if (hit.kind == KIND_SPHERE) {
         vec4 cr = spheres[hit.index].centerRadius;
@@ -138,6 +267,11 @@ SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
         s.material = tri.material;
         s.p = triangleHitPoint(v0, v1, v2, hit.bary);
         s.n = triangleNormal(v0, v1, v2);
+        if (tri.normals != 0) {
+            GpuVertexNormals vn = vertexNormals[tri.normals - 1];
+            vec2 b = vec2(hit.bary);
+            s.shadingN = normalize(vn.n0.xyz * (1.0 - b.x - b.y) + vn.n1.xyz * b.x + vn.n2.xyz * b.y);
+        }
     } else {
         GpuCylinder cyl = cylinders[hit.index];
         rvec3 base = rvec3(cyl.baseRadius.xyz), top = rvec3(cyl.topCaps.xyz);
@@ -162,7 +296,7 @@ void main() {
         primaryRays = 1;
         vec3 color = vec3(0.0);
         vec3 throughput = vec3(1.0);
-        for (uint depth = 0; depth <= MAX_DEPTH; ++depth) {
+        for (uint depth = 0; depth <= maxDepth(); ++depth) {
             SceneHit hit;
             if (!traceScene(ray, real(0), REAL_MAX, false, hit)) {
                 color += throughput * frame.background.rgb;
@@ -173,11 +307,14 @@ void main() {
             rvec3 n = normalize(surface.n);
             if (dot(n, ray.dir) > real(0)) n = -n;  // two-sided: face the incoming ray
             GpuMaterial m = materials[surface.material];
+            // Shading uses the smooth normal where there is one, on the viewer's side.
             vec3 nf = vec3(n);
+            if (surface.shadingN != vec3(0.0))
+                nf = dot(surface.shadingN, nf) >= 0.0 ? surface.shadingN : -surface.shadingN;
             vec3 v = -normalize(vec3(ray.dir));
 
             vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
-            for (uint li = 0; li < LIGHT_COUNT; ++li) {
+            for (uint li = 0; li < lightCount(); ++li) {
                 rvec3 toLight = rvec3(lights[li].position.xyz) - p;
                 if (!(dot(n, toLight) > real(0))) continue;
                 rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, n, normalize(toLight),
@@ -194,9 +331,11 @@ void main() {
             color += throughput * localColor;
 
             float reflectivity = m.kdReflectivity.w;
-            if (depth == MAX_DEPTH || !(reflectivity > 0.0)) break;
+            if (depth == maxDepth() || !(reflectivity > 0.0)) break;
             throughput *= reflectivity;
-            rvec3 r = mirrorDirection(ray.dir, n);
+            rvec3 r = mirrorDirection(ray.dir, rvec3(nf));
+            // A smooth normal can tilt the mirror direction under the surface itself.
+            if (!(dot(r, n) > real(0))) r = mirrorDirection(ray.dir, n);
             ray.origin = offsetRay(OFFSET_METHOD, p, n, r, real(frame.offsetParams.x));
             ray.dir = r;
             ++reflectionRays;

@@ -38,6 +38,7 @@ std::string statsText(const RenderReport& r) {
        << "rays           primary " << s.primaryRays << ", shadow " << s.shadowRays << ", reflection "
        << s.reflectionRays << ", total " << s.totalRays() << "\n"
        << "time (s)       load " << format("%.4f", r.times.load) << ", pack " << format("%.4f", r.times.pack)
+       << " (bvh build " << format("%.4f", r.times.bvhBuild) << ")"
        << ", device " << format("%.4f", r.times.device) << ", pipeline " << format("%.4f", s.pipelineSeconds)
        << ", upload " << format("%.4f", s.uploadSeconds) << ", render " << format("%.4f", s.gpuSeconds)
        << (s.gpuTimeFromTimestamps ? " (GPU timestamps)" : " (wall clock)") << ", readback "
@@ -61,7 +62,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
                  {"shadow", s.shadowRays},
                  {"reflection", s.reflectionRays},
                  {"total", s.totalRays()}};
-    j["time_s"] = {{"load", r.times.load},         {"pack", r.times.pack},
+    j["time_s"] = {{"load", r.times.load},         {"pack", r.times.pack}, {"bvh_build", r.times.bvhBuild},
                    {"device", r.times.device},     {"pipeline", s.pipelineSeconds},
                    {"upload", s.uploadSeconds},    {"render", s.gpuSeconds},
                    {"render_wall", s.renderSeconds}, {"readback", s.readbackSeconds},

@@ -12,7 +12,7 @@
 namespace rt {
 
 struct PhaseTimes {
-    double load = 0, pack = 0, device = 0, write = 0, total = 0;
+    double load = 0, pack = 0, bvhBuild = 0, device = 0, write = 0, total = 0;
 };
 
 struct RenderReport {

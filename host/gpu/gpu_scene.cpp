@@ -1,11 +1,13 @@
 #include "gpu_scene.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <sstream>
 
 #include <glm/geometric.hpp>
 
+#include "bvh.h"
 #include "methods.h"
 
 namespace rt {
@@ -18,7 +20,9 @@ static_assert(sizeof(gpu::GpuTriangle) == 64 && offsetof(gpu::GpuTriangle, mater
 static_assert(sizeof(gpu::GpuCylinder) == 48 && offsetof(gpu::GpuCylinder, material) == 32);
 static_assert(sizeof(gpu::GpuMaterial) == 48);
 static_assert(sizeof(gpu::GpuLight) == 32);
-static_assert(sizeof(gpu::FrameParams) == 128 && offsetof(gpu::FrameParams, imageSize) == 112);
+static_assert(sizeof(gpu::FrameParams) == 144 && offsetof(gpu::FrameParams, sceneCounts) == 128);
+static_assert(sizeof(gpu::GpuVertexNormals) == 48);
+static_assert(sizeof(gpu::GpuBvhNode) == 48 && offsetof(gpu::GpuBvhNode, childOrFirst) == 32);
 static_assert(sizeof(gpu::TileParams) == 16);
 static_assert(sizeof(gpu::RayCounters) == 16);
 
@@ -47,6 +51,13 @@ CameraBasis cameraBasis(const Camera& camera, int width, int height) {
     return {forward, right * (tanHalf * aspect), up * tanHalf};
 }
 
+Accel chooseAccel(const Scene& scene, Accel requested) {
+    size_t primitives = scene.spheres.size() + scene.triangles.size() + scene.cylinders.size();
+    if (primitives == 0) return Accel::None;  // nothing to build a tree over
+    if (requested != Accel::Auto) return requested;
+    return primitives >= kBvhCrossoverPrimitives ? Accel::Bvh : Accel::None;
+}
+
 GpuScene packScene(const Scene& scene, const PackOptions& options) {
     GpuScene out;
     const RenderSettings& r = scene.render;
@@ -67,7 +78,9 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     for (const Sphere& s : scene.spheres)
         out.spheres.push_back({point4(s.center, s.radius), s.material, 0, 0, 0});
     for (const Triangle& t : scene.triangles)
-        out.triangles.push_back({point4(t.v0), point4(t.v1), point4(t.v2), t.material, 0, 0, 0});
+        out.triangles.push_back({point4(t.v0), point4(t.v1), point4(t.v2), t.material, uint32_t(t.normals + 1), 0, 0});
+    for (const VertexNormals& n : scene.vertexNormals)
+        out.normals.push_back({point4(n.n0), point4(n.n1), point4(n.n2)});
     for (const Cylinder& c : scene.cylinders)
         out.cylinders.push_back(
             {point4(c.base, c.radius), point4(c.top, c.caps ? 1.0f : 0.0f), c.material, 0, 0, 0});
@@ -80,18 +93,35 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     for (const PointLight& l : scene.lights)
         out.lights.push_back({point4(l.position), point4(l.intensity)});
 
+    const bool useBvh = chooseAccel(scene, options.accel) == Accel::Bvh;
+    if (useBvh) {
+        auto start = std::chrono::steady_clock::now();
+        Bvh bvh = buildBvh(scene);
+        out.bvhBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        out.bvhNodes = std::move(bvh.nodes);
+        out.bvhPrimitives = std::move(bvh.primitives);
+        out.bvhDepth = bvh.depth;
+    }
+
+    const uint32_t depth = anyReflective ? uint32_t(r.maxDepth) : 0u;
+    out.frame.imageSize.z = depth;
+    out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
+                             uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
+
     Specialization& spec = out.specialization;
     spec[RT_SPEC_SPHERE_COUNT] = uint32_t(out.spheres.size());
     spec[RT_SPEC_TRIANGLE_COUNT] = uint32_t(out.triangles.size());
     spec[RT_SPEC_CYLINDER_COUNT] = uint32_t(out.cylinders.size());
     spec[RT_SPEC_LIGHT_COUNT] = uint32_t(out.lights.size());
     // No reflective material: the bounce loop compiles away entirely.
-    spec[RT_SPEC_MAX_DEPTH] = anyReflective ? uint32_t(r.maxDepth) : 0u;
+    spec[RT_SPEC_MAX_DEPTH] = depth;
     spec[RT_SPEC_TRIANGLE_METHOD] = uint32_t(scene.methods.triangle);
     spec[RT_SPEC_SPHERE_METHOD] = uint32_t(scene.methods.sphere);
     spec[RT_SPEC_CYLINDER_METHOD] = uint32_t(scene.methods.cylinder);
     spec[RT_SPEC_OFFSET_METHOD] = uint32_t(scene.methods.offset);
     spec[RT_SPEC_COUNT_RAYS] = options.countRays ? 1u : 0u;
+    spec[RT_SPEC_USE_BVH] = useBvh ? 1u : 0u;
+    spec[RT_SPEC_SPECIALIZED] = options.specialize ? 1u : 0u;
     return out;
 }
 
@@ -100,12 +130,14 @@ std::string describeSpecialization(const GpuScene& g) {
     std::ostringstream os;
     os << "spheres=" << s[RT_SPEC_SPHERE_COUNT] << " triangles=" << s[RT_SPEC_TRIANGLE_COUNT]
        << " cylinders=" << s[RT_SPEC_CYLINDER_COUNT] << " lights=" << s[RT_SPEC_LIGHT_COUNT]
-       << " depth=" << s[RT_SPEC_MAX_DEPTH]
+       << " depth=" << s[RT_SPEC_MAX_DEPTH] << " accel=" << (s[RT_SPEC_USE_BVH] ? "bvh" : "none")
        << " triangle=" << toString(TriangleMethod(s[RT_SPEC_TRIANGLE_METHOD]))
        << " sphere=" << toString(SphereMethod(s[RT_SPEC_SPHERE_METHOD]))
        << " cylinder=" << toString(CylinderMethod(s[RT_SPEC_CYLINDER_METHOD]))
        << " offset=" << toString(OffsetMethod(s[RT_SPEC_OFFSET_METHOD]))
        << " precision=" << toString(g.precision);
+    if (s[RT_SPEC_USE_BVH]) os << " bvh_nodes=" << g.bvhNodes.size() << " bvh_depth=" << g.bvhDepth;
+    if (!s[RT_SPEC_SPECIALIZED]) os << " (general kernel)";
     return os.str();
 }
 

@@ -13,11 +13,22 @@ namespace rt {
 
 using Specialization = std::array<uint32_t, RT_SPEC_COUNT>;
 
+enum class Accel { Auto, None, Bvh };
+
+// `auto` switches from the flat loop to the BVH at this many primitives
+// (measured by tools/bench/scaling.py on lavapipe).
+constexpr size_t kBvhCrossoverPrimitives = 32;
+
 struct GpuScene {
     gpu::FrameParams frame{};
     std::vector<gpu::GpuSphere> spheres;
     std::vector<gpu::GpuTriangle> triangles;
+    std::vector<gpu::GpuVertexNormals> normals;
     std::vector<gpu::GpuCylinder> cylinders;
+    std::vector<gpu::GpuBvhNode> bvhNodes;  // empty without a BVH
+    std::vector<uint32_t> bvhPrimitives;
+    uint32_t bvhDepth = 0;
+    double bvhBuildSeconds = 0.0;
     std::vector<gpu::GpuMaterial> materials;
     std::vector<gpu::GpuLight> lights;
     Specialization specialization{};
@@ -28,7 +39,11 @@ struct GpuScene {
 
 struct PackOptions {
     bool countRays = false;
+    Accel accel = Accel::Auto;
+    bool specialize = true;  // false: the general kernel (for measuring what specialization gains)
 };
+
+Accel chooseAccel(const Scene& scene, Accel requested);
 
 GpuScene packScene(const Scene& scene, const PackOptions& options);
 
@@ -40,7 +55,7 @@ struct CameraBasis {
 CameraBasis cameraBasis(const Camera& camera, int width, int height);
 
 // One line naming what the kernel was specialized to, e.g.
-// "spheres=3 triangles=2 cylinders=0 lights=1 depth=5 triangle=watertight ...".
+// "spheres=3 triangles=2 cylinders=0 lights=1 depth=5 accel=none triangle=watertight ...".
 std::string describeSpecialization(const GpuScene& gpuScene);
 
 }  // namespace rt

@@ -3,6 +3,7 @@ add_library(rt_scene STATIC
   json_document.cpp
   json_reader.cpp
   key_suggestion.cpp
+  mesh_loader.cpp
   methods.cpp
   parse_lights_materials.cpp
   parse_objects.cpp
@@ -15,5 +16,5 @@ target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
 target_link_libraries(rt_scene
   PUBLIC glm::glm
-  PRIVATE nlohmann_json::nlohmann_json rt_warnings
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader rt_warnings
 )

@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "json_reader.h"
+#include "mesh_loader.h"
 #include "scene_sections.h"
 
 namespace rt {
@@ -20,6 +21,7 @@ namespace {
 struct ObjectContext {
     Scene& scene;
     std::vector<std::string>& warnings;
+    const std::filesystem::path& baseDir;  // mesh files are relative to the scene file
     std::unordered_map<std::string, uint32_t> materialIndex;
     // Exact center and radius of each sphere seen so far -> path of the first one.
     std::map<std::array<float, 4>, std::string> firstSphereAt;
@@ -103,6 +105,43 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
     context.scene.cylinders.push_back(cylinder);
 }
 
+// type "mesh": file (OBJ, relative to the scene file), material, and optional
+// scale (number or [sx, sy, sz], each > 0), rotate_deg [rx, ry, rz] (applied
+// about x, then y, then z), translate [x, y, z], smooth (interpolate the
+// OBJ's vertex normals; default false = geometric normals).
+void parseMesh(const Json& entry, const Location& where, ObjectContext& context) {
+    const ObjectReader reader(entry, where,
+                              {"type", "file", "material", "scale", "rotate_deg", "translate", "smooth"});
+    const std::string file = readString(reader.require("file"), reader.at("file"));
+    MeshOptions options;
+    options.material = readMaterialIndex(reader, context);
+    if (const Json* scale = reader.find("scale")) {
+        if (scale->is_number()) {
+            float uniform = readFloat(*scale, reader.at("scale"));
+            options.transform.scale = vec3(uniform);
+        } else {
+            options.transform.scale = readVec3(*scale, reader.at("scale"));
+        }
+        const vec3 s = options.transform.scale;
+        if (!(s.x > 0.0f && s.y > 0.0f && s.z > 0.0f))
+            reader.at("scale").fail("expected a scale > 0 (a number or [sx, sy, sz]), found " + scale->dump());
+    }
+    reader.read("rotate_deg", options.transform.rotateDeg);
+    reader.read("translate", options.transform.translate);
+    reader.read("smooth", options.smooth);
+    const size_t before = context.scene.triangles.size();
+    appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene);
+    size_t degenerate = 0;
+    for (size_t i = before; i < context.scene.triangles.size(); ++i) {
+        const Triangle& t = context.scene.triangles[i];
+        const glm::dvec3 v0(t.v0);
+        degenerate += glm::cross(glm::dvec3(t.v1) - v0, glm::dvec3(t.v2) - v0) == glm::dvec3(0.0);
+    }
+    if (degenerate)
+        context.warnings.push_back(where.describe(std::to_string(degenerate) +
+                                                  " zero-area triangle(s) in " + file + "; they are kept"));
+}
+
 struct ObjectKind {
     std::string_view type;
     void (*parse)(const Json& entry, const Location& where, ObjectContext& context);
@@ -111,13 +150,15 @@ constexpr ObjectKind kObjectKinds[] = {
     {"sphere", parseSphere},
     {"triangle", parseTriangle},
     {"cylinder", parseCylinder},
+    {"mesh", parseMesh},
 };
 
 }  // namespace
 
-void parseObjects(const Json& section, const Location& where, Scene& scene, std::vector<std::string>& warnings) {
+void parseObjects(const Json& section, const Location& where, const std::filesystem::path& baseDir, Scene& scene,
+                  std::vector<std::string>& warnings) {
     requireArray(section, where);
-    ObjectContext context{scene, warnings, {}, {}};
+    ObjectContext context{scene, warnings, baseDir, {}, {}};
     for (uint32_t i = 0; i < scene.materials.size(); ++i) context.materialIndex.emplace(scene.materials[i].name, i);
     for (std::size_t i = 0; i < section.size(); ++i) {
         const ObjectKind& kind = readKind<ObjectKind>(kObjectKinds, section[i], where.index(i), "object");

@@ -52,6 +52,12 @@ struct Sphere {
 struct Triangle {
     point3 v0{0.0f}, v1{0.0f}, v2{0.0f};
     uint32_t material = 0;
+    int32_t normals = -1;  // index into Scene::vertexNormals for smooth shading; -1 = geometric normal
+};
+
+// Unit normals at v0, v1, v2 of a smooth-shaded mesh triangle.
+struct VertexNormals {
+    vec3 n0{0.0f}, n1{0.0f}, n2{0.0f};
 };
 
 struct Cylinder {
@@ -86,7 +92,8 @@ struct Scene {
     std::vector<PointLight> lights;
     std::vector<Material> materials;
     std::vector<Sphere> spheres;
-    std::vector<Triangle> triangles;
+    std::vector<Triangle> triangles;  // meshes are expanded into triangles
+    std::vector<VertexNormals> vertexNormals;
     std::vector<Cylinder> cylinders;
 };
 

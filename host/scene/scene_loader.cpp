@@ -53,9 +53,9 @@ LoadedScene loadSceneFile(const std::filesystem::path& path) {
 
 // Top level: version (1 if present), camera and objects (required), render,
 // methods, lights, materials (optional; empty or default when absent).
-// baseDir is for file references, which version 1 does not have yet.
+// baseDir resolves the relative paths of mesh files.
 LoadedScene parseScene(std::string_view text, const std::string& displayName,
-                       const std::filesystem::path& /*baseDir*/) {
+                       const std::filesystem::path& baseDir) {
     const Json document = parseJsonDocument(text, displayName);
     const Location top(displayName);
     if (!document.is_object()) top.fail("expected a JSON object with the scene, found " + describeValue(document));
@@ -78,7 +78,7 @@ LoadedScene parseScene(std::string_view text, const std::string& displayName,
     if (const Json* materials = reader.find("materials")) {
         scene.materials = parseMaterials(*materials, reader.at("materials"));
     }
-    parseObjects(reader.require("objects"), reader.at("objects"), scene, loaded.warnings);
+    parseObjects(reader.require("objects"), reader.at("objects"), baseDir, scene, loaded.warnings);
     return loaded;
 }
 

@@ -2,6 +2,7 @@
 // the default-constructed struct of scene.h, so defaults are written only there.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,9 @@ std::vector<PointLight> parseLights(const Json& section, const Location& where);
 std::vector<Material> parseMaterials(const Json& section, const Location& where);
 
 // Appends the objects to scene's geometry arrays; material names resolve
-// against scene.materials, which must already be parsed. Degenerate geometry is
-// kept and reported in warnings.
-void parseObjects(const Json& section, const Location& where, Scene& scene, std::vector<std::string>& warnings);
+// against scene.materials, which must already be parsed, and mesh files
+// against baseDir. Degenerate geometry is kept and reported in warnings.
+void parseObjects(const Json& section, const Location& where, const std::filesystem::path& baseDir, Scene& scene,
+                  std::vector<std::string>& warnings);
 
 }  // namespace rt

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 
 #include "buffer.h"
@@ -96,7 +97,14 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     res.buffers.push_back(uploadArray(ctx, scene.cylinders));
     res.buffers.push_back(uploadArray(ctx, scene.materials));
     res.buffers.push_back(uploadArray(ctx, scene.lights));
+    res.buffers.push_back(uploadArray(ctx, scene.bvhNodes));
+    res.buffers.push_back(uploadArray(ctx, scene.bvhPrimitives));
+    res.buffers.push_back(uploadArray(ctx, scene.normals));
     stats.uploadSeconds = secondsSince(start);
+    // res.buffers[i] belongs to the i-th of these bindings.
+    const uint32_t sceneBindings[] = {RT_BINDING_FRAME,     RT_BINDING_SPHERES,   RT_BINDING_TRIANGLES,
+                                      RT_BINDING_CYLINDERS, RT_BINDING_MATERIALS, RT_BINDING_LIGHTS,
+                                      RT_BINDING_BVH_NODES, RT_BINDING_BVH_PRIMS, RT_BINDING_NORMALS};
 
     start = Clock::now();
     KernelDesc desc;
@@ -137,7 +145,8 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         alloc.commandBufferCount = 1;
         RT_VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &s.cmd));
         uint32_t set = uint32_t(&s - res.slots);
-        for (uint32_t b = 0; b <= RT_BINDING_LIGHTS; ++b) bindBuffer(ctx, res.kernel, set, b, res.buffers[b]);
+        for (uint32_t b = 0; b < std::size(sceneBindings); ++b)
+            bindBuffer(ctx, res.kernel, set, sceneBindings[b], res.buffers[b]);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_OUTPUT, s.output);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_COUNTERS, s.counters);
         VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};

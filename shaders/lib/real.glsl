@@ -22,4 +22,14 @@ bool inOpenRange(real t, real tMin, real tMax) { return t > tMin && t < tMax; }
 
 real maxComponent(rvec3 v) { return max(max(v.x, v.y), v.z); }
 
+// A value above x by at least one ulp (x > 0): a range (tMin, nextUp(x)) then
+// admits t == x, which nearest-hit tie breaking needs.
+real nextUp(real x) {
+#if RT_REAL_DOUBLE
+    return x + x * real(4.440892098500626e-16);  // 2^-51
+#else
+    return uintBitsToFloat(floatBitsToUint(x) + 1u);
+#endif
+}
+
 #endif

@@ -12,7 +12,9 @@ layout(std430, binding = 2) readonly buffer TriangleBlock { GpuTriangle triangle
 layout(std430, binding = 3) readonly buffer CylinderBlock { GpuCylinder cylinders[]; };
 layout(std430, binding = 4) readonly buffer MaterialBlock { GpuMaterial materials[]; };
 layout(std430, binding = 5) readonly buffer LightBlock { GpuLight lights[]; };
-layout(std430, binding = 6) writeonly buffer Out { uint words[]; };
+layout(std430, binding = 6) readonly buffer NodeBlock { GpuBvhNode nodes[]; };
+layout(std430, binding = 7) readonly buffer NormalBlock { GpuVertexNormals normals[]; };
+layout(std430, binding = 8) writeonly buffer Out { uint words[]; };
 
 uint n = 0;
 void put(vec4 v) { words[n++] = floatBitsToUint(v.x); words[n++] = floatBitsToUint(v.y);
@@ -24,9 +26,13 @@ void main() {
     // Element 1, not 0, so the array stride is checked too.
     put(frame.eye); put(frame.forward); put(frame.rightScaled); put(frame.upScaled);
     put(frame.background); put(frame.ambient); put(frame.offsetParams); put(frame.imageSize);
+    put(frame.sceneCounts);
     put(spheres[1].centerRadius); put(spheres[1].material);
     put(triangles[1].v0); put(triangles[1].v1); put(triangles[1].v2); put(triangles[1].material);
+    put(triangles[1].normals);
     put(cylinders[1].baseRadius); put(cylinders[1].topCaps); put(cylinders[1].material);
     put(materials[1].kaShininess); put(materials[1].kdReflectivity); put(materials[1].ks);
     put(lights[1].position); put(lights[1].intensity);
+    put(nodes[1].boundsMin); put(nodes[1].boundsMax); put(nodes[1].childOrFirst); put(nodes[1].count);
+    put(normals[1].n0); put(normals[1].n1); put(normals[1].n2);
 }

@@ -1,0 +1,45 @@
+// A bounding volume hierarchy over every primitive of a scene, built on the
+// host with the binned surface area heuristic and flattened depth-first into
+// the node array the kernel traverses.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "host_device.h"
+#include "scene.h"
+
+namespace rt {
+
+struct Aabb {
+    vec3 lo{std::numeric_limits<float>::infinity()};
+    vec3 hi{-std::numeric_limits<float>::infinity()};
+    void grow(const Aabb& b);
+    void grow(const vec3& p);
+    float surfaceArea() const;
+    bool empty() const { return !(lo.x <= hi.x); }
+};
+
+// Conservative bounds of each primitive kind (rounded outwards, so a float
+// box test never misses what the exact box holds).
+Aabb bounds(const Sphere& s);
+Aabb bounds(const Triangle& t);
+Aabb bounds(const Cylinder& c);
+
+struct Bvh {
+    std::vector<gpu::GpuBvhNode> nodes;  // nodes[0] is the root; empty when the scene has no primitives
+    std::vector<uint32_t> primitives;    // RT_PRIM_* kind << RT_PRIM_KIND_SHIFT | index, leaf order
+    uint32_t depth = 0;                  // longest root-to-leaf path, in nodes
+};
+
+struct BvhOptions {
+    uint32_t maxLeafSize = 4;
+    uint32_t bins = 16;
+};
+
+// Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies"
+// (IEEE RT 2007): binned SAH over primitive centroids.
+Bvh buildBvh(const Scene& scene, const BvhOptions& options = {});
+
+}  // namespace rt

@@ -1,0 +1,130 @@
+#include "mesh_loader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <tiny_obj_loader.h>
+
+namespace rt {
+namespace {
+
+std::string readMeshFile(const std::filesystem::path& path, const std::string& name, const Location& where) {
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    if (status.type() == std::filesystem::file_type::not_found) where.fail(name + ": no such mesh file");
+    if (std::filesystem::is_directory(status)) where.fail(name + ": is a directory; expected an .obj file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) where.fail(name + ": cannot open mesh file: " + std::strerror(errno));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) where.fail(name + ": cannot read mesh file: " + std::strerror(errno));
+    return text.str();
+}
+
+// tinyobjloader reads "nan" and "inf" as 0 without a word, so every number of
+// the v and vn lines is checked here first, with its line number.
+void requireFiniteCoordinates(const std::string& text, const std::string& name, const Location& where) {
+    std::istringstream lines(text);
+    std::string line;
+    for (size_t lineNo = 1; std::getline(lines, line); ++lineNo) {
+        std::istringstream tokens(line);
+        std::string tag;
+        tokens >> tag;
+        if (tag != "v" && tag != "vn") continue;
+        std::string token;
+        while (tokens >> token) {
+            char* end = nullptr;
+            double value = std::strtod(token.c_str(), &end);
+            if (end == token.c_str() || *end != '\0' || !std::isfinite(value) ||
+                std::abs(value) > double(std::numeric_limits<float>::max())) {
+                where.fail(name + ":" + std::to_string(lineNo) + ": " + (tag == "v" ? "vertex" : "normal") +
+                           " coordinate \"" + token + "\" is not a finite number");
+            }
+        }
+    }
+}
+
+std::string firstLine(const std::string& s) {
+    std::string line = s.substr(0, s.find('\n'));
+    return line.empty() ? s : line;
+}
+
+// Scale, then rotate about x, y, z (degrees), then translate.
+glm::mat4 objectToWorld(const MeshTransform& t) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), t.translate);
+    m = glm::rotate(m, glm::radians(t.rotateDeg.z), vec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(t.rotateDeg.y), vec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(t.rotateDeg.x), vec3(1, 0, 0));
+    return glm::scale(m, t.scale);
+}
+
+}  // namespace
+
+void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
+                   const MeshOptions& options, Scene& scene) {
+    const std::string text = readMeshFile(objPath, objName, where);
+    requireFiniteCoordinates(text, objName, where);
+
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromString(text, "", config)) where.fail(objName + ": " + firstLine(reader.Error()));
+    // Its warnings include out-of-range face indices, which it otherwise
+    // reports as success: every warning is an error here.
+    if (!reader.Warning().empty()) where.fail(objName + ": " + firstLine(reader.Warning()));
+
+    const tinyobj::attrib_t& attrib = reader.GetAttrib();
+    const size_t vertexCount = attrib.vertices.size() / 3;
+    const size_t normalCount = attrib.normals.size() / 3;
+    const glm::mat4 toWorld = objectToWorld(options.transform);
+    const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
+    auto position = [&](int index) {
+        const float* v = &attrib.vertices[3 * size_t(index)];
+        return vec3(toWorld * glm::vec4(v[0], v[1], v[2], 1.0f));
+    };
+    auto normal = [&](int index) {
+        const float* n = &attrib.normals[3 * size_t(index)];
+        return glm::normalize(normalToWorld * vec3(n[0], n[1], n[2]));
+    };
+
+    size_t faces = 0;
+    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+        const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
+        for (size_t f = 0; f + 2 < indices.size(); f += 3, ++faces) {
+            const tinyobj::index_t* idx = &indices[f];
+            for (int k = 0; k < 3; ++k)
+                if (idx[k].vertex_index < 0 || size_t(idx[k].vertex_index) >= vertexCount)
+                    where.fail(objName + ": face " + std::to_string(faces + 1) + " of shape \"" + shape.name +
+                               "\" refers to a vertex that does not exist (" + std::to_string(vertexCount) +
+                               " vertices)");
+            Triangle tri;
+            tri.v0 = position(idx[0].vertex_index);
+            tri.v1 = position(idx[1].vertex_index);
+            tri.v2 = position(idx[2].vertex_index);
+            tri.material = options.material;
+            if (options.smooth) {
+                for (int k = 0; k < 3; ++k)
+                    if (idx[k].normal_index < 0 || size_t(idx[k].normal_index) >= normalCount)
+                        where.fail(objName + ": \"smooth\": true needs a vertex normal (vn) at every corner; face " +
+                                   std::to_string(faces + 1) + " of shape \"" + shape.name + "\" lacks one");
+                tri.normals = int32_t(scene.vertexNormals.size());
+                scene.vertexNormals.push_back(
+                    {normal(idx[0].normal_index), normal(idx[1].normal_index), normal(idx[2].normal_index)});
+            }
+            scene.triangles.push_back(tri);
+        }
+    }
+    if (faces == 0) where.fail(objName + ": the mesh has no faces");
+}
+
+}  // namespace rt

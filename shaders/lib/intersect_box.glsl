@@ -1,0 +1,36 @@
+// Ray/axis-aligned box test for BVH traversal.
+#ifndef RT_INTERSECT_BOX_GLSL
+#define RT_INTERSECT_BOX_GLSL
+#include "real.glsl"
+
+// 1/d with zero components replaced by ±1e30-ish reciprocals, so that
+// (bound - origin) * invDir never forms 0 * inf = NaN for a ray lying in a slab plane.
+rvec3 safeInverseDirection(rvec3 d) {
+    const real tiny = real(1e-30);
+    return rvec3(abs(d.x) > tiny ? real(1) / d.x : (d.x >= real(0) ? real(1) / tiny : real(-1) / tiny),
+                 abs(d.y) > tiny ? real(1) / d.y : (d.y >= real(0) ? real(1) / tiny : real(-1) / tiny),
+                 abs(d.z) > tiny ? real(1) / d.z : (d.z >= real(0) ? real(1) / tiny : real(-1) / tiny));
+}
+
+// 1 + 2γ(3) in float (Ize 2013): the margin by which box distances may exceed
+// the distances of the primitives inside.
+const real BOX_DISTANCE_MARGIN = real(1.0000003576);
+
+// The slab test (Kay & Kajiya 1986; Williams et al., "An Efficient and
+// Robust Ray-Box Intersection Algorithm", JGT 2005):
+// 1. Entry and exit distance per axis from the precomputed reciprocal direction.
+// 2. The ray overlaps the box where the latest entry precedes the earliest exit.
+// 3. The exit is scaled by 1 + 2γ(3) (Ize, "Robust BVH Ray Traversal", JCGT
+//    2013) so rounding never culls a box the ray touches; equal distances count
+//    as overlapping, so a hit exactly at tMax is still found (nearest-hit ties).
+bool intersectAabb(rvec3 origin, rvec3 invDir, rvec3 lo, rvec3 hi, real tMin, real tMax, out real tEnter) {
+    rvec3 t0 = (lo - origin) * invDir;
+    rvec3 t1 = (hi - origin) * invDir;
+    rvec3 tNear = min(t0, t1);
+    rvec3 tFar = max(t0, t1);
+    tEnter = max(tMin, maxComponent(tNear));
+    real tExit = min(tMax, min(min(tFar.x, tFar.y), tFar.z)) * BOX_DISTANCE_MARGIN;
+    return tEnter <= tExit;
+}
+
+#endif

@@ -1,0 +1,207 @@
+// The BVH: its structure on the host, and on the device that BVH renders
+// equal flat-loop renders pixel for pixel (the same nearest hit, ties resolved
+// the same way), including hand-built trees.
+#include <cstring>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bvh.h"
+#include "gpu_scene.h"
+#include "gpu_test_env.h"
+#include "renderer.h"
+#include "scene_loader.h"
+
+namespace rt::test {
+namespace {
+
+Scene randomScene(uint32_t seed, int spheres, int triangles, int cylinders) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> pos(-4.0f, 4.0f), size(0.05f, 0.6f), unit(0.0f, 1.0f);
+    Scene s;
+    s.camera.eye = {0.3f, 0.5f, -7.0f};
+    s.camera.lookAt = {0, 0, 0};
+    s.render.width = 96;
+    s.render.height = 72;
+    s.render.maxDepth = 3;
+    s.render.background = {0.2f, 0.3f, 0.4f};
+    s.materials.push_back({"matte", {0.1f, 0.1f, 0.1f}, {0.7f, 0.4f, 0.2f}, {0.3f, 0.3f, 0.3f}, 20.0f, 0.0f});
+    s.materials.push_back({"mirror", {0.0f, 0.0f, 0.0f}, {0.1f, 0.1f, 0.1f}, {0.5f, 0.5f, 0.5f}, 80.0f, 0.7f});
+    s.lights.push_back({{3, 6, -5}, {0.8f, 0.8f, 0.8f}});
+    s.lights.push_back({{-4, 2, -2}, {0.3f, 0.3f, 0.4f}});
+    auto point = [&] { return vec3(pos(rng), pos(rng), pos(rng)); };
+    for (int i = 0; i < spheres; ++i) s.spheres.push_back({point(), size(rng), uint32_t(i % 2)});
+    for (int i = 0; i < triangles; ++i) {
+        vec3 c = point();
+        s.triangles.push_back({c, c + vec3(size(rng), 0, size(rng)), c + vec3(0, size(rng), 0), uint32_t(i % 2)});
+    }
+    for (int i = 0; i < cylinders; ++i) {
+        vec3 b = point();
+        s.cylinders.push_back({b, b + vec3(size(rng), size(rng), 0), 0.5f * size(rng), unit(rng) < 0.5f, 0});
+    }
+    return s;
+}
+
+Image renderPacked(const GpuScene& g) {
+    vk::RenderStats stats;
+    return vk::render(gpuContext(), g, {}, stats);
+}
+
+Image renderWith(const Scene& s, Accel accel) {
+    PackOptions options;
+    options.accel = accel;
+    return renderPacked(packScene(s, options));
+}
+
+void expectIdentical(const Image& a, const Image& b, const std::string& what) {
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) differing += std::memcmp(&a.rgba[i], &b.rgba[i], sizeof(float)) != 0;
+    EXPECT_EQ(differing, 0u) << what;
+}
+
+TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
+    Scene s = randomScene(3, 300, 300, 100);
+    Bvh bvh = buildBvh(s);
+    ASSERT_FALSE(bvh.nodes.empty());
+    EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
+    std::multiset<uint32_t> seen(bvh.primitives.begin(), bvh.primitives.end());
+    EXPECT_EQ(seen.size(), 700u);
+    EXPECT_EQ(std::set<uint32_t>(seen.begin(), seen.end()).size(), 700u);
+
+    auto contains = [](const gpu::GpuBvhNode& n, const Aabb& b) {
+        for (int k = 0; k < 3; ++k)
+            if (!(n.boundsMin[k] <= b.lo[k] && b.hi[k] <= n.boundsMax[k])) return false;
+        return true;
+    };
+    auto nodeBox = [](const gpu::GpuBvhNode& n) {
+        return Aabb{{n.boundsMin.x, n.boundsMin.y, n.boundsMin.z}, {n.boundsMax.x, n.boundsMax.y, n.boundsMax.z}};
+    };
+    for (size_t i = 0; i < bvh.nodes.size(); ++i) {
+        const gpu::GpuBvhNode& n = bvh.nodes[i];
+        if (n.count == 0) {
+            EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[i + 1]))) << "node " << i;
+            EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[n.childOrFirst]))) << "node " << i;
+            continue;
+        }
+        for (uint32_t k = n.childOrFirst; k < n.childOrFirst + n.count; ++k) {
+            uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
+            Aabb box = kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
+                       : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
+                                                  : bounds(s.cylinders[index]);
+            EXPECT_TRUE(contains(n, box)) << "leaf " << i << " primitive " << ref;
+        }
+    }
+}
+
+TEST(BvhStructure, IdenticalPrimitivesStillGiveSmallLeavesAndBoundedDepth) {
+    Scene s;
+    for (int i = 0; i < 5000; ++i) s.spheres.push_back({{1, 2, 3}, 0.5f, 0});
+    Bvh bvh = buildBvh(s);
+    EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
+    for (const gpu::GpuBvhNode& n : bvh.nodes) EXPECT_LE(n.count, 4u);
+}
+
+TEST(BvhStructure, CylinderBoundsHoldItsRimPoints) {
+    Cylinder c{{0.3f, -1.0f, 2.0f}, {1.7f, 0.4f, 2.9f}, 0.45f, true, 0};
+    Aabb box = bounds(c);
+    vec3 axis = glm::normalize(c.top - c.base);
+    vec3 u = glm::normalize(glm::cross(axis, vec3(0, 0, 1))), v = glm::cross(axis, u);
+    for (int i = 0; i < 360; ++i) {
+        float a = float(i) * 0.0174533f;
+        for (vec3 end : {c.base, c.top}) {
+            vec3 p = end + c.radius * (std::cos(a) * u + std::sin(a) * v);
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_LE(box.lo[k], p[k] + 1e-6f);
+                EXPECT_GE(box.hi[k], p[k] - 1e-6f);
+            }
+        }
+    }
+}
+
+TEST(BvhRender, RandomScenesMatchTheFlatLoopExactly) {
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        Scene s = randomScene(seed, 60, 60, 20);
+        expectIdentical(renderWith(s, Accel::Bvh), renderWith(s, Accel::None), "seed " + std::to_string(seed));
+    }
+}
+
+TEST(BvhRender, EyeInsideTheTreeMatchesTheFlatLoop) {
+    Scene s = randomScene(9, 80, 80, 10);
+    s.camera.eye = {0, 0, 0};  // inside the root box and likely inside inner boxes
+    s.camera.lookAt = {1, 0.2f, 0.5f};
+    expectIdentical(renderWith(s, Accel::Bvh), renderWith(s, Accel::None), "eye inside");
+}
+
+// Coplanar duplicates make every hit a tie: the BVH must resolve each tie
+// like the flat loop (the earlier primitive wins).
+TEST(BvhRender, TiesResolveLikeTheFlatLoop) {
+    Scene s = randomScene(4, 0, 0, 0);
+    s.materials[1].kd = {0.1f, 0.9f, 0.1f};
+    for (int i = 0; i < 40; ++i) {
+        float x = float(i % 8) - 4.0f, y = float(i / 8) - 2.5f;
+        s.triangles.push_back({{x, y, 1}, {x + 1.5f, y, 1}, {x, y + 1.5f, 1}, uint32_t(i % 2)});
+        s.triangles.push_back({{x, y, 1}, {x + 1.5f, y, 1}, {x, y + 1.5f, 1}, uint32_t((i + 1) % 2)});
+    }
+    expectIdentical(renderWith(s, Accel::Bvh), renderWith(s, Accel::None), "coplanar duplicates");
+}
+
+// An odd image size puts the centre pixel's ray exactly on +z: parallel to
+// the x and y slabs; the triangles' boxes have zero thickness in z.
+TEST(BvhRender, AxisParallelRaysAndFlatBoxes) {
+    Scene s = randomScene(5, 0, 0, 0);
+    s.camera.eye = {0, 0, -5};
+    s.camera.lookAt = {0, 0, 0};
+    s.render.width = 65;
+    s.render.height = 49;
+    for (int i = 0; i < 50; ++i) {
+        float x = float(i % 10) * 0.4f - 2.0f, y = float(i / 10) * 0.4f - 1.0f;
+        s.triangles.push_back({{x, y, 0}, {x + 0.4f, y, 0}, {x, y + 0.4f, 0}, uint32_t(i % 2)});
+    }
+    Image bvh = renderWith(s, Accel::Bvh);
+    expectIdentical(bvh, renderWith(s, Accel::None), "axis-parallel");
+    EXPECT_NE(bvh.pixel(32, 24)[0], s.render.background.x);  // the centre ray hits a triangle
+}
+
+TEST(BvhRender, ShippedScenesMatchTheFlatLoop) {
+    for (const char* name : {"showcase.json", "reflections.json", "cylinder.json"}) {
+        Scene s = loadSceneFile(std::string(RT_SCENES_DIR) + "/" + name).scene;
+        s.render.width = 120;
+        s.render.height = 68;
+        expectIdentical(renderWith(s, Accel::Bvh), renderWith(s, Accel::None), name);
+    }
+}
+
+// Hand-built trees through the real kernel: a single leaf; a root box that
+// misses every ray (nothing may be drawn even though the sphere is there).
+TEST(BvhHandBuilt, SingleLeafAndMissedRoot) {
+    Scene s = randomScene(6, 0, 0, 0);
+    s.spheres.push_back({{0, 0, 0}, 1.5f, 0});
+    GpuScene g = packScene(s, {});
+    Image flat = renderPacked(g);
+
+    Aabb box = bounds(s.spheres[0]);
+    g.bvhNodes = {{{box.lo.x, box.lo.y, box.lo.z, 0}, {box.hi.x, box.hi.y, box.hi.z, 0}, 0, 1}};
+    g.bvhPrimitives = {RT_PRIM_SPHERE << RT_PRIM_KIND_SHIFT};
+    g.specialization[RT_SPEC_USE_BVH] = 1;
+    expectIdentical(renderPacked(g), flat, "one leaf");
+
+    g.bvhNodes[0].boundsMin = {100, 100, 100, 0};
+    g.bvhNodes[0].boundsMax = {101, 101, 101, 0};
+    Image culled = renderPacked(g);
+    for (size_t i = 0; i < culled.rgba.size(); i += 4) ASSERT_EQ(culled.rgba[i], s.render.background.x);
+}
+
+TEST(BvhHandBuilt, EmptySceneUsesNoTree) {
+    Scene s = randomScene(7, 0, 0, 0);
+    PackOptions options;
+    options.accel = Accel::Bvh;
+    GpuScene g = packScene(s, options);
+    EXPECT_EQ(g.specialization[RT_SPEC_USE_BVH], 0u);
+    Image image = renderPacked(g);
+    for (size_t i = 0; i < image.rgba.size(); i += 4) ASSERT_EQ(image.rgba[i], s.render.background.x);
+}
+
+}  // namespace
+}  // namespace rt::test
