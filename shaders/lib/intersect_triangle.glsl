@@ -95,6 +95,13 @@ WatertightRay makeWatertightRay(rvec3 dir) {
 // 4. t from the scaled z of the vertices, interpolated with U, V, W.
 bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2,
                                  real tMin, real tMax, out real t, out rvec2 bary) {
+    t = tMax;
+    bary = rvec2(0);
+    // A zero-area triangle (collinear or repeated vertices) is rejected up
+    // front, as pbrt-v4's Triangle::Intersect does: after the shear its edge
+    // functions need not sum to exactly 0, so the det test alone can pass.
+    rvec3 area = cross(v2 - v0, v1 - v0);
+    if (dot(area, area) == real(0)) return false;
     rvec3 A = v0 - ray.origin;
     rvec3 B = v1 - ray.origin;
     rvec3 C = v2 - ray.origin;
@@ -115,8 +122,6 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
         W = float(double(Bx) * double(Ay) - double(By) * double(Ax));
     }
 #endif
-    t = tMax;
-    bary = rvec2(0);
     if ((U < real(0) || V < real(0) || W < real(0)) && (U > real(0) || V > real(0) || W > real(0)))
         return false;
     real det = U + V + W;
