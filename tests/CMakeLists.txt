@@ -25,3 +25,4 @@ add_executable(test_gpu
   gpu/layout_test.cpp)
 target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
+add_subdirectory(stability)

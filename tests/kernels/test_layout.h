@@ -31,6 +31,32 @@ struct TestResult {
     vec4 normal;  // unit geometric normal at the hit, unoriented | offset: new origin xyz
 };
 
+// The spawn kernel (spawn_test.comp): a primary ray hits one primitive, the hit
+// is refined and offset exactly as the renderer does it, and the spawned
+// secondary ray is traced against that primitive and an optional occluder.
+#define SPAWN_SECONDARY_SHADOW 0      // towards a point light, t in (0, 1)
+#define SPAWN_SECONDARY_REFLECTION 1  // mirror direction, t in (0, inf)
+
+struct SpawnQuery {
+    vec4 origin;    // primary ray origin xyz, w epsilon of the fixed/normal/scaled offsets
+    vec4 dir;       // primary ray direction xyz
+    vec4 a;         // sphere centre+radius | triangle v0 | cylinder base+radius
+    vec4 b;         // triangle v1 | cylinder top, w 1 = caps
+    vec4 c;         // triangle v2
+    vec4 light;     // shadow rays: light position xyz
+    vec4 occluder0; // occluder triangle (used when select.z = 1)
+    vec4 occluder1;
+    vec4 occluder2;
+    uvec4 select;   // x TEST_KIND_SPHERE/TRIANGLE/CYLINDER, y RT_OFFSET_*, z 1 = occluder, w SPAWN_SECONDARY_*
+};
+
+struct SpawnResult {
+    vec4 point;        // refined hit point xyz, w 1 = spawned, 2 = hit but light below the horizon, 0 = miss
+    vec4 normal;       // unit normal facing the primary ray xyz, w 1 = the secondary ray hit its own primitive
+    vec4 spawnOrigin;  // offset origin xyz, w t of that own hit
+    vec4 spawnDir;     // secondary direction xyz, w 1 = the secondary ray hit the occluder
+};
+
 #ifdef __cplusplus
 }  // namespace rt::gpu
 #endif

@@ -1,0 +1,112 @@
+#version 460
+// Spawns one secondary ray per invocation the way shaders/raytrace.comp does:
+// primary ray -> intersect (the renderer's default methods) -> refine the hit
+// onto the surface -> normal facing the ray -> offsetRay -> secondary ray, which
+// is then traced against its own primitive (acne) and an occluder (leaks).
+// The chain calls the same lib functions as surfacePoint() and main() there.
+#extension GL_GOOGLE_include_directive : require
+
+#include "host_device.h"
+#include "test_layout.h"
+#include "lib/real.glsl"
+#include "lib/ray.glsl"
+#include "lib/intersect_sphere.glsl"
+#include "lib/intersect_triangle.glsl"
+#include "lib/intersect_cylinder.glsl"
+#include "lib/offset.glsl"
+
+layout(local_size_x = 64) in;
+layout(std430, binding = TEST_BINDING_QUERIES) readonly buffer Queries { SpawnQuery queries[]; };
+layout(std430, binding = TEST_BINDING_RESULTS) writeonly buffer Results { SpawnResult results[]; };
+layout(push_constant) uniform Count { uint queryCount; };
+
+// Nearest hit of the query's own primitive in (tMin, tMax): its t, refined
+// point and unnormalized normal, as surfacePoint() computes them.
+bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out rvec3 p, out rvec3 n) {
+    p = rvec3(0);
+    n = rvec3(0);
+    if (q.select.x == TEST_KIND_SPHERE) {
+        rvec3 center = rvec3(q.a.xyz);
+        real radius = real(q.a.w);
+        if (!intersectSphereStable(ray, center, radius, tMin, tMax, t)) return false;
+        p = refineSphereHit(rayAt(ray, t), center, radius);
+        n = sphereNormal(p, center, radius);
+        return true;
+    }
+    if (q.select.x == TEST_KIND_TRIANGLE) {
+        rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
+        rvec2 bary;
+        if (!intersectTriangleWatertight(ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary))
+            return false;
+        p = triangleHitPoint(v0, v1, v2, bary);
+        n = triangleNormal(v0, v1, v2);
+        return true;
+    }
+    rvec3 base = rvec3(q.a.xyz), top = rvec3(q.b.xyz);
+    real radius = real(q.a.w);
+    int part;
+    if (!intersectCylinderRobust(ray, base, top, radius, q.b.w != 0.0, tMin, tMax, t, part)) return false;
+    p = refineCylinderHit(rayAt(ray, t), base, top, radius, part);
+    n = cylinderNormal(p, base, top, part);
+    return true;
+}
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= queryCount) return;
+    SpawnQuery q = queries[i];
+    SpawnResult r;
+    r.point = vec4(0.0);
+    r.normal = vec4(0.0);
+    r.spawnOrigin = vec4(0.0);
+    r.spawnDir = vec4(0.0);
+
+    Ray primary;
+    primary.origin = rvec3(q.origin.xyz);
+    primary.dir = rvec3(q.dir.xyz);
+    real t;
+    rvec3 p, nRaw;
+    if (!hitPrimitive(q, primary, real(0), REAL_MAX, t, p, nRaw)) {
+        results[i] = r;
+        return;
+    }
+    rvec3 n = normalize(nRaw);
+    if (dot(n, primary.dir) > real(0)) n = -n;  // two-sided, as the renderer
+
+    Ray secondary;
+    real tMax;
+    real epsilon = real(q.origin.w);
+    if (q.select.w == SPAWN_SECONDARY_SHADOW) {
+        rvec3 lightPos = rvec3(q.light.xyz);
+        if (!(dot(n, lightPos - p) > real(0))) {  // the renderer sends no feeler
+            r.point = vec4(vec3(p), 2.0);
+            results[i] = r;
+            return;
+        }
+        secondary.origin = offsetRay(q.select.y, p, n, normalize(lightPos - p), epsilon);
+        secondary.dir = lightPos - secondary.origin;  // light at t = 1
+        tMax = real(1);
+    } else {
+        rvec3 reflected = mirrorDirection(primary.dir, n);
+        secondary.origin = offsetRay(q.select.y, p, n, reflected, epsilon);
+        secondary.dir = reflected;
+        tMax = REAL_MAX;
+    }
+
+    real tOwn;
+    rvec3 unusedP, unusedN;
+    bool ownHit = hitPrimitive(q, secondary, real(0), tMax, tOwn, unusedP, unusedN);
+    bool occluded = false;
+    if (q.select.z == 1u) {
+        real tOcc;
+        rvec2 bary;
+        occluded = intersectTriangleWatertight(secondary, makeWatertightRay(secondary.dir), rvec3(q.occluder0.xyz),
+                                               rvec3(q.occluder1.xyz), rvec3(q.occluder2.xyz), real(0), tMax,
+                                               tOcc, bary);
+    }
+    r.point = vec4(vec3(p), 1.0);
+    r.normal = vec4(vec3(n), ownHit ? 1.0 : 0.0);
+    r.spawnOrigin = vec4(vec3(secondary.origin), ownHit ? float(tOwn) : 0.0);
+    r.spawnDir = vec4(vec3(secondary.dir), occluded ? 1.0 : 0.0);
+    results[i] = r;
+}
