@@ -38,3 +38,6 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME scene2pov_matches_reference_model
          COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tools -v)
 set_tests_properties(scene2pov_matches_reference_model PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# Where each numerical method fails (the accuracy issue's stability suite).
+add_subdirectory(stability)
