@@ -57,6 +57,7 @@ using uint = uint32_t;
 #define RT_OFFSET_NORMAL 1
 #define RT_OFFSET_SCALED 2
 #define RT_OFFSET_WACHTER_BINDER 3
+#define RT_OFFSET_ERROR_BOUNDS 4
 
 // The part of a cylinder a hit lies on.
 #define RT_CYLINDER_PART_SIDE 0

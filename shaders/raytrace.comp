@@ -14,6 +14,7 @@
 #include "lib/intersect_triangle.glsl"
 #include "lib/intersect_cylinder.glsl"
 #include "lib/intersect_box.glsl"
+#include "lib/surface.glsl"
 #include "lib/offset.glsl"
 #include "lib/shading.glsl"
 
@@ -27,7 +28,7 @@ layout(constant_id = RT_SPEC_MAX_DEPTH) const uint MAX_DEPTH = 0;
 layout(constant_id = RT_SPEC_TRIANGLE_METHOD) const uint TRIANGLE_METHOD = RT_TRIANGLE_WATERTIGHT;
 layout(constant_id = RT_SPEC_SPHERE_METHOD) const uint SPHERE_METHOD = RT_SPHERE_STABLE;
 layout(constant_id = RT_SPEC_CYLINDER_METHOD) const uint CYLINDER_METHOD = RT_CYLINDER_ROBUST;
-layout(constant_id = RT_SPEC_OFFSET_METHOD) const uint OFFSET_METHOD = RT_OFFSET_WACHTER_BINDER;
+layout(constant_id = RT_SPEC_OFFSET_METHOD) const uint OFFSET_METHOD = RT_OFFSET_ERROR_BOUNDS;
 layout(constant_id = RT_SPEC_COUNT_RAYS) const uint COUNT_RAYS = 0;
 layout(constant_id = RT_SPEC_USE_BVH) const uint USE_BVH = 0;
 layout(constant_id = RT_SPEC_SPECIALIZED) const uint SPECIALIZED = 1;
@@ -245,9 +246,8 @@ bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
 }
 
 struct SurfacePoint {
-    rvec3 p;        // on the surface to a few ulps of the primitive's coordinates
-    rvec3 n;        // unnormalized geometric normal
-    vec3 shadingN;  // unit interpolated normal of smooth triangles; 0 = use n
+    SurfaceSample geometry;  // refined point, geometric normal, error bound
+    vec3 shadingN;           // unit interpolated normal of smooth triangles; 0 = use the geometric one
     uint material;
 };
 
@@ -255,18 +255,14 @@ struct SurfacePoint {
 SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
     SurfacePoint s;
     s.shadingN = vec3(0.0);
-    rvec3 p = rayAt(ray, hit.t);
     if (hit.kind == KIND_SPHERE) {
         vec4 cr = spheres[hit.index].centerRadius;
         s.material = spheres[hit.index].material;
-        s.p = refineSphereHit(p, rvec3(cr.xyz), real(cr.w));
-        s.n = sphereNormal(s.p, rvec3(cr.xyz), real(cr.w));
+        s.geometry = sphereSurface(ray, hit.t, rvec3(cr.xyz), real(cr.w));
     } else if (hit.kind == KIND_TRIANGLE) {
         GpuTriangle tri = triangles[hit.index];
-        rvec3 v0 = rvec3(tri.v0.xyz), v1 = rvec3(tri.v1.xyz), v2 = rvec3(tri.v2.xyz);
         s.material = tri.material;
-        s.p = triangleHitPoint(v0, v1, v2, hit.bary);
-        s.n = triangleNormal(v0, v1, v2);
+        s.geometry = triangleSurface(ray, rvec3(tri.v0.xyz), rvec3(tri.v1.xyz), rvec3(tri.v2.xyz), hit.bary);
         if (tri.normals != 0) {
             GpuVertexNormals vn = vertexNormals[tri.normals - 1];
             vec2 b = vec2(hit.bary);
@@ -274,10 +270,9 @@ SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
         }
     } else {
         GpuCylinder cyl = cylinders[hit.index];
-        rvec3 base = rvec3(cyl.baseRadius.xyz), top = rvec3(cyl.topCaps.xyz);
         s.material = cyl.material;
-        s.p = refineCylinderHit(p, base, top, real(cyl.baseRadius.w), hit.cylinderPart);
-        s.n = cylinderNormal(s.p, base, top, hit.cylinderPart);
+        s.geometry = cylinderSurface(ray, hit.t, rvec3(cyl.baseRadius.xyz), rvec3(cyl.topCaps.xyz), real(cyl.baseRadius.w),
+                                     hit.cylinderPart);
     }
     return s;
 }
@@ -303,9 +298,9 @@ void main() {
                 break;
             }
             SurfacePoint surface = surfacePoint(ray, hit);
-            rvec3 p = surface.p;
-            rvec3 n = normalize(surface.n);
-            if (dot(n, ray.dir) > real(0)) n = -n;  // two-sided: face the incoming ray
+            rvec3 p = surface.geometry.p;
+            rvec3 pError = surface.geometry.pError;
+            rvec3 n = normalize(surface.geometry.n);  // faces the incoming ray
             GpuMaterial m = materials[surface.material];
             // Shading uses the smooth normal where there is one, on the viewer's side.
             vec3 nf = vec3(n);
@@ -317,7 +312,7 @@ void main() {
             for (uint li = 0; li < lightCount(); ++li) {
                 rvec3 toLight = rvec3(lights[li].position.xyz) - p;
                 if (!(dot(n, toLight) > real(0))) continue;
-                rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, n, normalize(toLight),
+                rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, pError, n, normalize(toLight),
                                                real(frame.offsetParams.x));
                 Ray feeler;
                 feeler.origin = shadowOrigin;
@@ -333,10 +328,8 @@ void main() {
             float reflectivity = m.kdReflectivity.w;
             if (depth == maxDepth() || !(reflectivity > 0.0)) break;
             throughput *= reflectivity;
-            rvec3 r = mirrorDirection(ray.dir, rvec3(nf));
-            // A smooth normal can tilt the mirror direction under the surface itself.
-            if (!(dot(r, n) > real(0))) r = mirrorDirection(ray.dir, n);
-            ray.origin = offsetRay(OFFSET_METHOD, p, n, r, real(frame.offsetParams.x));
+            rvec3 r = reflectedDirection(ray.dir, n, rvec3(nf));
+            ray.origin = offsetRay(OFFSET_METHOD, p, pError, n, r, real(frame.offsetParams.x));
             ray.dir = r;
             ++reflectionRays;
         }

@@ -37,6 +37,7 @@ static_assert(uint32_t(OffsetMethod::Fixed) == RT_OFFSET_FIXED);
 static_assert(uint32_t(OffsetMethod::Normal) == RT_OFFSET_NORMAL);
 static_assert(uint32_t(OffsetMethod::Scaled) == RT_OFFSET_SCALED);
 static_assert(uint32_t(OffsetMethod::WachterBinder) == RT_OFFSET_WACHTER_BINDER);
+static_assert(uint32_t(OffsetMethod::ErrorBounds) == RT_OFFSET_ERROR_BOUNDS);
 
 gpu::vec4 point4(const vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
 

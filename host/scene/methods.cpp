@@ -30,6 +30,7 @@ constexpr Named<OffsetMethod> kOffsetMethods[] = {
     {OffsetMethod::Normal, "normal"},
     {OffsetMethod::Scaled, "scaled"},
     {OffsetMethod::WachterBinder, "wachter-binder"},
+    {OffsetMethod::ErrorBounds, "error-bounds"},
 };
 constexpr Named<Precision> kPrecisions[] = {
     {Precision::Float32, "float32"},

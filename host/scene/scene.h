@@ -73,14 +73,14 @@ struct Cylinder {
 enum class TriangleMethod : uint32_t { Cramer = 0, MollerTrumbore = 1, Watertight = 2 };
 enum class SphereMethod : uint32_t { Naive = 0, Stable = 1 };
 enum class CylinderMethod : uint32_t { Basic = 0, Robust = 1 };
-enum class OffsetMethod : uint32_t { Fixed = 0, Normal = 1, Scaled = 2, WachterBinder = 3 };
+enum class OffsetMethod : uint32_t { Fixed = 0, Normal = 1, Scaled = 2, WachterBinder = 3, ErrorBounds = 4 };
 enum class Precision : uint32_t { Float32 = 0, Float64 = 1 };
 
 struct Methods {
     TriangleMethod triangle = TriangleMethod::Watertight;
     SphereMethod sphere = SphereMethod::Stable;
     CylinderMethod cylinder = CylinderMethod::Robust;
-    OffsetMethod offset = OffsetMethod::WachterBinder;
+    OffsetMethod offset = OffsetMethod::ErrorBounds;
     float epsilon = 1e-4f;  // used by the fixed, normal and scaled offsets
     Precision precision = Precision::Float32;
 };

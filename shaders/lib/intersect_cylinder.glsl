@@ -127,6 +127,20 @@ rvec3 refineCylinderHit(rvec3 p, rvec3 base, rvec3 top, real radius, int part) {
     return len > real(0) ? base + axial + radial * (radius / len) : p;
 }
 
+// Whether a hit (with tMin = 0) is on the inside of the surface: for the wall,
+// exactly when the ray starts within the infinite cylinder (|ba × oc| < r|ba|);
+// for a cap, when the ray leaves the slab through it (moves along its outward
+// normal). Decided from the ray, not the sign of d·n, which rounding flips for
+// grazing rays once the coordinates are large against the radius.
+bool cylinderHitFromInside(Ray ray, rvec3 base, rvec3 top, real radius, int part) {
+    rvec3 ba = top - base;
+    real bard = dot(ba, ray.dir);
+    if (part == CYLINDER_BASE_CAP) return bard < real(0);
+    if (part == CYLINDER_TOP_CAP) return bard > real(0);
+    rvec3 bxo = cross(ba, ray.origin - base);
+    return dot(bxo, bxo) < radius * radius * dot(ba, ba);
+}
+
 // Unnormalized outward normal of the part hit.
 rvec3 cylinderNormal(rvec3 hitPoint, rvec3 base, rvec3 top, int part) {
     rvec3 ba = top - base;

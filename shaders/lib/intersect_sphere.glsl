@@ -62,6 +62,14 @@ rvec3 refineSphereHit(rvec3 p, rvec3 center, real radius) {
     return len > real(0) ? center + d * (radius / len) : p;
 }
 
+// Whether a hit (with tMin = 0) is on the inside of the sphere: exactly when
+// the ray starts inside. Decided from the origin, not from the sign of d·n,
+// which rounding flips for grazing rays once |p| >> radius.
+bool sphereHitFromInside(Ray ray, rvec3 center, real radius) {
+    rvec3 f = ray.origin - center;
+    return dot(f, f) < radius * radius;
+}
+
 rvec3 sphereNormal(rvec3 hitPoint, rvec3 center, real radius) {
     return (hitPoint - center) / radius;
 }

@@ -1,11 +1,14 @@
 // Where a secondary (shadow or reflection) ray starts, given the hit point p,
-// the unit geometric normal n, and the new direction w. Each returns the origin.
+// the unit geometric normal n on the side the new ray leaves through, and the
+// new direction w. Each returns the origin. The caller picks the side: a
+// shadow feeler or a reflection leaves on the side the incoming ray came from,
+// which dot(n, w) cannot tell for a ray within rounding of the tangent plane.
 #ifndef RT_OFFSET_GLSL
 #define RT_OFFSET_GLSL
 #include "../host_device.h"
 #include "real.glsl"
 
-// The normal on the side the new ray leaves through.
+// The normal on the side a direction points to (for callers that only know w).
 rvec3 outgoingNormal(rvec3 n, rvec3 w) { return dot(n, w) >= real(0) ? n : -n; }
 
 // The assignment's shadow feeler: ε along the new direction itself. Once
@@ -14,15 +17,13 @@ rvec3 offsetRayFixed(rvec3 p, rvec3 w, real epsilon) { return p + epsilon * w; }
 
 // A fixed ε along the normal on the outgoing side: independent of grazing
 // angle, still blind to the magnitude of p.
-rvec3 offsetRayNormal(rvec3 p, rvec3 n, rvec3 w, real epsilon) {
-    return p + epsilon * outgoingNormal(n, w);
-}
+rvec3 offsetRayNormal(rvec3 p, rvec3 n, real epsilon) { return p + epsilon * n; }
 
 // ε scaled by the largest coordinate magnitude (at least 1), so the step stays
 // a fixed number of ulps at any distance from the origin.
-rvec3 offsetRayScaled(rvec3 p, rvec3 n, rvec3 w, real epsilon) {
+rvec3 offsetRayScaled(rvec3 p, rvec3 n, real epsilon) {
     real scale = max(real(1), maxComponent(abs(p)));
-    return p + (epsilon * scale) * outgoingNormal(n, w);
+    return p + (epsilon * scale) * n;
 }
 
 // Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection",
@@ -33,8 +34,7 @@ rvec3 offsetRayScaled(rvec3 p, rvec3 n, rvec3 w, real epsilon) {
 // 2. Near the origin (|p_i| < 1/32) ulps become tiny: use a fixed float step there.
 // In the float64 build the same rule is applied to doubles: 256 double ulps
 // are |p_i|·2^-44, with |p_i| floored at 1/32.
-rvec3 offsetRayWachterBinder(rvec3 p, rvec3 n, rvec3 w) {
-    rvec3 no = outgoingNormal(n, w);
+rvec3 offsetRayWachterBinder(rvec3 p, rvec3 no) {
 #if RT_REAL_DOUBLE
     return p + no * (max(abs(p), rvec3(1.0 / 32.0)) * real(5.684341886080801e-14));
 #else
@@ -51,13 +51,40 @@ rvec3 offsetRayWachterBinder(rvec3 p, rvec3 n, rvec3 w) {
 #endif
 }
 
+// The next representable value above / below x (away from zero by sign).
+real nextRealUp(real x) {
+#if RT_REAL_DOUBLE
+    return x + max(abs(x) * real(2.220446049250313e-16), real(1e-300));
+#else
+    return x == 0.0 ? 1.4e-45 : uintBitsToFloat(floatBitsToUint(x) + (x > 0.0 ? 1u : 0xFFFFFFFFu));
+#endif
+}
+real nextRealDown(real x) { return -nextRealUp(-x); }
+
+// Pharr, Jakob, Humphreys, Physically Based Rendering 4th ed. §6.8.6
+// (OffsetRayOrigin):
+// 1. The hit point is exact to within pError per coordinate, so the exact
+//    surface lies within the box p ± pError; step past that box along the
+//    normal: d = |n|·pError.
+// 2. Round each offset coordinate one more ulp away from p, so rounding the
+//    sum p + offset cannot pull it back inside the box.
+rvec3 offsetRayErrorBounds(rvec3 p, rvec3 pError, rvec3 n) {
+    rvec3 offset = dot(abs(n), pError) * n;
+    rvec3 po = p + offset;
+    return rvec3(offset.x > real(0) ? nextRealUp(po.x) : offset.x < real(0) ? nextRealDown(po.x) : po.x,
+                 offset.y > real(0) ? nextRealUp(po.y) : offset.y < real(0) ? nextRealDown(po.y) : po.y,
+                 offset.z > real(0) ? nextRealUp(po.z) : offset.z < real(0) ? nextRealDown(po.z) : po.z);
+}
+
 // Dispatch on the RT_OFFSET_* method value (a specialization constant in the
-// renderer, so only one branch survives compilation).
-rvec3 offsetRay(uint method, rvec3 p, rvec3 n, rvec3 w, real epsilon) {
+// renderer, so only one branch survives compilation). pError is used by the
+// error-bounds method only.
+rvec3 offsetRay(uint method, rvec3 p, rvec3 pError, rvec3 n, rvec3 w, real epsilon) {
     if (method == RT_OFFSET_FIXED) return offsetRayFixed(p, w, epsilon);
-    if (method == RT_OFFSET_NORMAL) return offsetRayNormal(p, n, w, epsilon);
-    if (method == RT_OFFSET_SCALED) return offsetRayScaled(p, n, w, epsilon);
-    return offsetRayWachterBinder(p, n, w);
+    if (method == RT_OFFSET_NORMAL) return offsetRayNormal(p, n, epsilon);
+    if (method == RT_OFFSET_SCALED) return offsetRayScaled(p, n, epsilon);
+    if (method == RT_OFFSET_WACHTER_BINDER) return offsetRayWachterBinder(p, n);
+    return offsetRayErrorBounds(p, pError, n);
 }
 
 #endif

@@ -60,7 +60,10 @@ void main() {
         hit.y = float(part);
         if (found) n = cylinderNormal(rayAt(ray, t), base, top, part);
     } else if (q.select.x == TEST_KIND_OFFSET) {
-        rvec3 origin = offsetRay(method, rvec3(q.origin.xyz), rvec3(q.dir.xyz), rvec3(q.a.xyz), real(q.a.w));
+        // The side is the one w points to, as a caller that knows only w would pick.
+        rvec3 w = rvec3(q.a.xyz);
+        rvec3 origin = offsetRay(method, rvec3(q.origin.xyz), rvec3(q.b.xyz), outgoingNormal(rvec3(q.dir.xyz), w), w,
+                                 real(q.a.w));
         results[i].hit = vec4(0.0);
         results[i].normal = vec4(vec3(origin), 0.0);
         return;

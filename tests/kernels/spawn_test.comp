@@ -14,23 +14,24 @@
 #include "lib/intersect_triangle.glsl"
 #include "lib/intersect_cylinder.glsl"
 #include "lib/offset.glsl"
+#include "lib/surface.glsl"
 
 layout(local_size_x = 64) in;
 layout(std430, binding = TEST_BINDING_QUERIES) readonly buffer Queries { SpawnQuery queries[]; };
 layout(std430, binding = TEST_BINDING_RESULTS) writeonly buffer Results { SpawnResult results[]; };
 layout(push_constant) uniform Count { uint queryCount; };
 
-// Nearest hit of the query's own primitive in (tMin, tMax): its t, refined
-// point and unnormalized normal, as surfacePoint() computes them.
-bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out rvec3 p, out rvec3 n) {
-    p = rvec3(0);
-    n = rvec3(0);
+// Nearest hit of the query's own primitive in (tMin, tMax) and the surface
+// sample surfacePoint() makes of it.
+bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out SurfaceSample surface) {
+    surface.p = rvec3(0);
+    surface.n = rvec3(0);
+    surface.pError = rvec3(0);
     if (q.select.x == TEST_KIND_SPHERE) {
         rvec3 center = rvec3(q.a.xyz);
         real radius = real(q.a.w);
         if (!intersectSphereStable(ray, center, radius, tMin, tMax, t)) return false;
-        p = refineSphereHit(rayAt(ray, t), center, radius);
-        n = sphereNormal(p, center, radius);
+        surface = sphereSurface(ray, t, center, radius);
         return true;
     }
     if (q.select.x == TEST_KIND_TRIANGLE) {
@@ -38,16 +39,14 @@ bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out r
         rvec2 bary;
         if (!intersectTriangleWatertight(ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary))
             return false;
-        p = triangleHitPoint(v0, v1, v2, bary);
-        n = triangleNormal(v0, v1, v2);
+        surface = triangleSurface(ray, v0, v1, v2, bary);
         return true;
     }
     rvec3 base = rvec3(q.a.xyz), top = rvec3(q.b.xyz);
     real radius = real(q.a.w);
     int part;
     if (!intersectCylinderRobust(ray, base, top, radius, q.b.w != 0.0, tMin, tMax, t, part)) return false;
-    p = refineCylinderHit(rayAt(ray, t), base, top, radius, part);
-    n = cylinderNormal(p, base, top, part);
+    surface = cylinderSurface(ray, t, base, top, radius, part);
     return true;
 }
 
@@ -65,13 +64,13 @@ void main() {
     primary.origin = rvec3(q.origin.xyz);
     primary.dir = rvec3(q.dir.xyz);
     real t;
-    rvec3 p, nRaw;
-    if (!hitPrimitive(q, primary, real(0), REAL_MAX, t, p, nRaw)) {
+    SurfaceSample surface;
+    if (!hitPrimitive(q, primary, real(0), REAL_MAX, t, surface)) {
         results[i] = r;
         return;
     }
-    rvec3 n = normalize(nRaw);
-    if (dot(n, primary.dir) > real(0)) n = -n;  // two-sided, as the renderer
+    rvec3 p = surface.p;
+    rvec3 n = normalize(surface.n);  // faces the primary ray, as in the renderer
 
     Ray secondary;
     real tMax;
@@ -83,19 +82,19 @@ void main() {
             results[i] = r;
             return;
         }
-        secondary.origin = offsetRay(q.select.y, p, n, normalize(lightPos - p), epsilon);
+        secondary.origin = offsetRay(q.select.y, p, surface.pError, n, normalize(lightPos - p), epsilon);
         secondary.dir = lightPos - secondary.origin;  // light at t = 1
         tMax = real(1);
     } else {
-        rvec3 reflected = mirrorDirection(primary.dir, n);
-        secondary.origin = offsetRay(q.select.y, p, n, reflected, epsilon);
+        rvec3 reflected = reflectedDirection(primary.dir, n, n);
+        secondary.origin = offsetRay(q.select.y, p, surface.pError, n, reflected, epsilon);
         secondary.dir = reflected;
         tMax = REAL_MAX;
     }
 
     real tOwn;
-    rvec3 unusedP, unusedN;
-    bool ownHit = hitPrimitive(q, secondary, real(0), tMax, tOwn, unusedP, unusedN);
+    SurfaceSample unused;
+    bool ownHit = hitPrimitive(q, secondary, real(0), tMax, tOwn, unused);
     bool occluded = false;
     if (q.select.z == 1u) {
         real tOcc;

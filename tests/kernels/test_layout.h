@@ -21,7 +21,7 @@ struct TestQuery {
     vec4 origin;  // ray origin xyz, w tMin; offset: hit point p
     vec4 dir;     // ray direction xyz, w tMax; offset: unit normal n
     vec4 a;       // sphere centre+radius | triangle v0 | cylinder base+radius | offset: new direction w, w epsilon
-    vec4 b;       // triangle v1 | cylinder top, w 1 = caps
+    vec4 b;       // triangle v1 | cylinder top, w 1 = caps | offset: error bound of p
     vec4 c;       // triangle v2
     uvec4 select; // x TEST_KIND_*, y method (RT_TRIANGLE_* / RT_SPHERE_* / RT_CYLINDER_* / RT_OFFSET_*)
 };

@@ -27,7 +27,8 @@ TEST(Methods, NamesMatchTheFileFormat) {
     EXPECT_EQ(triangleMethodNames(), (std::vector<std::string>{"cramer", "moller-trumbore", "watertight"}));
     EXPECT_EQ(sphereMethodNames(), (std::vector<std::string>{"naive", "stable"}));
     EXPECT_EQ(cylinderMethodNames(), (std::vector<std::string>{"basic", "robust"}));
-    EXPECT_EQ(offsetMethodNames(), (std::vector<std::string>{"fixed", "normal", "scaled", "wachter-binder"}));
+    EXPECT_EQ(offsetMethodNames(),
+              (std::vector<std::string>{"fixed", "normal", "scaled", "wachter-binder", "error-bounds"}));
     EXPECT_EQ(precisionNames(), (std::vector<std::string>{"float32", "float64"}));
 }
 

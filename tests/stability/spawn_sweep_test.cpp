@@ -32,7 +32,8 @@ const std::pair<Primitive, const char*> kPrimitives[] = {{Primitive::Sphere, "sp
 const std::pair<uint32_t, const char*> kOffsets[] = {{RT_OFFSET_FIXED, "fixed"},
                                                      {RT_OFFSET_NORMAL, "normal"},
                                                      {RT_OFFSET_SCALED, "scaled"},
-                                                     {RT_OFFSET_WACHTER_BINDER, "wachter-binder"}};
+                                                     {RT_OFFSET_WACHTER_BINDER, "wachter-binder"},
+                                                     {RT_OFFSET_ERROR_BOUNDS, "error-bounds"}};
 const std::pair<uint32_t, const char*> kSecondaries[] = {{SPAWN_SECONDARY_SHADOW, "shadow"},
                                                          {SPAWN_SECONDARY_REFLECTION, "reflection"}};
 
@@ -192,13 +193,10 @@ TEST(SpawnSweep, DefaultOffsetHasNoAcneAndNoLeaks) {
                         }
                         record(acne);
                         record(leak);
-                        // The issue's bar is 0 acne and 0 leaks over the whole range. Wächter-Binder
-                        // misses it in two measured places, asserted here only outside them and
-                        // reported in docs/stability/README_SECTION.md: leaks at |p| = 1e-3, where
-                        // its origin-region step 1/65536 exceeds the 2.5e-6 gap, and acne at
-                        // 89.9° grazing on curved surfaces. The fix is an error-bound offset.
-                        bool knownMiss = m < 5e-3 || angle > 89.5;
-                        if (offset == RT_OFFSET_WACHTER_BINDER && !knownMiss) {
+                        // The issue's bar for the default offset: 0 acne and 0 leaks over the
+                        // whole range. The other methods' failure points are only reported
+                        // (docs/stability/README_SECTION.md).
+                        if (offset == RT_OFFSET_ERROR_BOUNDS) {
                             EXPECT_EQ(acne.failures, 0u) << "acne: " << suffix << " |p| " << m;
                             EXPECT_EQ(leak.failures, 0u) << "leaks: " << suffix << " |p| " << m;
                         }
