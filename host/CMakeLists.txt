@@ -4,7 +4,7 @@ add_library(rt_gpu STATIC gpu/gpu_scene.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
-add_library(rt_image STATIC image/image.cpp)
+add_library(rt_image STATIC image/image.cpp image/aov_files.cpp)
 target_include_directories(rt_image PUBLIC image)
 target_link_libraries(rt_image PRIVATE PkgConfig::OIIO rt_warnings)
 
@@ -12,9 +12,9 @@ add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp
 target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image PRIVATE rt_shaders rt_warnings)
 
-add_library(rt_cli STATIC cli/render_report.cpp)
+add_library(rt_cli STATIC cli/render_report.cpp cli/progress.cpp cli/render_window.cpp cli/scene_info.cpp)
 target_include_directories(rt_cli PUBLIC cli)
-target_link_libraries(rt_cli PUBLIC rt_vk PRIVATE nlohmann_json::nlohmann_json rt_warnings)
+target_link_libraries(rt_cli PUBLIC rt_vk rt_scene PRIVATE nlohmann_json::nlohmann_json rt_warnings)
 
 add_executable(raytrace main.cpp)
 target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)

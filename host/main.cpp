@@ -11,13 +11,17 @@
 
 #include <CLI/CLI.hpp>
 
+#include "aov_files.h"
 #include "check.h"
 #include "context.h"
 #include "gpu_scene.h"
 #include "image.h"
 #include "methods.h"
+#include "progress.h"
 #include "render_report.h"
+#include "render_window.h"
 #include "renderer.h"
+#include "scene_info.h"
 #include "scene_loader.h"
 
 namespace {
@@ -51,6 +55,8 @@ struct RenderArgs {
     bool quiet = false;
     bool stats = false;
     std::string statsJson;
+    std::vector<std::string> aovs;
+    std::string region, tile;
 };
 
 // The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
@@ -58,6 +64,18 @@ std::string devicePreference(const std::string& flag) {
     if (!flag.empty()) return flag;
     const char* env = std::getenv("RAYTRACE_DEVICE");
     return env ? env : "";
+}
+
+// A preference no device matches is the user's mistake, found before
+// rendering: reported like a usage error rather than a device failure.
+std::optional<std::string> unmatchedDevicePreference(const std::string& preference) {
+    if (preference.empty()) return std::nullopt;
+    VkInstance instance = rt::vk::createInstance(false, nullptr);
+    std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
+    vkDestroyInstance(instance, nullptr);
+    std::string reason;
+    if (rt::vk::chooseDevice(devices, preference, reason)) return std::nullopt;
+    return reason + " (see raytrace devices)";
 }
 
 bool validationRequested() {
@@ -78,13 +96,25 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
     if (a.epsilon) scene.methods.epsilon = *a.epsilon;
 }
 
+// The scene file as messages name it.
+std::string sceneName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+// The window to render: --region, --tile or the whole image.
+std::optional<rt::vk::Region> renderWindow(const RenderArgs& a, const rt::Scene& scene, std::string& error) {
+    uint32_t width = uint32_t(scene.render.width), height = uint32_t(scene.render.height);
+    if (!a.region.empty()) return rt::parseRegion(a.region, width, height, error);
+    if (!a.tile.empty()) return rt::parseTile(a.tile, width, height, error);
+    return rt::vk::Region{0, 0, width, height};
+}
+
 int runRender(const RenderArgs& a) {
     auto start = Clock::now();
     rt::RenderReport report;
-    report.sceneFile = a.scene;
+    report.sceneFile = sceneName(a.scene);
     report.outputFile = a.output;
+    const rt::AovSelection aovs = rt::aovSelection(a.aovs);
 
-    // 1. Everything that can be checked before rendering: output path, scene.
+    // 1. Everything that can be checked before rendering: output path, scene, window, device name.
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
     rt::LoadedScene loaded;
     try {
@@ -99,44 +129,64 @@ int runRender(const RenderArgs& a) {
     if (uint64_t(scene.render.width) * uint64_t(scene.render.height) > (1ull << 28))
         return fail(kExitUsage, "image of " + std::to_string(scene.render.width) + "x" +
                                     std::to_string(scene.render.height) + " exceeds 268435456 pixels");
+    std::string windowError;
+    std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
+    if (!window) return fail(kExitUsage, windowError);
+    const std::string preference = devicePreference(a.device);
+    try {
+        if (auto unmatched = unmatchedDevicePreference(preference)) return fail(kExitUsage, *unmatched);
+    } catch (const std::exception& e) {
+        return fail(kExitRuntime, e.what());
+    }
     report.times.load = secondsSince(start);
 
     // 2. Scene -> GPU arrays and specialization constants.
     auto phase = Clock::now();
     rt::PackOptions packOptions;
     packOptions.countRays = a.stats || !a.statsJson.empty();
+    packOptions.writeAovs = aovs.any();
     rt::GpuScene gpuScene = rt::packScene(scene, packOptions);
-    report.width = gpuScene.width;
-    report.height = gpuScene.height;
+    report.width = window->width();
+    report.height = window->height();
+    report.fullWidth = gpuScene.width;
+    report.fullHeight = gpuScene.height;
+    report.region = *window;
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
+    rt::Progress progress = rt::startProgress(a.quiet);
     try {
         phase = Clock::now();
-        ctx = rt::vk::createContext({devicePreference(a.device), validationRequested()});
+        ctx = rt::vk::createContext({preference, validationRequested()});
         report.times.device = secondsSince(phase);
         report.device = &ctx.info;
 
         rt::vk::RenderOptions options;
+        options.region = *window;
         options.cancel = &gCancel;
+        options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
-        rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats);
+        rt::AovImages aovImages;
+        rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
+        rt::finishProgress(progress);
 
         phase = Clock::now();
         rt::WriteOptions writeOptions;
         writeOptions.jpegQuality = a.quality;
         writeOptions.exrHalf = a.exrHalf;
         writeOptions.software = kVersion;
-        writeOptions.description = "scene " + a.scene;
-        rt::writeImage(a.output, image, writeOptions);
+        writeOptions.description = rt::imageDescription(report, secondsSince(start));
+        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions);
         report.times.write = secondsSince(phase);
     } catch (const rt::vk::RenderCancelled&) {
+        rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);
         return fail(kExitInterrupted, "interrupted; no image written");
     } catch (const std::exception& e) {
+        rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);
         return fail(kExitRuntime, e.what());
     }
@@ -155,6 +205,20 @@ int runRender(const RenderArgs& a) {
     if (validationMessages > 0)
         code = fail(kExitRuntime, "Vulkan validation reported " + std::to_string(validationMessages) + " message(s)");
     return code;
+}
+
+// validate and info: load and check a scene, no device needed.
+int runSceneCommand(const std::string& file, bool info) {
+    rt::LoadedScene loaded;
+    try {
+        loaded = rt::loadSceneFile(file);
+    } catch (const rt::SceneError& e) {
+        return fail(kExitUsage, e.what());
+    }
+    for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
+    if (info) std::cout << rt::sceneInfoText(sceneName(file), loaded.scene);
+    else std::cout << sceneName(file) << ": ok" << (loaded.warnings.empty() ? "" : " (with warnings)") << "\n";
+    return kExitOk;
 }
 
 int runDevices() {
@@ -189,7 +253,7 @@ int main(int argc, char** argv) {
 
     RenderArgs r;
     CLI::App* render = app.add_subcommand("render", "Render a scene file to an image");
-    render->add_option("scene", r.scene, "Scene file (JSON, version 1)")->required();
+    render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
     render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
         ->required();
     render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
@@ -208,8 +272,19 @@ int main(int argc, char** argv) {
     render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
     render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
     render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");
+    render->add_option("--aov", r.aovs, "Extra float32 passes: depth,normal,albedo (EXR channels, else NAME.<aov>.exr)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(rt::aovNames()));
+    CLI::Option* region = render->add_option("--region", r.region, "Render only pixels x0,y0,x1,y1 (x1, y1 exclusive)");
+    render->add_option("--tile", r.tile, "Render band i of n horizontal bands, i/n with i from 0 (top)")
+        ->excludes(region);
 
     app.add_subcommand("devices", "List Vulkan devices and whether the renderer can use them");
+    std::string sceneFile;
+    CLI::App* validate = app.add_subcommand("validate", "Check a scene file without rendering (exit 0 and \"ok\", or 2)");
+    validate->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
+    CLI::App* info = app.add_subcommand("info", "Print a scene's primitive, light and material counts and bounds");
+    info->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
 
     try {
         app.parse(argc, argv);
@@ -223,5 +298,7 @@ int main(int argc, char** argv) {
         return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
     }
     if (render->parsed()) return runRender(r);
+    if (validate->parsed()) return runSceneCommand(sceneFile, false);
+    if (info->parsed()) return runSceneCommand(sceneFile, true);
     return runDevices();
 }

@@ -24,7 +24,8 @@ using uint = uint32_t;
 #define RT_BINDING_LIGHTS 5     // readonly GpuLight[]
 #define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
 #define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
-#define RT_BINDING_COUNT 8
+#define RT_BINDING_AOVS 8       // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
+#define RT_BINDING_COUNT 9
 
 // Specialization constant ids. The host derives every value from the scene,
 // so each scene gets a kernel that contains only what it uses.
@@ -38,7 +39,8 @@ using uint = uint32_t;
 #define RT_SPEC_CYLINDER_METHOD 7  // RT_CYLINDER_*
 #define RT_SPEC_OFFSET_METHOD 8    // RT_OFFSET_*
 #define RT_SPEC_COUNT_RAYS 9       // 1: accumulate RayCounters
-#define RT_SPEC_COUNT 10
+#define RT_SPEC_WRITE_AOVS 10      // 1: write the primary hit's AOVs to RT_BINDING_AOVS
+#define RT_SPEC_COUNT 11
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
 #define RT_TRIANGLE_CRAMER 0
@@ -125,6 +127,13 @@ struct RayCounters {
     uint reflection;
     uint pad0;
 };
+
+// Arbitrary output variables of the primary hit, RT_AOV_VEC4S vec4 per pixel:
+// [0] = (unit geometric normal facing the eye, Euclidean eye distance),
+// [1] = (albedo kd, 0). All zero where the primary ray hits nothing.
+#define RT_AOV_VEC4S 2
+#define RT_AOV_NORMAL_DEPTH 0
+#define RT_AOV_ALBEDO 1
 
 #ifdef __cplusplus
 }  // namespace rt::gpu

@@ -28,6 +28,7 @@ layout(constant_id = RT_SPEC_SPHERE_METHOD) const uint SPHERE_METHOD = RT_SPHERE
 layout(constant_id = RT_SPEC_CYLINDER_METHOD) const uint CYLINDER_METHOD = RT_CYLINDER_ROBUST;
 layout(constant_id = RT_SPEC_OFFSET_METHOD) const uint OFFSET_METHOD = RT_OFFSET_WACHTER_BINDER;
 layout(constant_id = RT_SPEC_COUNT_RAYS) const uint COUNT_RAYS = 0;
+layout(constant_id = RT_SPEC_WRITE_AOVS) const uint WRITE_AOVS = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
 layout(std430, binding = RT_BINDING_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
@@ -37,6 +38,7 @@ layout(std430, binding = RT_BINDING_MATERIALS) readonly buffer MaterialBlock { G
 layout(std430, binding = RT_BINDING_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
 layout(std430, binding = RT_BINDING_OUTPUT) writeonly buffer OutputBlock { vec4 pixels[]; };
 layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters counters; };
+layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
 
 const uint KIND_NONE = 0;
@@ -160,6 +162,11 @@ void main() {
         ray.dir = rvec3(primaryRayDirection(pixel, frame.imageSize.xy, frame.forward.xyz,
                                             frame.rightScaled.xyz, frame.upScaled.xyz));
         primaryRays = 1;
+        uint pixelIndex = local.y * tile.size.x + local.x;
+        if (WRITE_AOVS != 0) {
+            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
+            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(0.0);
+        }
         vec3 color = vec3(0.0);
         vec3 throughput = vec3(1.0);
         for (uint depth = 0; depth <= MAX_DEPTH; ++depth) {
@@ -175,6 +182,11 @@ void main() {
             GpuMaterial m = materials[surface.material];
             vec3 nf = vec3(n);
             vec3 v = -normalize(vec3(ray.dir));
+            if (WRITE_AOVS != 0 && depth == 0) {
+                float eyeDistance = float(distance(p, rvec3(frame.eye.xyz)));
+                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(nf, eyeDistance);
+                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(m.kdReflectivity.rgb, 0.0);
+            }
 
             vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
             for (uint li = 0; li < LIGHT_COUNT; ++li) {
@@ -201,7 +213,7 @@ void main() {
             ray.dir = r;
             ++reflectionRays;
         }
-        pixels[local.y * tile.size.x + local.x] = vec4(color, 1.0);
+        pixels[pixelIndex] = vec4(color, 1.0);
     }
 
     if (COUNT_RAYS != 0) {

@@ -20,10 +20,27 @@ double mraysPerSecond(const vk::RenderStats& s) {
     return s.gpuSeconds > 0 ? double(s.totalRays()) / s.gpuSeconds / 1e6 : 0.0;
 }
 
+std::string sizeText(uint32_t width, uint32_t height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// "64x32" or, for a window, "64x32 (region 0,16,64,48 of 64x64)".
+std::string imageText(const RenderReport& r) {
+    std::string text = sizeText(r.width, r.height);
+    if (r.width != r.fullWidth || r.height != r.fullHeight)
+        text += " (region " + std::to_string(r.region.x0) + "," + std::to_string(r.region.y0) + "," +
+                std::to_string(r.region.x1) + "," + std::to_string(r.region.y1) + " of " +
+                sizeText(r.fullWidth, r.fullHeight) + ")";
+    return text;
+}
+
 }  // namespace
 
+std::string imageDescription(const RenderReport& r, double renderSeconds) {
+    return "raytrace render of " + r.sceneFile + ", " + imageText(r) + ", " + format("%.3f", renderSeconds) +
+           " s on " + r.device->name;
+}
+
 std::string summaryLine(const RenderReport& r) {
-    return "rendered " + std::to_string(r.width) + "x" + std::to_string(r.height) + " in " +
+    return "rendered " + imageText(r) + " in " +
            format("%.3f", r.times.total) + " s on " + r.device->name + " -> " + r.outputFile;
 }
 
@@ -31,7 +48,7 @@ std::string statsText(const RenderReport& r) {
     const vk::RenderStats& s = r.stats;
     std::ostringstream os;
     os << "scene          " << r.sceneFile << "\n"
-       << "image          " << r.width << "x" << r.height << " -> " << r.outputFile << "\n"
+       << "image          " << imageText(r) << " -> " << r.outputFile << "\n"
        << "device         " << r.device->name << " (" << vk::deviceTypeName(r.device->type) << ", "
        << r.device->driver << ")\n"
        << "specialized    " << r.specialization << "\n"
@@ -55,6 +72,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["output"] = r.outputFile;
     j["width"] = r.width;
     j["height"] = r.height;
+    j["region"] = {r.region.x0, r.region.y0, r.region.x1, r.region.y1};
     j["device"] = r.device->name;
     j["specialization"] = r.specialization;
     j["rays"] = {{"primary", s.primaryRays},

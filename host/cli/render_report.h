@@ -18,7 +18,9 @@ struct PhaseTimes {
 struct RenderReport {
     std::string sceneFile;
     std::string outputFile;
-    uint32_t width = 0, height = 0;
+    uint32_t width = 0, height = 0;          // of the rendered window
+    uint32_t fullWidth = 0, fullHeight = 0;  // of the whole image
+    vk::Region region;
     const vk::DeviceInfo* device = nullptr;
     std::string specialization;
     vk::RenderStats stats;
@@ -27,6 +29,8 @@ struct RenderReport {
 
 std::string summaryLine(const RenderReport& report);
 std::string statsText(const RenderReport& report);
+// The image's description metadata: scene, window, device and render time.
+std::string imageDescription(const RenderReport& report, double renderSeconds);
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
 
 }  // namespace rt

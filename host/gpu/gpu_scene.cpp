@@ -92,6 +92,7 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     spec[RT_SPEC_CYLINDER_METHOD] = uint32_t(scene.methods.cylinder);
     spec[RT_SPEC_OFFSET_METHOD] = uint32_t(scene.methods.offset);
     spec[RT_SPEC_COUNT_RAYS] = options.countRays ? 1u : 0u;
+    spec[RT_SPEC_WRITE_AOVS] = options.writeAovs ? 1u : 0u;
     return out;
 }
 

@@ -28,6 +28,7 @@ struct GpuScene {
 
 struct PackOptions {
     bool countRays = false;
+    bool writeAovs = false;  // depth, normal and albedo of the primary hit
 };
 
 GpuScene packScene(const Scene& scene, const PackOptions& options);

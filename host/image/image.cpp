@@ -70,61 +70,121 @@ std::optional<std::string> checkOutputPath(const std::filesystem::path& path) {
     return std::nullopt;
 }
 
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
-    namespace fs = std::filesystem;
-    if (!isSupportedOutputExtension(path))
-        throw ImageError(path.string() + ": unsupported output extension");
-    const bool floatOut = isFloatFormat(path);
-    const std::string ext = lowerExtension(path);
-    const int channels = 3;
+ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+    ImageFile file;
+    file.path = path;
+    file.width = image.width;
+    file.height = image.height;
+    Storage storage = !isFloatFormat(path)                                 ? Storage::Srgb8
+                      : options.exrHalf && lowerExtension(path) == ".exr" ? Storage::Half
+                                                                           : Storage::Float;
+    appendChannels(file, image, {"R", "G", "B"}, {0, 1, 2}, storage);
+    return file;
+}
 
-    OIIO::TypeDesc type = floatOut ? (options.exrHalf && ext == ".exr" ? OIIO::TypeDesc::HALF
-                                                                       : OIIO::TypeDesc::FLOAT)
-                                   : OIIO::TypeDesc::UINT8;
-    OIIO::ImageSpec spec(int(image.width), int(image.height), channels, type);
+void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
+                    const std::vector<int>& components, Storage storage) {
+    const size_t pixels = size_t(file.width) * file.height;
+    const size_t oldCount = file.channels.size(), newCount = oldCount + names.size();
+    std::vector<float> values(pixels * newCount);
+    for (size_t i = 0; i < pixels; ++i) {
+        for (size_t c = 0; c < oldCount; ++c) values[i * newCount + c] = file.values[i * oldCount + c];
+        for (size_t c = 0; c < names.size(); ++c)
+            values[i * newCount + oldCount + c] = source.rgba[i * 4 + size_t(components[c])];
+    }
+    file.values = std::move(values);
+    file.channels.insert(file.channels.end(), names.begin(), names.end());
+    file.storage.insert(file.storage.end(), names.size(), storage);
+}
+
+namespace {
+
+OIIO::TypeDesc typeOf(Storage storage) {
+    switch (storage) {
+    case Storage::Srgb8: return OIIO::TypeDesc::UINT8;
+    case Storage::Half: return OIIO::TypeDesc::HALF;
+    case Storage::Float: break;
+    }
+    return OIIO::TypeDesc::FLOAT;
+}
+
+std::filesystem::path temporaryPath(const std::filesystem::path& path) {
+    std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
+    std::string name = ".";
+    name += path.stem().string();
+    name += ".tmp";
+    name += std::to_string(::getpid());
+    name += lowerExtension(path);
+    return dir / name;
+}
+
+// Writes `file` to `temp` and syncs it; returns an error message, empty on success.
+std::string writeTemporary(const ImageFile& file, const std::filesystem::path& temp, const WriteOptions& options) {
+    const bool eightBit = !isFloatFormat(file.path);
+    const int channels = int(file.channels.size());
+    OIIO::ImageSpec spec(int(file.width), int(file.height), channels, typeOf(file.storage[0]));
+    spec.channelnames = file.channels;
+    bool mixed = std::any_of(file.storage.begin(), file.storage.end(),
+                             [&](Storage st) { return st != file.storage[0]; });
+    if (mixed)
+        for (Storage st : file.storage) spec.channelformats.push_back(typeOf(st));
     if (!options.software.empty()) spec.attribute("Software", options.software);
     if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
+    std::string ext = lowerExtension(file.path);
     if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
-    if (!floatOut) spec.attribute("oiio:ColorSpace", "sRGB");
-    else spec.attribute("oiio:ColorSpace", "linear");
+    spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
 
-    const size_t pixels = size_t(image.width) * image.height;
-    std::vector<float> rgbFloat;
-    std::vector<uint8_t> rgb8;
-    const void* data = nullptr;
-    if (floatOut) {
-        rgbFloat.resize(pixels * channels);
-        for (size_t i = 0; i < pixels; ++i)
-            for (int c = 0; c < channels; ++c) rgbFloat[i * channels + c] = image.rgba[i * 4 + c];
-        data = rgbFloat.data();
-    } else {
-        rgb8.resize(pixels * channels);
-        for (size_t i = 0; i < pixels; ++i)
-            for (int c = 0; c < channels; ++c) rgb8[i * channels + c] = encodeSrgb8(image.rgba[i * 4 + c]);
-        data = rgb8.data();
+    std::vector<uint8_t> encoded;
+    const void* data = file.values.data();
+    OIIO::TypeDesc dataType = OIIO::TypeDesc::FLOAT;
+    if (eightBit) {
+        encoded.resize(file.values.size());
+        std::transform(file.values.begin(), file.values.end(), encoded.begin(), encodeSrgb8);
+        data = encoded.data();
+        dataType = OIIO::TypeDesc::UINT8;
     }
-
-    fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    fs::path temp = dir / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
-    auto fail = [&](const std::string& why) {
-        std::error_code ec;
-        fs::remove(temp, ec);
-        throw ImageError(path.string() + ": " + why);
-    };
     auto out = OIIO::ImageOutput::create(temp.string());
-    if (!out) fail("cannot create an image writer: " + OIIO::geterror());
-    if (!out->open(temp.string(), spec)) fail("cannot open for writing: " + out->geterror());
-    OIIO::TypeDesc dataType = floatOut ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+    if (!out) return "cannot create an image writer: " + OIIO::geterror();
+    if (!out->open(temp.string(), spec)) return "cannot open for writing: " + out->geterror();
     if (!out->write_image(dataType, data)) {
         std::string err = out->geterror();
         out->close();
-        fail("write failed: " + err);
+        return "write failed: " + err;
     }
-    if (!out->close()) fail("write failed while closing: " + out->geterror());
+    if (!out->close()) return "write failed while closing: " + out->geterror();
     syncFile(temp);
-    std::error_code ec;
-    fs::rename(temp, path, ec);
-    if (ec) fail("cannot move the finished image into place: " + ec.message());
+    return {};
+}
+
+}  // namespace
+
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> temps;
+    auto fail = [&](const fs::path& path, const std::string& why) {
+        std::error_code ec;
+        for (const fs::path& t : temps) fs::remove(t, ec);
+        throw ImageError(path.string() + ": " + why);
+    };
+    for (const ImageFile& file : files) {
+        if (!isSupportedOutputExtension(file.path)) fail(file.path, "unsupported output extension");
+        temps.push_back(temporaryPath(file.path));
+        std::string error = writeTemporary(file, temps.back(), options);
+        if (!error.empty()) fail(file.path, error);
+    }
+    for (size_t i = 0; i < files.size(); ++i) {
+        std::error_code ec;
+        fs::rename(temps[i], files[i].path, ec);
+        if (ec) {
+            temps.erase(temps.begin(), temps.begin() + std::ptrdiff_t(i));
+            fail(files[i].path, "cannot move the finished image into place: " + ec.message());
+        }
+    }
+}
+
+void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+    writeImageFiles({colorFile(path, image, options)}, options);
 }
 
 }  // namespace rt

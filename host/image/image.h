@@ -32,10 +32,32 @@ float decodeSrgb8(uint8_t encoded);
 
 struct WriteOptions {
     int jpegQuality = 95;
-    bool exrHalf = false;  // EXR channels as half instead of float32
+    bool exrHalf = false;  // EXR colour channels as half instead of float32 (AOVs stay float32)
     std::string software;  // written as metadata where the format has a place for it
     std::string description;
 };
+
+// How a channel is stored: 8-bit sRGB-encoded, or linear half / float32.
+enum class Storage { Srgb8, Half, Float };
+
+// One output file: named channels interleaved as linear floats, each with its
+// storage. 8-bit formats hold only Srgb8 channels.
+struct ImageFile {
+    std::filesystem::path path;
+    uint32_t width = 0, height = 0;
+    std::vector<std::string> channels;
+    std::vector<Storage> storage;  // one per channel
+    std::vector<float> values;     // width * height * channels.size()
+};
+
+// The colour file for `path`: RGB, Srgb8 for 8-bit formats, else float32 (or
+// half for .exr with options.exrHalf).
+ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
+
+// Appends channels to `file`, taking `components` (indices into the RGBA of
+// `source`) from every pixel.
+void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
+                    const std::vector<int>& components, Storage storage);
 
 // The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
 // linear float for exr/hdr.
@@ -50,5 +72,9 @@ std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
 // renamed over the target, so the target is either the old file or the whole
 // new image. Throws ImageError naming the path.
 void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
+
+// Writes several files all or none: every file goes to a synced temporary
+// first; only when all of them are complete are they renamed into place.
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options);
 
 }  // namespace rt

@@ -36,6 +36,7 @@ Buffer uploadArray(const Context& ctx, const std::vector<T>& items) {
 struct Slot {
     Buffer output;
     Buffer counters;
+    Buffer aovs;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     bool pending = false;
@@ -60,6 +61,7 @@ struct Resources {
             if (s.fence) vkDestroyFence(ctx.device, s.fence, nullptr);
             destroyBuffer(ctx, s.output);
             destroyBuffer(ctx, s.counters);
+            destroyBuffer(ctx, s.aovs);
         }
         if (queries) vkDestroyQueryPool(ctx.device, queries, nullptr);
         if (pool) vkDestroyCommandPool(ctx.device, pool, nullptr);
@@ -79,7 +81,8 @@ std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precis
     return ctx.float64Enabled ? spirv::raytrace_f32_fp64() : spirv::raytrace_f32();
 }
 
-Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats) {
+Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
+             AovImages* aovs) {
     Region region = options.region;
     if (region.x1 == 0) region = {0, 0, scene.width, scene.height};
     if (region.x0 >= region.x1 || region.y0 >= region.y1 || region.x1 > scene.width || region.y1 > scene.height)
@@ -115,6 +118,9 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     uint32_t tileRows = std::clamp<uint32_t>(maxPixels / region.width(), 1, region.height());
     uint32_t tileCount = (region.height() + tileRows - 1) / tileRows;
     VkDeviceSize outputSize = VkDeviceSize(tileRows) * region.width() * sizeof(float[4]);
+    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    // Without AOVs the binding still needs a buffer; one vec4 does.
+    VkDeviceSize aovSize = writeAovs ? outputSize * RT_AOV_VEC4S : sizeof(float[4]);
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -131,6 +137,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         s.output = createBuffer(ctx, outputSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback);
         s.counters = createBuffer(ctx, sizeof(gpu::RayCounters), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                   BufferUse::Readback);
+        s.aovs = createBuffer(ctx, aovSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback);
         VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
         alloc.commandPool = res.pool;
         alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -140,6 +147,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         for (uint32_t b = 0; b <= RT_BINDING_LIGHTS; ++b) bindBuffer(ctx, res.kernel, set, b, res.buffers[b]);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_OUTPUT, s.output);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_COUNTERS, s.counters);
+        bindBuffer(ctx, res.kernel, set, RT_BINDING_AOVS, s.aovs);
         VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         RT_VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &s.fence));
     }
@@ -148,6 +156,13 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     image.width = region.width();
     image.height = region.height();
     image.rgba.resize(size_t(image.width) * image.height * 4);
+    if (aovs && writeAovs) {
+        for (Image* aov : {&aovs->normalDepth, &aovs->albedo}) {
+            aov->width = image.width;
+            aov->height = image.height;
+            aov->rgba.assign(image.rgba.size(), 0.0f);
+        }
+    }
 
     auto collect = [&](uint32_t slotIndex) {
         Slot& s = res.slots[slotIndex];
@@ -160,6 +175,18 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             uint32_t y = s.tile.origin.y - region.y0 + row;
             std::memcpy(image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
                         size_t(s.tile.size.x) * sizeof(float[4]));
+        }
+        if (aovs && writeAovs) {
+            invalidateForHost(ctx, s.aovs);
+            const float* aovSrc = static_cast<const float*>(s.aovs.mapped);
+            for (uint32_t row = 0; row < s.tile.size.y; ++row) {
+                uint32_t y = s.tile.origin.y - region.y0 + row;
+                for (uint32_t x = 0; x < s.tile.size.x; ++x) {
+                    const float* texel = aovSrc + (size_t(row) * s.tile.size.x + x) * RT_AOV_VEC4S * 4;
+                    std::memcpy(aovs->normalDepth.pixel(x, y), texel + RT_AOV_NORMAL_DEPTH * 4, sizeof(float[4]));
+                    std::memcpy(aovs->albedo.pixel(x, y), texel + RT_AOV_ALBEDO * 4, sizeof(float[4]));
+                }
+            }
         }
         invalidateForHost(ctx, s.counters);
         const auto* counters = static_cast<const gpu::RayCounters*>(s.counters.mapped);

@@ -10,6 +10,7 @@
 
 #include "context.h"
 #include "gpu_scene.h"
+#include "aov_files.h"
 #include "image.h"
 
 namespace rt::vk {
@@ -48,6 +49,9 @@ public:
 // The SPIR-V variant for a precision on this device; throws if unavailable.
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
 
-Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats);
+// Renders options.region (default: the whole image). When the scene was packed
+// with writeAovs, `aovs` (if given) receives the region's AOVs as well.
+Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
+             AovImages* aovs = nullptr);
 
 }  // namespace rt::vk
