@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(scene)
+add_subdirectory(cli)
 
 rt_embed_shaders(rt_test_shaders
   SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/kernels"

@@ -1,0 +1,141 @@
+// The CLI's conveniences through the real binary: scenes on stdin, validate,
+// info, devices and device choice, progress output and --quiet.
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace rt::test {
+namespace {
+
+const char* kSmallScene = R"({"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 1]},
+  "render": {"width": 16, "height": 12},
+  "lights": [{"type": "point", "position": [0, 5, 0]}],
+  "materials": {"m": {"kd": [0.8, 0.1, 0.1]}},
+  "objects": [{"type": "sphere", "center": [0, 0, 10], "radius": 2, "material": "m"}]})";
+
+// Known bounds: sphere [0.5,1.5]x[1.5,2.5]x[2.5,3.5]; triangle reaching x = -4
+// and z = 7; a y-axis cylinder of radius 1 from y = -2 to y = 0 at x = z = 0
+// (its caps reach x, z = +-1).
+const char* kBoundsScene = R"({"camera": {"eye": [0, 0, -10], "look_at": [0, 0, 0]},
+  "lights": [{"type": "point", "position": [0, 5, 0]}, {"type": "point", "position": [0, 5, 1]}],
+  "materials": {"a": {}, "b": {}, "c": {}},
+  "objects": [
+    {"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "material": "a"},
+    {"type": "triangle", "vertices": [[-4, 0, 0], [0, 1, 7], [1, 0, 0]], "material": "b"},
+    {"type": "cylinder", "base": [0, -2, 0], "top": [0, 0, 0], "radius": 1, "material": "c"}]})";
+
+TEST(CliCommands, RenderReadsTheSceneFromStdin) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    CliResult fromStdin = runRaytrace({"render", "-", "-o", "stdin.exr", "-q"}, dir.path, "", dir.path / "scene.json");
+    ASSERT_EQ(fromStdin.exitCode, 0) << fromStdin.err;
+    ASSERT_EQ(runRaytrace({"render", "scene.json", "-o", "file.exr", "-q"}, dir.path).exitCode, 0);
+    EXPECT_EQ(readImage(dir.path / "stdin.exr").values, readImage(dir.path / "file.exr").values);
+}
+
+TEST(CliCommands, ValidateSaysOkWithoutRendering) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    CliResult r = runRaytrace({"validate", "scene.json"}, dir.path);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out, "scene.json: ok\n");
+}
+
+TEST(CliCommands, ValidateReportsTheProblemAndExits2) {
+    TempDir dir;
+    writeText(dir.path / "bad.json", R"({"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 1]}, "objects": [],
+      "render": {"widht": 10}})");
+    CliResult r = runRaytrace({"validate", "bad.json"}, dir.path);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(r.err.rfind("error: bad.json", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("width"), std::string::npos) << "no suggestion: " << r.err;
+}
+
+TEST(CliCommands, ValidateReadsStdin) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    CliResult r = runRaytrace({"validate", "-"}, dir.path, "", dir.path / "scene.json");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out, "<stdin>: ok\n");
+}
+
+TEST(CliCommands, InfoCountsPrimitivesAndBoundsTheGeometry) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kBoundsScene);
+    CliResult r = runRaytrace({"info", "scene.json"}, dir.path);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* line : {"spheres    1\n", "triangles  1\n", "cylinders  1\n", "lights     2\n",
+                             "materials  3\n", "bounds     min [-4, -2, -1], max [1.5, 2.5, 7]\n"})
+        EXPECT_NE(r.out.find(line), std::string::npos) << "missing " << line << " in\n" << r.out;
+}
+
+TEST(CliCommands, DevicesListsLavapipeWithTypeDriverVersionAndUsability) {
+    TempDir dir;
+    CliResult r = runRaytrace({"devices"}, dir.path);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* text : {"llvmpipe", "type:    CPU", "driver:", "vulkan:  1.", "usable:  yes"})
+        EXPECT_NE(r.out.find(text), std::string::npos) << "missing " << text << " in\n" << r.out;
+}
+
+TEST(CliCommands, DeviceByIndexNameAndEnvironment) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    for (const std::string& pref : {"0", "llvmpipe", "LLVMPIPE"}) {
+        CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--device", pref}, dir.path);
+        EXPECT_EQ(r.exitCode, 0) << pref << ": " << r.err;
+        EXPECT_NE(r.err.find("on llvmpipe"), std::string::npos) << r.err;
+    }
+    CliResult env = runRaytrace({"render", "scene.json", "-o", "env.png"}, dir.path, "RAYTRACE_DEVICE=llvmpipe");
+    EXPECT_EQ(env.exitCode, 0) << env.err;
+}
+
+TEST(CliCommands, UnmatchedDeviceIsAUsageErrorNamingTheDevices) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    for (const std::string& prefix : {std::string(""), std::string("RAYTRACE_DEVICE=no-such-gpu")}) {
+        std::vector<std::string> args = {"render", "scene.json", "-o", "out.png"};
+        if (prefix.empty()) args.insert(args.end(), {"--device", "no-such-gpu"});
+        CliResult r = runRaytrace(args, dir.path, prefix);
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_EQ(r.err.rfind("error: no device matches \"no-such-gpu\"", 0), 0u) << r.err;
+        EXPECT_NE(r.err.find("llvmpipe"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir.path / "out.png"));
+    }
+    CliResult index = runRaytrace({"render", "scene.json", "-o", "out.png", "--device", "7"}, dir.path);
+    EXPECT_EQ(index.exitCode, 2) << index.err;
+}
+
+TEST(CliCommands, QuietPrintsNothing) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kSmallScene);
+    CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--quiet"}, dir.path);
+    EXPECT_EQ(r.exitCode, 0);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "");
+}
+
+TEST(CliCommands, NotATerminalGetsNoProgressBarOnlyTheSummary) {
+    TempDir dir;
+    // Long enough (well over the 0.5 s threshold) for a terminal to show the bar.
+    CliResult r = runRaytrace({"render", (scenesDir() / "showcase.json").string(), "-o", "out.png"}, dir.path);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('['), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.rfind("rendered 1920x1080 in ", 0), 0u) << r.err;
+}
+
+TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
+    TempDir dir;
+    // script(1) gives the command a pseudo-terminal; its transcript is our stdout.
+    std::string command = shellQuote(raytraceBinary().string()) + " render " +
+                          shellQuote((scenesDir() / "showcase.json").string()) + " -o out.png";
+    CliResult r = runShell("script -qec " + shellQuote(command) + " /dev/null", dir.path);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("\r["), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("100%"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("elapsed "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ETA "), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace rt::test
