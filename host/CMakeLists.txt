@@ -20,3 +20,16 @@ add_executable(raytrace main.cpp)
 target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 install(TARGETS raytrace RUNTIME DESTINATION bin)
+
+# Help text generated from the binary's own --help, installed as a man page and plain text.
+set(help_outputs "${CMAKE_BINARY_DIR}/raytrace.txt" "${CMAKE_BINARY_DIR}/raytrace.1")
+add_custom_command(OUTPUT ${help_outputs}
+  COMMAND "${CMAKE_COMMAND}" -DRAYTRACE=$<TARGET_FILE:raytrace> -DOUT_DIR=${CMAKE_BINARY_DIR}
+          -DVERSION=${PROJECT_VERSION} -P "${PROJECT_SOURCE_DIR}/cmake/HelpText.cmake"
+  DEPENDS raytrace "${PROJECT_SOURCE_DIR}/cmake/HelpText.cmake"
+  COMMENT "Generating raytrace.1 and raytrace.txt from --help")
+add_custom_target(raytrace_help ALL DEPENDS ${help_outputs})
+install(FILES "${CMAKE_BINARY_DIR}/raytrace.1" DESTINATION share/man/man1)
+install(FILES "${CMAKE_BINARY_DIR}/raytrace.txt" "${PROJECT_SOURCE_DIR}/docs/cli.md"
+              "${PROJECT_SOURCE_DIR}/docs/scene-format.md"
+        DESTINATION share/doc/raytrace)
