@@ -267,8 +267,8 @@ int main(int argc, char** argv) {
     render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
         ->check(CLI::PositiveNumber);
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
-    render->add_option("--quality", r.quality, "JPEG quality")->check(CLI::Range(1, 100));
-    render->add_flag("--exr-half", r.exrHalf, "Write EXR channels as half floats");
+    render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
+    render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
     render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
     render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");

@@ -19,6 +19,10 @@ void include(Bounds& b, const point3& lo, const point3& hi) {
 // world axis i; a finite cylinder's box is the union of its two end disks'
 // boxes (Quilez, "Bounding box of a cylinder", iquilezles.org).
 void includeCylinder(Bounds& b, const Cylinder& c) {
+    if (c.base == c.top) {  // zero length (a warning, not an error): no axis, bound the radius all round
+        include(b, c.base - c.radius, c.base + c.radius);
+        return;
+    }
     vec3 axis = glm::normalize(c.top - c.base);
     vec3 extent = c.radius * glm::sqrt(glm::max(vec3(0.0f), vec3(1.0f) - axis * axis));
     include(b, glm::min(c.base, c.top) - extent, glm::max(c.base, c.top) + extent);
