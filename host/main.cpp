@@ -116,6 +116,8 @@ int runRender(const RenderArgs& a) {
 
     // 1. Everything that can be checked before rendering: output path, scene, window, device name.
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
+    for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
+        if (auto problem = rt::checkOutputPath(sidecar)) return fail(kExitUsage, *problem);
     rt::LoadedScene loaded;
     try {
         loaded = rt::loadSceneFile(a.scene);
@@ -247,7 +249,9 @@ int runDevices() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)"};
+    // A fixed name, so help (and the man page made from it) does not show the build path.
+    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)",
+                 "raytrace"};
     app.set_version_flag("--version", kVersion);
     app.require_subcommand(1, 1);
 

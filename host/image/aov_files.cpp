@@ -20,13 +20,23 @@ ImageFile emptyFile(const std::filesystem::path& path, const Image& like) {
     return file;
 }
 
-// Channel names of each AOV; `prefix` is the layer name in a multi-layer EXR.
-void appendDepth(ImageFile& f, const AovImages& a) { appendChannels(f, a.normalDepth, {"Z"}, {3}, Storage::Float); }
-void appendNormal(ImageFile& f, const AovImages& a, const std::string& prefix) {
-    appendChannels(f, a.normalDepth, {prefix + "X", prefix + "Y", prefix + "Z"}, {0, 1, 2}, Storage::Float);
+std::vector<std::string> selectedAovs(const AovSelection& s) {
+    std::vector<std::string> names;
+    if (s.depth) names.push_back("depth");
+    if (s.normal) names.push_back("normal");
+    if (s.albedo) names.push_back("albedo");
+    return names;
 }
-void appendAlbedo(ImageFile& f, const AovImages& a, const std::string& prefix) {
-    appendChannels(f, a.albedo, {prefix + "R", prefix + "G", prefix + "B"}, {0, 1, 2}, Storage::Float);
+
+// The AOV's channels; `layered` names them as layers inside a colour EXR
+// (N.X, albedo.R) rather than as a sidecar file's own channels (X, R).
+void appendAov(ImageFile& f, const AovImages& a, const std::string& aov, bool layered) {
+    if (aov == "depth") appendChannels(f, a.normalDepth, {"Z"}, {3}, Storage::Float);
+    const std::string normal = layered ? "N." : "", albedo = layered ? "albedo." : "";
+    if (aov == "normal")
+        appendChannels(f, a.normalDepth, {normal + "X", normal + "Y", normal + "Z"}, {0, 1, 2}, Storage::Float);
+    if (aov == "albedo")
+        appendChannels(f, a.albedo, {albedo + "R", albedo + "G", albedo + "B"}, {0, 1, 2}, Storage::Float);
 }
 
 }  // namespace
@@ -50,27 +60,21 @@ std::filesystem::path aovSidecarPath(const std::filesystem::path& output, const 
     return output.parent_path() / (output.stem().string() + "." + aov + ".exr");
 }
 
+std::vector<std::filesystem::path> aovSidecarPaths(const std::filesystem::path& output,
+                                                   const AovSelection& selection) {
+    std::vector<std::filesystem::path> paths;
+    if (isExr(output)) return paths;
+    for (const std::string& aov : selectedAovs(selection)) paths.push_back(aovSidecarPath(output, aov));
+    return paths;
+}
+
 std::vector<ImageFile> outputFiles(const std::filesystem::path& output, const Image& color, const AovImages& aovs,
                                    const AovSelection& selection, const WriteOptions& options) {
     std::vector<ImageFile> files = {colorFile(output, color, options)};
-    if (isExr(output)) {
-        ImageFile& f = files.front();
-        if (selection.depth) appendDepth(f, aovs);
-        if (selection.normal) appendNormal(f, aovs, "N.");
-        if (selection.albedo) appendAlbedo(f, aovs, "albedo.");
-        return files;
-    }
-    if (selection.depth) {
-        files.push_back(emptyFile(aovSidecarPath(output, "depth"), color));
-        appendDepth(files.back(), aovs);
-    }
-    if (selection.normal) {
-        files.push_back(emptyFile(aovSidecarPath(output, "normal"), color));
-        appendNormal(files.back(), aovs, "");
-    }
-    if (selection.albedo) {
-        files.push_back(emptyFile(aovSidecarPath(output, "albedo"), color));
-        appendAlbedo(files.back(), aovs, "");
+    const bool layered = isExr(output);
+    for (const std::string& aov : selectedAovs(selection)) {
+        if (!layered) files.push_back(emptyFile(aovSidecarPath(output, aov), color));
+        appendAov(files.back(), aovs, aov, layered);
     }
     return files;
 }

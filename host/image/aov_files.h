@@ -29,6 +29,8 @@ AovSelection aovSelection(const std::vector<std::string>& names);
 // Where an AOV goes when the image format has no room for it: out.png ->
 // out.depth.exr (channel Z), out.normal.exr (X, Y, Z), out.albedo.exr (R, G, B).
 std::filesystem::path aovSidecarPath(const std::filesystem::path& output, const std::string& aov);
+// The sidecars a render of `output` with `selection` writes (none for .exr).
+std::vector<std::filesystem::path> aovSidecarPaths(const std::filesystem::path& output, const AovSelection& selection);
 
 // Every file one render writes. For .exr: one file, colour R,G,B plus Z,
 // N.X,N.Y,N.Z and albedo.R,albedo.G,albedo.B (OpenEXR layer.channel naming),

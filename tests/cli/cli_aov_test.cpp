@@ -127,6 +127,17 @@ TEST(CliAov, OnlyTheRequestedSidecarsAreWritten) {
     EXPECT_FALSE(std::filesystem::exists(dir.path / "out.albedo.exr"));
 }
 
+TEST(CliAov, UnwritableSidecarStopsTheRenderBeforeAnyFileIsWritten) {
+    TempDir dir;
+    writeText(dir.path / "scene.json", kScene);
+    std::filesystem::create_directory(dir.path / "out.normal.exr");
+    CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--aov", "depth,normal"}, dir.path);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("out.normal.exr: is a directory"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path / "out.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir.path / "out.depth.exr"));
+}
+
 TEST(CliAov, UnknownAovIsAUsageError) {
     TempDir dir;
     writeText(dir.path / "scene.json", kScene);

@@ -80,7 +80,7 @@ TEST(CliCommands, DevicesListsLavapipeWithTypeDriverVersionAndUsability) {
 TEST(CliCommands, DeviceByIndexNameAndEnvironment) {
     TempDir dir;
     writeText(dir.path / "scene.json", kSmallScene);
-    for (const std::string& pref : {"0", "llvmpipe", "LLVMPIPE"}) {
+    for (const char* pref : {"0", "llvmpipe", "LLVMPIPE"}) {
         CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--device", pref}, dir.path);
         EXPECT_EQ(r.exitCode, 0) << pref << ": " << r.err;
         EXPECT_NE(r.err.find("on llvmpipe"), std::string::npos) << r.err;
@@ -127,8 +127,9 @@ TEST(CliCommands, NotATerminalGetsNoProgressBarOnlyTheSummary) {
 TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
     TempDir dir;
     // script(1) gives the command a pseudo-terminal; its transcript is our stdout.
-    std::string command = shellQuote(raytraceBinary().string()) + " render " +
-                          shellQuote((scenesDir() / "showcase.json").string()) + " -o out.png";
+    // Pinned to lavapipe, where this render takes well over the 0.5 s threshold.
+    std::string command = shellWords({raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
+                                      "-o", "out.png", "--device", "llvmpipe"});
     CliResult r = runShell("script -qec " + shellQuote(command) + " /dev/null", dir.path);
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("\r["), std::string::npos) << r.out;
