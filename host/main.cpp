@@ -134,13 +134,13 @@ int runRender(const RenderArgs& a) {
     std::string windowError;
     std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
     if (!window) return fail(kExitUsage, windowError);
+    report.times.load = secondsSince(start);
     const std::string preference = devicePreference(a.device);
     try {
         if (auto unmatched = unmatchedDevicePreference(preference)) return fail(kExitUsage, *unmatched);
     } catch (const std::exception& e) {
         return fail(kExitRuntime, e.what());
     }
-    report.times.load = secondsSince(start);
 
     // 2. Scene -> GPU arrays and specialization constants.
     auto phase = Clock::now();
