@@ -4,9 +4,19 @@ target_link_libraries(test_cli_logic PRIVATE rt_cli GTest::gtest_main rt_warning
 gtest_discover_tests(test_cli_logic)
 
 # Every feature through the real binary, as a user's shell runs it.
-find_program(OIIOTOOL oiiotool REQUIRED)
-find_program(GNU_PARALLEL parallel REQUIRED)
-find_program(SCRIPT_COMMAND script REQUIRED)
+# Tools the farm and terminal tests drive. A missing one fails those tests
+# (never skips them) rather than the whole configure.
+foreach(tool IN ITEMS oiiotool:openimageio-tools parallel:parallel script:bsdutils)
+  string(REPLACE ":" ";" pair "${tool}")
+  list(GET pair 0 program)
+  list(GET pair 1 package)
+  string(TOUPPER "RT_TOOL_${program}" var)
+  find_program(${var} ${program})
+  if(NOT ${var})
+    message(WARNING "${program} not found (Debian package ${package}); the CLI tests that use it will fail")
+    set(${var} "${program}")
+  endif()
+endforeach()
 add_executable(test_cli
   cli_runner.cpp
   cli_stats_test.cpp
@@ -19,8 +29,8 @@ target_link_libraries(test_cli PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_j
 target_compile_definitions(test_cli PRIVATE
   RT_CLI_BINARY="$<TARGET_FILE:raytrace>"
   RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
-  RT_OIIOTOOL="${OIIOTOOL}"
-  RT_GNU_PARALLEL="${GNU_PARALLEL}")
+  RT_OIIOTOOL="${RT_TOOL_OIIOTOOL}"
+  RT_GNU_PARALLEL="${RT_TOOL_PARALLEL}")
 add_dependencies(test_cli raytrace)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
