@@ -27,7 +27,8 @@ using uint = uint32_t;
 #define RT_BINDING_BVH_NODES 8  // readonly GpuBvhNode[] (one dummy node without a BVH)
 #define RT_BINDING_BVH_PRIMS 9  // readonly uint[]: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
 #define RT_BINDING_NORMALS 10   // readonly GpuVertexNormals[] of smooth-shaded triangles
-#define RT_BINDING_COUNT 11
+#define RT_BINDING_AOVS 11      // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
+#define RT_BINDING_COUNT 12
 
 // Specialization constant ids. The host derives every value from the scene,
 // so each scene gets a kernel that contains only what it uses.
@@ -43,7 +44,8 @@ using uint = uint32_t;
 #define RT_SPEC_COUNT_RAYS 9       // 1: accumulate RayCounters
 #define RT_SPEC_USE_BVH 10         // 1: traverse the BVH, 0: loop over every primitive
 #define RT_SPEC_SPECIALIZED 11     // 0: the general kernel, counts and depth read from FrameParams
-#define RT_SPEC_COUNT 12
+#define RT_SPEC_WRITE_AOVS 12      // 1: write the primary hit's AOVs to RT_BINDING_AOVS
+#define RT_SPEC_COUNT 13
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
 #define RT_TRIANGLE_CRAMER 0
@@ -158,6 +160,13 @@ struct RayCounters {
     uint reflection;
     uint pad0;
 };
+
+// Arbitrary output variables of the primary hit, RT_AOV_VEC4S vec4 per pixel:
+// [0] = (unit geometric normal facing the eye, Euclidean eye distance),
+// [1] = (albedo kd, 0). All zero where the primary ray hits nothing.
+#define RT_AOV_VEC4S 2
+#define RT_AOV_NORMAL_DEPTH 0
+#define RT_AOV_ALBEDO 1
 
 #ifdef __cplusplus
 }  // namespace rt::gpu

@@ -32,6 +32,7 @@ layout(constant_id = RT_SPEC_OFFSET_METHOD) const uint OFFSET_METHOD = RT_OFFSET
 layout(constant_id = RT_SPEC_COUNT_RAYS) const uint COUNT_RAYS = 0;
 layout(constant_id = RT_SPEC_USE_BVH) const uint USE_BVH = 0;
 layout(constant_id = RT_SPEC_SPECIALIZED) const uint SPECIALIZED = 1;
+layout(constant_id = RT_SPEC_WRITE_AOVS) const uint WRITE_AOVS = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
 layout(std430, binding = RT_BINDING_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
@@ -44,6 +45,7 @@ layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters 
 layout(std430, binding = RT_BINDING_BVH_NODES) readonly buffer BvhNodeBlock { GpuBvhNode bvhNodes[]; };
 layout(std430, binding = RT_BINDING_BVH_PRIMS) readonly buffer BvhPrimBlock { uint bvhPrimitives[]; };
 layout(std430, binding = RT_BINDING_NORMALS) readonly buffer NormalBlock { GpuVertexNormals vertexNormals[]; };
+layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
 
 const uint KIND_NONE = 0;
@@ -289,6 +291,11 @@ void main() {
         ray.dir = rvec3(primaryRayDirection(pixel, frame.imageSize.xy, frame.forward.xyz,
                                             frame.rightScaled.xyz, frame.upScaled.xyz));
         primaryRays = 1;
+        uint pixelIndex = local.y * tile.size.x + local.x;
+        if (WRITE_AOVS != 0) {
+            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
+            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(0.0);
+        }
         vec3 color = vec3(0.0);
         vec3 throughput = vec3(1.0);
         for (uint depth = 0; depth <= maxDepth(); ++depth) {
@@ -307,6 +314,11 @@ void main() {
             if (surface.shadingN != vec3(0.0))
                 nf = dot(surface.shadingN, nf) >= 0.0 ? surface.shadingN : -surface.shadingN;
             vec3 v = -normalize(vec3(ray.dir));
+            if (WRITE_AOVS != 0 && depth == 0) {
+                float eyeDistance = float(distance(p, rvec3(frame.eye.xyz)));
+                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(vec3(n), eyeDistance);
+                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(m.kdReflectivity.rgb, 0.0);
+            }
 
             vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
             for (uint li = 0; li < lightCount(); ++li) {
@@ -333,7 +345,7 @@ void main() {
             ray.dir = r;
             ++reflectionRays;
         }
-        pixels[local.y * tile.size.x + local.x] = vec4(color, 1.0);
+        pixels[pixelIndex] = vec4(color, 1.0);
     }
 
     if (COUNT_RAYS != 0) {

@@ -123,6 +123,7 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     spec[RT_SPEC_COUNT_RAYS] = options.countRays ? 1u : 0u;
     spec[RT_SPEC_USE_BVH] = useBvh ? 1u : 0u;
     spec[RT_SPEC_SPECIALIZED] = options.specialize ? 1u : 0u;
+    spec[RT_SPEC_WRITE_AOVS] = options.writeAovs ? 1u : 0u;
     return out;
 }
 

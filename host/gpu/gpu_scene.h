@@ -41,6 +41,7 @@ struct PackOptions {
     bool countRays = false;
     Accel accel = Accel::Auto;
     bool specialize = true;  // false: the general kernel (for measuring what specialization gains)
+    bool writeAovs = false;  // depth, normal and albedo of the primary hit
 };
 
 Accel chooseAccel(const Scene& scene, Accel requested);
