@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""Peer run (issue 4): our renderer against POV-Ray 3.7 on the same scenes, A/B interleaved.
+
+For each scene of the benchmark set: export it with tools/scene2pov.py, then
+alternate whole-process renders (`raytrace render -o x.png` and `povray
++WT2 -A`, same size, max_trace_level = max_depth + 1) for --rounds rounds
+after --warmup. Writes docs/bench/peer.csv, docs/bench/peer.md (the README
+table) and docs/bench/peer/SCENE.png (both images side by side). The 8-bit
+difference between the two images is the independent-oracle check: with the
+exporter's mapping POV-Ray renders our shading model, so they should agree
+to about one level.
+
+Usage: tools/bench/peer.py [--rounds K] [--width W --height H] [--scene EXTRA.json ...]
+"""
+
+import argparse
+import os
+import tempfile
+
+import image_compare
+import povray_export
+import report
+import scene_gen
+from raytrace_cli import REPO, Raytrace
+from timing import Summary, interleave, run_timed
+
+SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
+COLUMNS = ["scene", "width", "height", "max_depth", "ours_s", "ours_min_s", "ours_max_s", "povray_s",
+           "povray_min_s", "povray_max_s", "ratio", "ours_render_s", "rays_total", "mrays_per_s",
+           "max_level_diff", "fraction_over_1_level"]
+
+
+def benchmark_set(work_dir, extra):
+    """(name, path) of every scene in the set; the 1 000-sphere scene is generated into work_dir."""
+    scenes = [(name, os.path.join(REPO, "scenes", name + ".json")) for name in SEED_SCENES]
+    spheres = os.path.join(work_dir, "spheres_1000.json")
+    scene_gen.write_sphere_scene(1000, spheres)
+    scenes.append(("spheres_1000", spheres))
+    scenes += [(os.path.splitext(os.path.basename(p))[0], p) for p in extra]
+    return scenes
+
+
+def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
+    pov = os.path.join(work_dir, name + ".pov")
+    ours_png = os.path.join(work_dir, name + "_ours.png")
+    pov_png = os.path.join(work_dir, name + "_povray.png")
+    stats_path = os.path.join(work_dir, name + "_stats.json")
+    povray_export.export(scene, pov, args.width, args.height, args.max_depth)
+    size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
+    last_stats = {}
+
+    def ours():
+        wall, stats = raytrace.render(scene, ours_png, size + accel_args, stats_path)
+        last_stats.update(stats)
+        return {"wall": wall, "render": stats["time_s"]["render"], "mrays_per_s": stats["mrays_per_s"]}
+
+    def povray():
+        return {"wall": run_timed(povray_export.command(pov, pov_png, args.width, args.height,
+                                                        args.povray_threads), cwd=work_dir)}
+
+    print(f"{name}: {scene}")
+    samples = interleave({"ours": ours, "povray": povray}, args.rounds, args.warmup)
+    mine, theirs = Summary(samples["ours"]["wall"]), Summary(samples["povray"]["wall"])
+    difference = image_compare.level_difference(ours_png, pov_png)
+    os.makedirs(os.path.join(out_dir, "peer"), exist_ok=True)
+    image_compare.side_by_side(ours_png, pov_png, os.path.join(out_dir, "peer", name + ".png"))
+    row = {"scene": name, "width": args.width, "height": args.height, "max_depth": args.max_depth,
+           "ours_s": mine.median, "ours_min_s": mine.low, "ours_max_s": mine.high,
+           "povray_s": theirs.median, "povray_min_s": theirs.low, "povray_max_s": theirs.high,
+           "ratio": mine.median / theirs.median,
+           "ours_render_s": Summary(samples["ours"]["render"]).median,
+           "rays_total": last_stats["rays"]["total"],
+           "mrays_per_s": Summary(samples["ours"]["mrays_per_s"]).median,
+           "max_level_diff": difference["max_level_diff"],
+           "fraction_over_1_level": difference["fraction_over_tolerance"]}
+    print(f"  ours {mine}  POV-Ray {theirs}  ratio {row['ratio']:.3f}  {row['mrays_per_s']:.1f} Mrays/s  "
+          f"max diff {row['max_level_diff']} levels, {100 * row['fraction_over_1_level']:.4f} % of pixels > 1")
+    return row
+
+
+def markdown(rows, args, device, notes):
+    table = report.markdown_table(
+        ["scene", "ours s", "POV-Ray s", "ratio", "Mrays/s", "max level diff", "pixels > 1 level"],
+        [[f"[{r['scene']}](peer/{r['scene']}.png)",
+          f"{r['ours_s']:.3f} [{r['ours_min_s']:.3f}..{r['ours_max_s']:.3f}]",
+          f"{r['povray_s']:.3f} [{r['povray_min_s']:.3f}..{r['povray_max_s']:.3f}]",
+          f"{r['ratio']:.3f}", f"{r['mrays_per_s']:.1f}", r["max_level_diff"],
+          f"{100 * r['fraction_over_1_level']:.4f} %"] for r in rows])
+    return "\n".join([
+        "### Against POV-Ray 3.7 (peer run)", "",
+        f"{args.width}x{args.height}, depth {args.max_depth}, no antialiasing; whole-process wall time of "
+        f"`raytrace render ... -o x.png` and `povray +WT{args.povray_threads} -A` on the scene exported by "
+        f"tools/scene2pov.py; ours on {device}. Ratio = ours / POV-Ray (lower is better). "
+        + report.noisy_machine_note(args.rounds, args.warmup), "",
+        *notes, table,
+        "Each scene name links to both images side by side (ours left). The level columns compare the two "
+        "8-bit images: POV-Ray is an independent oracle for our shading model.", ""])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--warmup", type=int, default=1)
+    parser.add_argument("--width", type=int, default=1920)
+    parser.add_argument("--height", type=int, default=1080)
+    parser.add_argument("--max-depth", type=int, default=5)
+    parser.add_argument("--povray-threads", type=int, default=povray_export.DEFAULT_POVRAY_THREADS)
+    parser.add_argument("--accel", help="pass --accel MODE to raytrace (when it has the flag)")
+    parser.add_argument("--scene", action="append", default=[], help="extra scene JSON (e.g. a stress scene)")
+    parser.add_argument("--only", action="append", help="run only these scene names")
+    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    args = parser.parse_args()
+
+    raytrace = Raytrace(args.binary)
+    notes, accel_args = [], []
+    if args.accel:
+        if raytrace.supports_flag("--accel"):
+            accel_args = ["--accel", args.accel]
+            notes.append(f"Our renderer ran with `--accel {args.accel}`.\n")
+        else:
+            print(f"note: {args.binary} has no --accel flag yet; rendering without it")
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="bench_peer_") as work_dir:
+        for name, scene in benchmark_set(work_dir, args.scene):
+            if args.only and name not in args.only:
+                continue
+            rows.append(peer_scene(raytrace, name, scene, args, accel_args, work_dir, args.out_dir))
+    report.write_csv(os.path.join(args.out_dir, "peer.csv"), rows, COLUMNS)
+    report.write_text(os.path.join(args.out_dir, "peer.md"), markdown(rows, args, raytrace.device_name(), notes))
+    print(f"wrote {args.out_dir}/peer.csv, peer.md, peer/*.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,79 @@
+"""Driving `raytrace render` from the benchmarks: flags, capability probes, stats.
+
+The renderer grows flags while these tools exist (--accel, --no-specialize,
+mesh objects), so every optional feature is probed from the binary itself
+and a missing one becomes a printed note, not a crash.
+"""
+
+import json
+import os
+import subprocess
+import tempfile
+
+from timing import run_timed
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEFAULT_BINARY = os.path.join(REPO, "build", "raytrace")
+
+
+class Raytrace:
+    def __init__(self, binary=DEFAULT_BINARY):
+        if not os.access(binary, os.X_OK):
+            raise SystemExit(f"{binary}: not an executable; build first "
+                             "(cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release && ninja -C build)")
+        self.binary = binary
+        self._help = None
+        self._meshes = None
+
+    def render_help(self):
+        if self._help is None:
+            self._help = subprocess.run([self.binary, "render", "--help"], capture_output=True,
+                                        text=True).stdout
+        return self._help
+
+    def supports_flag(self, flag):
+        """Whether `raytrace render --help` lists this flag (e.g. "--accel")."""
+        return any(word.split("=")[0].rstrip(",") == flag
+                   for line in self.render_help().splitlines() for word in line.split())
+
+    def supports_meshes(self):
+        """Render a one-triangle OBJ mesh at 4x4: the loader either knows 'mesh' or rejects it."""
+        if self._meshes is None:
+            with tempfile.TemporaryDirectory(prefix="bench_probe_") as tmp:
+                with open(os.path.join(tmp, "t.obj"), "w") as f:
+                    f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+                scene = {"version": 1,
+                         "camera": {"eye": [0, 0, -3], "look_at": [0, 0, 0]},
+                         "render": {"width": 4, "height": 4, "max_depth": 0},
+                         "lights": [{"type": "point", "position": [0, 0, -5]}],
+                         "materials": {"m": {}},
+                         "objects": [{"type": "mesh", "file": "t.obj", "material": "m"}]}
+                with open(os.path.join(tmp, "s.json"), "w") as f:
+                    json.dump(scene, f)
+                result = subprocess.run([self.binary, "render", os.path.join(tmp, "s.json"), "-o",
+                                         os.path.join(tmp, "s.png"), "-q"], capture_output=True)
+                self._meshes = result.returncode == 0
+        return self._meshes
+
+    def render(self, scene, output, args=(), stats_path=None):
+        """Run one render; return (whole-process wall seconds, --stats-json dict or None)."""
+        argv = [self.binary, "render", scene, "-o", output, "-q", *args]
+        if stats_path:
+            argv += ["--stats-json", stats_path]
+        wall = run_timed(argv)
+        if not stats_path:
+            return wall, None
+        with open(stats_path, encoding="utf-8") as f:
+            return wall, json.load(f)
+
+    def device_name(self):
+        """The device `raytrace devices` marks as default (else the first listed), for chart titles."""
+        out = subprocess.run([self.binary, "devices"], capture_output=True, text=True).stdout
+        listed, current = [], None
+        for line in out.splitlines():
+            if line[:1].isdigit() and ": " in line:
+                current = line.split(": ", 1)[1]
+                listed.append(current)
+            elif "(default)" in line and current:
+                return current
+        return listed[0] if listed else "unknown device"
