@@ -1,14 +1,11 @@
 """The benchmarks' own image comparison: 8-bit level differences and linear RMSE.
 
 Kept apart from the project's accuracy tooling on purpose, so the benchmark
-numbers do not depend on it. Needs Debian's python3-numpy and python3-pil;
-linear images are read through `oiiotool` (converted to PFM, which is a
-header plus raw floats).
+numbers do not depend on it. Needs Debian's python3-numpy and python3-pil
+for 8-bit images and `oiiotool` for float ones.
 """
 
-import os
 import subprocess
-import tempfile
 
 import numpy as np
 from PIL import Image, ImageDraw
@@ -22,23 +19,6 @@ def read_rgb8(path):
     """H x W x 3 uint8 array of an 8-bit image."""
     with Image.open(path) as image:
         return np.asarray(image.convert("RGB"))
-
-
-def read_linear_rgb(path):
-    """H x W x 3 float32 array of a float image (EXR), row 0 at the top."""
-    with tempfile.TemporaryDirectory(prefix="bench_pfm_") as tmp:
-        pfm = os.path.join(tmp, "image.pfm")
-        subprocess.run(["oiiotool", path, "--ch", "R,G,B", "-d", "float", "-o", pfm], check=True,
-                       capture_output=True)
-        with open(pfm, "rb") as f:
-            kind = f.readline().strip()
-            width, height = (int(v) for v in f.readline().split())
-            scale = float(f.readline())
-            data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
-    if kind != b"PF":
-        raise ValueError(f"{path}: oiiotool did not write an RGB PFM")
-    # PFM stores rows bottom to top.
-    return data.reshape(height, width, 3)[::-1].astype(np.float32)
 
 
 def level_difference(path_a, path_b):
@@ -56,11 +36,18 @@ def level_difference(path_a, path_b):
 
 
 def linear_rmse(path_a, path_b):
-    """Root mean square difference over all pixels and channels of two linear images."""
-    a, b = read_linear_rgb(path_a).astype(np.float64), read_linear_rgb(path_b).astype(np.float64)
-    if a.shape != b.shape:
-        raise ValueError(f"{path_a} and {path_b} differ in size")
-    return float(np.sqrt(np.mean((a - b) ** 2)))
+    """Root mean square difference over all pixels and channels of two float images (EXR).
+
+    oiiotool --diff computes it in float; it prints no figures when the images
+    are identical ("PASS"), which is an RMSE of 0.
+    """
+    result = subprocess.run(["oiiotool", path_a, path_b, "--diff"], capture_output=True, text=True)
+    for line in result.stdout.splitlines():
+        if line.strip().startswith("RMS error ="):
+            return float(line.split("=", 1)[1])
+    if "PASS" in result.stdout:
+        return 0.0
+    raise RuntimeError(f"oiiotool --diff {path_a} {path_b}: {result.stdout.strip()} {result.stderr.strip()}")
 
 
 def side_by_side(left, right, output, labels=("ours", "POV-Ray 3.7"), scale=0.5):
