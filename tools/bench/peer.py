@@ -22,11 +22,11 @@ import povray_export
 import report
 import scene_gen
 from raytrace_cli import REPO, Raytrace
-from timing import Summary, interleave, run_timed
+from timing import Summary, interleave
 
 SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
 COLUMNS = ["scene", "width", "height", "max_depth", "ours_s", "ours_min_s", "ours_max_s", "povray_s",
-           "povray_min_s", "povray_max_s", "ratio", "ours_render_s", "rays_total", "mrays_per_s",
+           "povray_min_s", "povray_max_s", "povray_parse_s", "povray_trace_s", "ratio", "ours_render_s", "rays_total", "mrays_per_s",
            "max_level_diff", "fraction_over_1_level"]
 
 
@@ -38,6 +38,10 @@ def benchmark_set(work_dir, extra):
     scenes.append(("spheres_1000", spheres))
     scenes += [(os.path.splitext(os.path.basename(p))[0], p) for p in extra]
     return scenes
+
+
+def median_or_blank(samples):
+    return Summary(samples).median if samples else ""
 
 
 def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
@@ -55,8 +59,7 @@ def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
         return {"wall": wall, "render": stats["time_s"]["render"], "mrays_per_s": stats["mrays_per_s"]}
 
     def povray():
-        return {"wall": run_timed(povray_export.command(pov, pov_png, args.width, args.height,
-                                                        args.povray_threads), cwd=work_dir)}
+        return povray_export.render_timed(pov, pov_png, args.width, args.height, args.povray_threads, work_dir)
 
     print(f"{name}: {scene}")
     samples = interleave({"ours": ours, "povray": povray}, args.rounds, args.warmup)
@@ -67,6 +70,8 @@ def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
     row = {"scene": name, "width": args.width, "height": args.height, "max_depth": args.max_depth,
            "ours_s": mine.median, "ours_min_s": mine.low, "ours_max_s": mine.high,
            "povray_s": theirs.median, "povray_min_s": theirs.low, "povray_max_s": theirs.high,
+           "povray_parse_s": median_or_blank(samples["povray"].get("parse")),
+           "povray_trace_s": median_or_blank(samples["povray"].get("trace")),
            "ratio": mine.median / theirs.median,
            "ours_render_s": Summary(samples["ours"]["render"]).median,
            "rays_total": last_stats["rays"]["total"],

@@ -39,13 +39,18 @@ class CommandFailed(Exception):
 
 def run_timed(argv, cwd=None):
     """Run argv to completion; return its whole-process wall time in seconds."""
+    return run_timed_with_stderr(argv, cwd)[0]
+
+
+def run_timed_with_stderr(argv, cwd=None):
+    """Run argv to completion; return (whole-process wall seconds, its stderr text)."""
     start = time.perf_counter()
     result = subprocess.run(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     elapsed = time.perf_counter() - start
     if result.returncode != 0:
         tail = result.stderr.strip().splitlines()[-5:]
         raise CommandFailed(f"{' '.join(argv)} exited {result.returncode}: " + " | ".join(tail))
-    return elapsed
+    return elapsed, result.stderr
 
 
 def interleave(contenders, rounds, warmup=1, log=sys.stderr):
