@@ -26,8 +26,8 @@ from timing import Summary, interleave
 
 SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
 COLUMNS = ["scene", "width", "height", "max_depth", "ours_s", "ours_min_s", "ours_max_s", "povray_s",
-           "povray_min_s", "povray_max_s", "povray_parse_s", "povray_trace_s", "ratio", "ours_render_s", "rays_total", "mrays_per_s",
-           "max_level_diff", "fraction_over_1_level"]
+           "povray_min_s", "povray_max_s", "povray_parse_s", "povray_trace_s", "ratio", "ours_render_s",
+           "rays_total", "mrays_per_s", "max_level_diff", "fraction_over_1_level"]
 
 
 def benchmark_set(work_dir, extra):

@@ -33,7 +33,8 @@ class Raytrace:
 
     def supports_flag(self, flag):
         """Whether `raytrace render --help` lists this flag (e.g. "--accel")."""
-        return any(word.split("=")[0].rstrip(",") == flag
+        # CLI11 prints "-q,--quiet" and "--accel TEXT:{...}": split on commas, keep the option part.
+        return any(flag in word.split(",")
                    for line in self.render_help().splitlines() for word in line.split())
 
     def supports_meshes(self):

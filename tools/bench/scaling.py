@@ -26,6 +26,7 @@ from timing import Summary, interleave
 
 COLUMNS = ["family", "primitives", "method", "render_s", "render_min_s", "render_max_s", "whole_s",
            "whole_min_s", "whole_max_s", "povray_parse_s", "rays_total", "mrays_per_s"]
+POVRAY = "povray"
 FAMILIES = {"spheres": scene_gen.write_sphere_scene, "mesh": scene_gen.write_heightfield_scene}
 
 
@@ -55,10 +56,8 @@ def measure_family(raytrace, family, args, series, notes, work_dir):
     for requested in args.counts:
         scene = os.path.join(work_dir, f"{family}_{requested}.json")
         count = FAMILIES[family](requested, scene)
-        width, height = args.size
-        pov, pov_png = os.path.join(work_dir, "scene.pov"), os.path.join(work_dir, "povray.png")
         contenders = {}
-        for name, extra in list(series.items()) + [("povray", None)]:
+        for name in list(series) + [POVRAY]:
             if name in dropped:
                 continue
             if name in history and estimated_seconds(history[name], count) > args.cap_s:
@@ -67,13 +66,10 @@ def measure_family(raytrace, family, args, series, notes, work_dir):
                 notes.append(f"{family}: `{name}` skipped from {count} primitives on: about {estimate:.0f} s "
                              f"a run estimated from {history[name][-1][0]} primitives (cap {args.cap_s:.0f} s).")
                 print("note: " + notes[-1])
-                continue
-            if extra is None:
-                povray_export.export(scene, pov, width, height, args.max_depth)
-                contenders[name] = lambda: povray_export.render_timed(pov, pov_png, width, height,
-                                                                      args.povray_threads, work_dir)
+            elif name == POVRAY:
+                contenders[name] = povray_contender(scene, args, work_dir)
             else:
-                contenders[name] = ours_contender(raytrace, scene, extra, args, work_dir)
+                contenders[name] = ours_contender(raytrace, scene, series[name], args, work_dir)
         if not contenders:
             break
         print(f"{family}: {count} primitives")
@@ -91,6 +87,13 @@ def measure_family(raytrace, family, args, series, notes, work_dir):
         for path in os.listdir(work_dir):  # a million-primitive scene is large: keep one size at a time
             os.remove(os.path.join(work_dir, path))
     return rows
+
+
+def povray_contender(scene, args, work_dir):
+    width, height = args.size
+    pov, png = os.path.join(work_dir, "scene.pov"), os.path.join(work_dir, "povray.png")
+    povray_export.export(scene, pov, width, height, args.max_depth)
+    return lambda: povray_export.render_timed(pov, png, width, height, args.povray_threads, work_dir)
 
 
 def ours_contender(raytrace, scene, extra, args, work_dir):
@@ -115,7 +118,8 @@ def crossover(rows, family):
     if not both:
         return None
     if both[0][1] < 1:
-        return f"{family}: bvh is already faster at {both[0][0]} primitives (ratio {both[0][1]:.2f}): crossover below it."
+        return (f"{family}: bvh is already faster at {both[0][0]} primitives (ratio {both[0][1]:.2f}): "
+                "crossover below it.")
     for (n0, r0), (n1, r1) in zip(both, both[1:]):
         if r0 >= 1 > r1:
             fraction = math.log(r0) / (math.log(r0) - math.log(r1))
@@ -134,20 +138,22 @@ def targets(rows):
     lines = []
     for family in FAMILIES:
         bvh = {r["primitives"]: r for r in rows if r["family"] == family and r["method"] == "bvh"}
-        if bvh:
-            small, large = min(bvh), max(n for n in bvh if n <= 100_000)
+        up_to_target = [n for n in bvh if n <= 100_000]
+        if len(up_to_target) > 1:
+            small, large = min(up_to_target), max(up_to_target)
             growth = bvh[large]["render_s"] / bvh[small]["render_s"]
             lines.append(f"- {family}: bvh render time grows {growth:.2f}x from {small} to {large} primitives "
                          "(target: at most 4x from 10 to 100 000).")
-        povray = {r["primitives"]: r for r in rows if r["family"] == family and r["method"] == "povray"}
+        povray = {r["primitives"]: r for r in rows if r["family"] == family and r["method"] == POVRAY}
         best = {}
         for r in rows:
-            if r["family"] == family and r["method"] not in ("povray", "none"):
+            if r["family"] == family and r["method"] not in (POVRAY, "none"):
                 best[r["primitives"]] = min(best.get(r["primitives"], math.inf), r["whole_s"])
         threshold = 10_000 if family == "spheres" else 100_000
         for n in sorted(n for n in best if n >= threshold and n in povray):
             lines.append(f"- {family}, {n} primitives: whole command {best[n]:.2f} s against POV-Ray "
-                         f"{povray[n]['whole_s']:.2f} s, ratio {best[n] / povray[n]['whole_s']:.2f} (target: at most 1/3).")
+                         f"{povray[n]['whole_s']:.2f} s, ratio {best[n] / povray[n]['whole_s']:.2f} "
+                         "(target: at most 1/3).")
     return lines
 
 

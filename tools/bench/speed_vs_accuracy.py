@@ -33,9 +33,8 @@ def measure_scene(raytrace, scene, args, work_dir):
     """Rows for every distinct method set of one scene; also returns the default set."""
     name = os.path.splitext(os.path.basename(scene))[0]
     size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
-    probe_stats = os.path.join(work_dir, "probe.json")
     _, stats = raytrace.render(scene, os.path.join(work_dir, "probe.png"), ["--width", "8", "--height", "8"],
-                               probe_stats)
+                               os.path.join(work_dir, "probe.json"))
     defaults = method_sets.parse_specialization(stats["specialization"])
     reference = dict(defaults, precision="float64")
     names = method_sets.method_names(raytrace.render_help())
@@ -95,7 +94,8 @@ def verdict(rows):
         f"{100 * slower:+.1f} % against the fastest set ({method_sets.label(fastest)}, "
         f"{fastest['render_s'] * 1e3:.1f} ms): {'within' if slower <= DEFAULT_TIME_MARGIN else 'NOT within'} "
         f"{100 * DEFAULT_TIME_MARGIN:.0f} %.",
-        f"- Its error against float64: RMSE {default['linear_rmse']:.3g}, {100 * default['fraction_over_1_level']:.4f} % "
+        f"- Its error against float64: RMSE {default['linear_rmse']:.3g}, "
+        f"{100 * default['fraction_over_1_level']:.4f} % "
         f"of pixels > 1 level; lowest among the {len(float32)} float32 sets (RMSE {best_rmse:.3g}, "
         f"{100 * best_fraction:.4f} %): {'yes' if lowest else 'no'}.",
     ]
