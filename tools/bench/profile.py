@@ -6,7 +6,8 @@ reports the median of every phase of --stats-json (load, pack, device =
 instance + device creation, pipeline, upload, render = GPU dispatch from
 timestamps, readback, write = image encode), plus the process overhead
 outside them (exec, dynamic loading, teardown: wall time minus time_s.total).
-The tiny render shows what start-up costs a small job. Writes docs/bench/profile.md.
+The tiny render shows what start-up costs a small job, and `raytrace --version`
+what a process costs that loads the binary and does nothing. Writes docs/bench/profile.md.
 
 Usage: tools/bench/profile.py [--rounds K] [--width W --height H]
 """
@@ -17,7 +18,7 @@ import tempfile
 
 import report
 from raytrace_cli import REPO, Raytrace
-from timing import Summary, interleave
+from timing import Summary, interleave, run_timed
 
 PHASES = [("load", "scene load (parse, validate)"), ("pack", "pack scene for the GPU"),
           ("device", "Vulkan instance + device"), ("pipeline", "pipeline (shader compile)"),
@@ -55,8 +56,10 @@ def main():
             return run
 
         full, tiny = f"{args.width}x{args.height}", f"{TINY_SIZE}x{TINY_SIZE}"
-        samples = interleave({full: contender(args.width, args.height), tiny: contender(TINY_SIZE, TINY_SIZE)},
+        samples = interleave({full: contender(args.width, args.height), tiny: contender(TINY_SIZE, TINY_SIZE),
+                              "version": lambda: {"wall": run_timed([args.binary, "--version"])}},
                              args.rounds, args.warmup)
+    bare_process = Summary(samples.pop("version")["wall"]).median
     median = {size: {key: Summary(values).median for key, values in measured.items()}
               for size, measured in samples.items()}
     for size in median:
@@ -79,7 +82,10 @@ def main():
         report.markdown_table(["phase", f"{full} s", "share", f"{tiny} s", "share"], rows),
         f"Start-up (instance + device + pipeline): {1e3 * startup:.0f} ms at {tiny} "
         f"({1e3 * median[full]['startup']:.0f} ms at {full}); target under {1e3 * STARTUP_TARGET_S:.0f} ms: "
-        f"{'met' if startup < STARTUP_TARGET_S else 'not met'}.", ""])
+        f"{'met' if startup < STARTUP_TARGET_S else 'not met'}.", "",
+        f"`raytrace --version`, a process that loads the binary and its shared libraries and does nothing, "
+        f"takes {1e3 * bare_process:.0f} ms of wall time: most of the process overhead above is dynamic "
+        "loading, not Vulkan.", ""])
     report.write_text(os.path.join(args.out_dir, "profile.md"), text)
     print(text)
 
