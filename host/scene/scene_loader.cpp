@@ -5,7 +5,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <system_error>
 
 #include "json_document.h"
@@ -23,10 +22,13 @@ constexpr int kFormatVersion = 1;
     throw SceneError(file + ": " + message);
 }
 
+// istream::read, unlike `ostream << rdbuf()`, turns a failing read(2) (EIO)
+// into badbit on `in`, so the callers can tell a read error from an empty file.
 std::string readAll(std::istream& in) {
-    std::ostringstream contents;
-    contents << in.rdbuf();
-    return contents.str();
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, size_t(in.gcount()));
+    return text;
 }
 
 std::string readSceneFile(const std::filesystem::path& path, const std::string& file) {
@@ -45,7 +47,11 @@ std::string readSceneFile(const std::filesystem::path& path, const std::string& 
 }  // namespace
 
 LoadedScene loadSceneFile(const std::filesystem::path& path) {
-    if (path == "-") return parseScene(readAll(std::cin), "<stdin>", std::filesystem::current_path());
+    if (path == "-") {
+        std::string text = readAll(std::cin);
+        if (std::cin.bad()) failFile("<stdin>", std::string("cannot read standard input: ") + std::strerror(errno));
+        return parseScene(text, "<stdin>", std::filesystem::current_path());
+    }
     const std::string file = path.string();
     const std::string text = readSceneFile(path, file);
     return parseScene(text, file, path.parent_path());
