@@ -25,3 +25,15 @@ add_executable(test_gpu
   gpu/layout_test.cpp)
 target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
+
+# Tests that drive the real `raytrace` binary are python3 scripts (standard library only).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_subdirectory(cli_errors)
+add_subdirectory(robustness)
+add_subdirectory(faults)
+add_subdirectory(fuzz)
+
+# Every test in this tree, including ones added later, runs with the Khronos
+# validation layer: the hook sets RAYTRACE_VALIDATION=1 in ctest's own
+# environment, which each test process inherits.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/faults/validation_everywhere.cmake")
