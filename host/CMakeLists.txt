@@ -12,7 +12,7 @@ add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp
 target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image PRIVATE rt_shaders rt_warnings)
 
-add_library(rt_cli STATIC cli/render_report.cpp)
+add_library(rt_cli STATIC cli/render_report.cpp cli/preflight.cpp)
 target_include_directories(rt_cli PUBLIC cli)
 target_link_libraries(rt_cli PUBLIC rt_vk PRIVATE nlohmann_json::nlohmann_json rt_warnings)
 

@@ -16,6 +16,7 @@
 #include "gpu_scene.h"
 #include "image.h"
 #include "methods.h"
+#include "preflight.h"
 #include "render_report.h"
 #include "renderer.h"
 #include "scene_loader.h"
@@ -47,6 +48,7 @@ struct RenderArgs {
     std::optional<std::string> triangle, sphere, cylinder, offset, precision;
     std::optional<float> epsilon;
     int quality = 95;
+    uint32_t tilePixels = 0;  // 0 = the renderer's default
     bool exrHalf = false;
     bool quiet = false;
     bool stats = false;
@@ -83,6 +85,10 @@ int runRender(const RenderArgs& a) {
     rt::RenderReport report;
     report.sceneFile = a.scene;
     report.outputFile = a.output;
+    // Installed first, so an interrupt during loading or device start-up also
+    // ends with exit 130 at the first tile instead of killing the process.
+    std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);
 
     // 1. Everything that can be checked before rendering: output path, scene.
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
@@ -110,6 +116,8 @@ int runRender(const RenderArgs& a) {
     report.height = gpuScene.height;
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
+    rt::MemoryEstimate memory = rt::estimateRenderMemory(gpuScene, a.tilePixels, rt::isFloatFormat(a.output));
+    if (auto problem = rt::checkHostMemory(memory, rt::availableHostMemory())) return fail(kExitUsage, *problem);
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
@@ -118,11 +126,14 @@ int runRender(const RenderArgs& a) {
         ctx = rt::vk::createContext({devicePreference(a.device), validationRequested()});
         report.times.device = secondsSince(phase);
         report.device = &ctx.info;
+        if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
+            rt::vk::destroyContext(ctx);
+            return fail(kExitUsage, *problem);
+        }
 
         rt::vk::RenderOptions options;
         options.cancel = &gCancel;
-        std::signal(SIGINT, onInterrupt);
-        std::signal(SIGTERM, onInterrupt);
+        options.maxTilePixels = a.tilePixels;
         rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats);
 
         phase = Clock::now();
@@ -204,6 +215,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality")->check(CLI::Range(1, 100));
+    render->add_option("--tile-pixels", r.tilePixels,
+                       "Most pixels per dispatch (whole rows; default 524288); smaller tiles react to Ctrl-C sooner")
+        ->check(CLI::Range(1u, 1u << 28));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR channels as half floats");
     render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
     render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");

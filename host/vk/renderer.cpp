@@ -18,9 +18,6 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Per-tile target: small enough that a submit stays far below any GPU
-// watchdog and progress updates often, big enough to amortize a submit.
-constexpr uint32_t kDefaultTilePixels = 1u << 19;
 constexpr uint32_t kSlots = 2;  // tiles in flight: one rendering while one is read back
 
 template <typename T>

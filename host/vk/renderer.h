@@ -21,6 +21,10 @@ struct Region {
     uint32_t height() const { return y1 - y0; }
 };
 
+// Per-tile target: small enough that a submit stays far below any GPU
+// watchdog and progress updates often, big enough to amortize a submit.
+constexpr uint32_t kDefaultTilePixels = 1u << 19;
+
 struct RenderOptions {
     Region region;                 // empty (x1 == 0) = the whole image
     uint32_t maxTilePixels = 0;    // 0 = choose from device limits

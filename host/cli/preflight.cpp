@@ -1,0 +1,120 @@
+#include "preflight.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "renderer.h"
+
+namespace rt {
+namespace {
+
+constexpr uint64_t kMiB = 1ull << 20;
+
+std::string gib(uint64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
+    return text;
+}
+
+std::optional<std::string> readFile(const char* path) {
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::optional<uint64_t> parseUnsigned(std::string_view text) {
+    uint64_t value = 0;
+    auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end == text.data()) return std::nullopt;
+    return value;
+}
+
+// cgroup v2: memory.max ("max" or bytes) minus memory.current of this
+// process's group; containers and CI runners limit memory this way.
+std::optional<uint64_t> cgroupHeadroom() {
+    auto self = readFile("/proc/self/cgroup");  // "0::/path" under cgroup v2
+    if (!self || self->rfind("0::", 0) != 0) return std::nullopt;
+    std::string group = self->substr(3, self->find('\n') - 3);
+    std::string dir = "/sys/fs/cgroup" + (group == "/" ? std::string() : group);
+    auto max = readFile((dir + "/memory.max").c_str());
+    auto current = readFile((dir + "/memory.current").c_str());
+    if (!max || !current) return std::nullopt;
+    auto limit = parseUnsigned(*max), used = parseUnsigned(*current);
+    if (!limit || !used) return std::nullopt;  // "max": no limit
+    return *limit > *used ? *limit - *used : 0;
+}
+
+}  // namespace
+
+MemoryEstimate estimateRenderMemory(const GpuScene& scene, uint32_t tilePixels, bool floatOutput) {
+    MemoryEstimate e;
+    e.width = scene.width;
+    e.height = scene.height;
+    const uint64_t pixels = uint64_t(scene.width) * scene.height;
+    e.imageBytes = pixels * sizeof(float[4]);
+    e.encodeBytes = pixels * (floatOutput ? sizeof(float[3]) : 3);
+    // The renderer's tiles are whole rows, at least one (see render()).
+    const uint32_t budget = tilePixels ? tilePixels : vk::kDefaultTilePixels;
+    const uint64_t rows = std::clamp<uint64_t>(budget / std::max(1u, scene.width), 1, std::max(1u, scene.height));
+    e.tileBytes = 2 * rows * scene.width * sizeof(float[4]);
+    e.sceneBytes = sizeof(scene.frame) + scene.spheres.size() * sizeof(scene.spheres[0]) +
+                   scene.triangles.size() * sizeof(scene.triangles[0]) +
+                   scene.cylinders.size() * sizeof(scene.cylinders[0]) +
+                   scene.materials.size() * sizeof(scene.materials[0]) +
+                   scene.lights.size() * sizeof(scene.lights[0]);
+    return e;
+}
+
+std::optional<uint64_t> parseMemAvailable(std::string_view meminfo) {
+    constexpr std::string_view key = "MemAvailable:";
+    size_t at = meminfo.find(key);
+    if (at == std::string_view::npos) return std::nullopt;
+    std::string_view rest = meminfo.substr(at + key.size());
+    rest.remove_prefix(std::min(rest.find_first_not_of(' '), rest.size()));
+    auto kib = parseUnsigned(rest.substr(0, rest.find(' ')));
+    if (!kib) return std::nullopt;
+    return *kib * 1024;
+}
+
+std::optional<AvailableMemory> availableHostMemory() {
+    std::optional<AvailableMemory> best;
+    auto consider = [&](std::optional<uint64_t> bytes, const std::string& source) {
+        if (bytes && (!best || *bytes < best->bytes)) best = AvailableMemory{*bytes, source};
+    };
+    if (auto meminfo = readFile("/proc/meminfo")) consider(parseMemAvailable(*meminfo), "MemAvailable in /proc/meminfo");
+    consider(cgroupHeadroom(), "cgroup memory.max");
+    if (const char* cap = std::getenv("RAYTRACE_MEMORY_LIMIT_MB")) {
+        auto mib = parseUnsigned(cap);
+        consider(mib ? std::optional<uint64_t>(*mib * kMiB) : std::nullopt, "RAYTRACE_MEMORY_LIMIT_MB");
+    }
+    return best;
+}
+
+std::optional<std::string> checkHostMemory(const MemoryEstimate& e, const std::optional<AvailableMemory>& available) {
+    if (!available || e.hostBytes() <= available->bytes) return std::nullopt;
+    return "image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
+           gib(e.hostBytes()) + " of host memory (" + gib(e.imageBytes) + " image, " + gib(e.encodeBytes) +
+           " to encode, " + gib(e.tileBytes + e.sceneBytes) + " tiles and scene) but " + gib(available->bytes) +
+           " is available (" + available->source + "); render a smaller image";
+}
+
+std::optional<std::string> checkDeviceMemory(const MemoryEstimate& e, const VkPhysicalDeviceMemoryProperties& memory) {
+    // The renderer's buffers are all host-visible; the largest heap holding
+    // such a memory type bounds what they can occupy.
+    uint64_t largest = 0;
+    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t)
+        if (memory.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
+            largest = std::max<uint64_t>(largest, memory.memoryHeaps[memory.memoryTypes[t].heapIndex].size);
+    if (e.deviceBytes() <= largest) return std::nullopt;
+    return "image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
+           gib(e.deviceBytes()) + " of device memory for tiles and scene but the largest host-visible heap has " +
+           gib(largest) + "; render a smaller image or pass a smaller --tile-pixels";
+}
+
+}  // namespace rt

@@ -1,0 +1,14 @@
+# Faults and limits: pure preflight and error-mapping tests, and CLI tests of
+# tiling, reproducibility, memory refusal, a missing driver and Ctrl-C.
+add_executable(test_faults preflight_test.cpp vulkan_error_test.cpp)
+target_link_libraries(test_faults PRIVATE rt_cli GTest::gtest_main rt_warnings)
+gtest_discover_tests(test_faults)
+
+foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt)
+  add_test(NAME faults.${name}
+    COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py" $<TARGET_FILE:raytrace>
+            "${CMAKE_CURRENT_SOURCE_DIR}/scenes" "${PROJECT_SOURCE_DIR}/scenes" ${name})
+  set_tests_properties(faults.${name} PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}" TIMEOUT 600)
+endforeach()
+# Timing-sensitive: it must not share the two cores with another render.
+set_tests_properties(faults.interrupt PROPERTIES RUN_SERIAL TRUE)
