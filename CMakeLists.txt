@@ -10,6 +10,19 @@ endif()
 
 option(RT_WERROR "Treat compiler warnings as errors" OFF)
 option(RT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (see .ci/sanitize.sh)" OFF)
+option(RT_FUZZ "Build the libFuzzer scene-loader target; needs clang (see .ci/fuzz.sh)" OFF)
+
+if(RT_SANITIZE)
+  # Every report is fatal, so a test that triggers one fails instead of logging.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RT_FUZZ)
+  # Instrument all code for coverage feedback; only the fuzz target links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings live in one INTERFACE target that every project target links.
 add_library(rt_warnings INTERFACE)
