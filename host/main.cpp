@@ -30,7 +30,12 @@ constexpr int kExitInterrupted = 130;
 constexpr const char* kVersion = "raytrace 0.1.0";
 
 std::atomic<bool> gCancel{false};
-extern "C" void onInterrupt(int) { gCancel = true; }
+// The first signal asks for a clean stop between tiles; restoring the default
+// action lets a second Ctrl-C end a process that is stuck inside a tile.
+extern "C" void onInterrupt(int signal) {
+    gCancel = true;
+    std::signal(signal, SIG_DFL);
+}
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
