@@ -120,14 +120,33 @@ class NoVulkanDriver(unittest.TestCase):
             self.assertEqual(os.listdir(out), [])
 
 
+SETTLE_SECONDS = 3.0
+
+
+def catches_sigint(pid):
+    with open(f"/proc/{pid}/status", encoding="ascii") as f:
+        caught = next(line for line in f if line.startswith("SigCgt:"))
+    return int(caught.split()[1], 16) & (1 << (signal.SIGINT - 1)) != 0
+
+
 class Interrupt(unittest.TestCase):
     def test_sigint_stops_within_a_second_and_leaves_nothing(self):
         with tempfile.TemporaryDirectory() as out:
             image = os.path.join(out, "long.exr")
+            # 64K-pixel tiles keep the two in-flight tiles the process must
+            # wait for well under a second on a loaded 2-core lavapipe (the
+            # default 512K tiles stopped in 0.5-0.7 s there: too little margin).
             args = [RAYTRACE, "render", os.path.join(REPO_SCENES, "showcase.json"), "-o", image,
-                    "--width", "4096", "--height", "4096", "--max-depth", "64"]
+                    "--width", "4096", "--height", "4096", "--max-depth", "64", "--tile-pixels", "65536"]
             process = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
-            time.sleep(0.5)
+            # Loading the shared libraries alone can take 0.5 s on a busy
+            # machine, and the pipeline compile (LLVM, under validation) that
+            # follows cannot be interrupted: wait until the CLI catches SIGINT,
+            # then long enough for tiles to be in flight.
+            deadline = time.monotonic() + 30
+            while not catches_sigint(process.pid) and time.monotonic() < deadline:
+                time.sleep(0.01)
+            time.sleep(SETTLE_SECONDS)
             self.assertIsNone(process.poll(), "the render finished before it could be interrupted")
             sent = time.monotonic()
             process.send_signal(signal.SIGINT)
@@ -139,6 +158,7 @@ class Interrupt(unittest.TestCase):
             latency = time.monotonic() - sent
             self.assertEqual(process.returncode, 130, stderr)
             self.assertIn("error: interrupted; no image written", stderr)
+            print(f"stopped {latency:.3f} s after SIGINT", file=sys.stderr)
             self.assertLess(latency, 1.0, f"took {latency:.2f} s to stop")
             self.assertEqual(os.listdir(out), [], "an output or temporary file was left behind")
 
