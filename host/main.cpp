@@ -17,6 +17,7 @@
 #include "gpu_scene.h"
 #include "image.h"
 #include "methods.h"
+#include "preflight.h"
 #include "progress.h"
 #include "render_report.h"
 #include "render_window.h"
@@ -33,7 +34,12 @@ constexpr int kExitInterrupted = 130;
 constexpr const char* kVersion = "raytrace 0.1.0";
 
 std::atomic<bool> gCancel{false};
-extern "C" void onInterrupt(int) { gCancel = true; }
+// The first signal asks for a clean stop between tiles; restoring the default
+// action lets a second Ctrl-C end a process that is stuck inside a tile.
+extern "C" void onInterrupt(int signal) {
+    gCancel = true;
+    std::signal(signal, SIG_DFL);
+}
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -51,6 +57,7 @@ struct RenderArgs {
     std::optional<std::string> triangle, sphere, cylinder, offset, precision;
     std::optional<float> epsilon;
     int quality = 95;
+    uint32_t tilePixels = 0;  // 0 = the renderer's default
     bool exrHalf = false;
     bool quiet = false;
     bool stats = false;
@@ -76,8 +83,9 @@ std::optional<std::string> unmatchedDevicePreference(const std::string& preferen
     std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
     vkDestroyInstance(instance, nullptr);
     std::string reason;
-    if (rt::vk::chooseDevice(devices, preference, reason)) return std::nullopt;
-    return reason + " (see raytrace devices)";
+    // No device at all is a missing driver, not a usage mistake: exit 1 later.
+    if (devices.empty() || rt::vk::chooseDevice(devices, preference, reason)) return std::nullopt;
+    return reason.find("raytrace devices") == std::string::npos ? reason + " (see `raytrace devices`)" : reason;
 }
 
 bool validationRequested() {
@@ -114,6 +122,10 @@ int runRender(const RenderArgs& a) {
     rt::RenderReport report;
     report.sceneFile = sceneName(a.scene);
     report.outputFile = a.output;
+    // Installed first, so an interrupt during loading or device start-up also
+    // ends with exit 130 at the first tile instead of killing the process.
+    std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);
     const rt::AovSelection aovs = rt::aovSelection(a.aovs);
 
     // 1. Everything that can be checked before rendering: output path, scene, window, device name.
@@ -160,6 +172,8 @@ int runRender(const RenderArgs& a) {
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
     report.times.bvhBuild = gpuScene.bvhBuildSeconds;
+    rt::MemoryEstimate memory = rt::estimateRenderMemory(gpuScene, a.tilePixels, rt::isFloatFormat(a.output));
+    if (auto problem = rt::checkHostMemory(memory, rt::availableHostMemory())) return fail(kExitUsage, *problem);
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
@@ -169,13 +183,16 @@ int runRender(const RenderArgs& a) {
         ctx = rt::vk::createContext({preference, validationRequested()});
         report.times.device = secondsSince(phase);
         report.device = &ctx.info;
+        if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
+            rt::vk::destroyContext(ctx);
+            return fail(kExitUsage, *problem);
+        }
 
         rt::vk::RenderOptions options;
         options.region = *window;
         options.cancel = &gCancel;
+        options.maxTilePixels = a.tilePixels;
         options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
-        std::signal(SIGINT, onInterrupt);
-        std::signal(SIGTERM, onInterrupt);
         rt::AovImages aovImages;
         rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
         rt::finishProgress(progress);
@@ -277,6 +294,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
+    render->add_option("--tile-pixels", r.tilePixels,
+                       "Most pixels per dispatch (whole rows; default 524288); smaller tiles react to Ctrl-C sooner")
+        ->check(CLI::Range(1u, 1u << 28));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
                                            std::to_string(rt::kBvhCrossoverPrimitives) +

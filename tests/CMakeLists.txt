@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Tests that drive the real `raytrace` binary are python3 scripts (standard library only).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_subdirectory(scene)
 add_subdirectory(cli)
@@ -35,10 +37,19 @@ gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
 # The POV-Ray exporter, checked against an independent Python model of the
 # shading equations (standard library only).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME scene2pov_matches_reference_model
          COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tools -v)
 set_tests_properties(scene2pov_matches_reference_model PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # Where each numerical method fails (the accuracy issue's stability suite).
 add_subdirectory(stability)
+
+add_subdirectory(cli_errors)
+add_subdirectory(robustness)
+add_subdirectory(faults)
+add_subdirectory(fuzz)
+
+# Every test in this tree, including ones added later, runs with the Khronos
+# validation layer: the hook sets RAYTRACE_VALIDATION=1 in ctest's own
+# environment, which each test process inherits.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/faults/validation_everywhere.cmake")
