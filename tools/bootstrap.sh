@@ -9,7 +9,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libtinyobjloader-dev
-  python3 python3-matplotlib povray
+  python3 python3-matplotlib povray parallel
 )
 missing=()
 for p in "${packages[@]}"; do
