@@ -1,8 +1,10 @@
 #include "image.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <system_error>
 
 #include <fcntl.h>
@@ -36,6 +38,37 @@ uint8_t encodeSrgb8(float linear) {
     double x = linear;
     double encoded = x < 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
     return uint8_t(std::lround(encoded * 255.0));
+}
+
+namespace {
+
+// thresholds[k] is the smallest float that encodeSrgb8 maps above level k,
+// found by bisection over float bit patterns (the map is monotonic), so the
+// table lookup gives encodeSrgb8's result for every float without a pow.
+struct SrgbThresholds {
+    std::array<float, 255> thresholds;
+    SrgbThresholds() {
+        for (int k = 0; k < 255; ++k) {
+            uint32_t lo = 0, hi = 0x3F800000u;  // bits of 0.0f and 1.0f
+            while (lo < hi) {
+                uint32_t mid = lo + (hi - lo) / 2;
+                float x;
+                std::memcpy(&x, &mid, sizeof x);
+                if (encodeSrgb8(x) > k) hi = mid;
+                else lo = mid + 1;
+            }
+            std::memcpy(&thresholds[k], &lo, sizeof(float));
+        }
+    }
+};
+
+}  // namespace
+
+uint8_t encodeSrgb8Fast(float linear) {
+    static const SrgbThresholds table;
+    if (!(linear > 0.0f)) return 0;
+    return uint8_t(std::upper_bound(table.thresholds.begin(), table.thresholds.end(), linear) -
+                   table.thresholds.begin());
 }
 
 float decodeSrgb8(uint8_t encoded) {
@@ -133,6 +166,9 @@ std::string writeTemporary(const ImageFile& file, const std::filesystem::path& t
     if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
     std::string ext = lowerExtension(file.path);
     if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
+    // zlib level 6 (the default) spends most of a 1080p write compressing; level 1
+    // is several times faster for files a few percent larger.
+    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
     spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
 
     std::vector<uint8_t> encoded;
@@ -140,7 +176,7 @@ std::string writeTemporary(const ImageFile& file, const std::filesystem::path& t
     OIIO::TypeDesc dataType = OIIO::TypeDesc::FLOAT;
     if (eightBit) {
         encoded.resize(file.values.size());
-        std::transform(file.values.begin(), file.values.end(), encoded.begin(), encodeSrgb8);
+        std::transform(file.values.begin(), file.values.end(), encoded.begin(), encodeSrgb8Fast);
         data = encoded.data();
         dataType = OIIO::TypeDesc::UINT8;
     }

@@ -28,6 +28,8 @@ public:
 // IEC 61966-2-1 sRGB encoding of a linear value clamped to [0, 1], rounded to
 // the nearest 8-bit level. NaN encodes as 0.
 uint8_t encodeSrgb8(float linear);
+// The same mapping by table lookup (no pow per value), for whole images.
+uint8_t encodeSrgb8Fast(float linear);
 float decodeSrgb8(uint8_t encoded);
 
 struct WriteOptions {

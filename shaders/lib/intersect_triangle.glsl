@@ -61,11 +61,19 @@ bool intersectTriangleMollerTrumbore(Ray ray, rvec3 v0, rvec3 v1, rvec3 v2, real
 }
 
 // Per-ray setup of the watertight test: the axis permutation that makes the
-// ray's dominant direction z, and the shear that maps the ray onto +z.
+// ray's dominant direction z and the shear that maps the ray onto +z, stored
+// as the three rows of that linear map, so each vertex needs dot products
+// rather than dynamically indexed components (which lavapipe turns into
+// selects over all three). Row x is e_kx - Sx·e_kz: the dot product adds
+// A[kx], -Sx·A[kz] and an exact 0, the same rounding as the paper's
+// A[kx] - Sx·A[kz]; every triangle sharing a vertex gets the same value.
 struct WatertightRay {
-    ivec3 axes;   // kx, ky, kz
-    rvec3 shear;  // Sx, Sy, Sz
+    rvec3 rowX;  // e_kx - Sx e_kz
+    rvec3 rowY;  // e_ky - Sy e_kz
+    rvec3 rowZ;  // Sz e_kz
 };
+
+rvec3 unitAxis(int k) { return rvec3(k == 0 ? 1 : 0, k == 1 ? 1 : 0, k == 2 ? 1 : 0); }
 
 WatertightRay makeWatertightRay(rvec3 dir) {
     rvec3 ad = abs(dir);
@@ -78,9 +86,11 @@ WatertightRay makeWatertightRay(rvec3 dir) {
         kx = ky;
         ky = tmp;
     }
+    real sz = real(1) / dir[kz];
     WatertightRay wr;
-    wr.axes = ivec3(kx, ky, kz);
-    wr.shear = rvec3(dir[kx] / dir[kz], dir[ky] / dir[kz], real(1) / dir[kz]);
+    wr.rowX = unitAxis(kx) - (dir[kx] * sz) * unitAxis(kz);
+    wr.rowY = unitAxis(ky) - (dir[ky] * sz) * unitAxis(kz);
+    wr.rowZ = sz * unitAxis(kz);
     return wr;
 }
 
@@ -97,21 +107,19 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
                                  real tMin, real tMax, out real t, out rvec2 bary) {
     t = tMax;
     bary = rvec2(0);
-    // A zero-area triangle (collinear or repeated vertices) is rejected up
-    // front, as pbrt-v4's Triangle::Intersect does: after the shear its edge
-    // functions need not sum to exactly 0, so the det test alone can pass.
-    rvec3 area = cross(v2 - v0, v1 - v0);
-    if (dot(area, area) == real(0)) return false;
+    // A zero-area triangle (exactly collinear vertices) has no interior to hit;
+    // without this pbrt-v4's sliver case reports a hit (JCGT §4.3 assumes a
+    // non-degenerate triangle).
+    if (cross(v1 - v0, v2 - v0) == rvec3(0)) return false;
     rvec3 A = v0 - ray.origin;
     rvec3 B = v1 - ray.origin;
     rvec3 C = v2 - ray.origin;
-    int kx = wr.axes.x, ky = wr.axes.y, kz = wr.axes.z;
-    precise real Ax = A[kx] - wr.shear.x * A[kz];
-    precise real Ay = A[ky] - wr.shear.y * A[kz];
-    precise real Bx = B[kx] - wr.shear.x * B[kz];
-    precise real By = B[ky] - wr.shear.y * B[kz];
-    precise real Cx = C[kx] - wr.shear.x * C[kz];
-    precise real Cy = C[ky] - wr.shear.y * C[kz];
+    precise real Ax = dot(A, wr.rowX);
+    precise real Ay = dot(A, wr.rowY);
+    precise real Bx = dot(B, wr.rowX);
+    precise real By = dot(B, wr.rowY);
+    precise real Cx = dot(C, wr.rowX);
+    precise real Cy = dot(C, wr.rowY);
     precise real U = Cx * By - Cy * Bx;
     precise real V = Ax * Cy - Ay * Cx;
     precise real W = Bx * Ay - By * Ax;
@@ -126,9 +134,9 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
         return false;
     real det = U + V + W;
     if (det == real(0)) return false;
-    real Az = wr.shear.z * A[kz];
-    real Bz = wr.shear.z * B[kz];
-    real Cz = wr.shear.z * C[kz];
+    real Az = dot(A, wr.rowZ);
+    real Bz = dot(B, wr.rowZ);
+    real Cz = dot(C, wr.rowZ);
     real tHit = (U * Az + V * Bz + W * Cz) / det;
     if (!inOpenRange(tHit, tMin, tMax)) return false;
     t = tHit;

@@ -1,0 +1,55 @@
+// The 8-bit sRGB encoding against IEC 61966-2-1 written out here: the
+// reference formula and the table-driven encoder the image writer uses.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "image.h"
+
+namespace rt {
+namespace {
+
+int iecSrgb8(float linear) {
+    double x = std::clamp(double(linear), 0.0, 1.0);
+    double v = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+    return int(std::floor(v * 255.0 + 0.5));
+}
+
+TEST(Srgb8, KnownLevels) {
+    EXPECT_EQ(encodeSrgb8(0.0f), 0);
+    EXPECT_EQ(encodeSrgb8(1.0f), 255);
+    EXPECT_EQ(encodeSrgb8(2.0f), 255);
+    EXPECT_EQ(encodeSrgb8(-1.0f), 0);
+    EXPECT_EQ(encodeSrgb8(std::nanf("")), 0);
+    EXPECT_EQ(encodeSrgb8(0.5f), 188);  // (1.055·0.5^(1/2.4) − 0.055)·255 = 187.52
+    EXPECT_EQ(encodeSrgb8(0.0031308f * 0.5f), iecSrgb8(0.0031308f * 0.5f));  // linear segment
+}
+
+TEST(Srgb8, TableEncoderEqualsTheFormulaEverywhereThatMatters) {
+    // Around every level boundary, then random values over [0, 1.1].
+    for (int k = 0; k < 255; ++k) {
+        double target = (k + 0.5) / 255.0;
+        double linear = target <= 0.04045 ? target / 12.92 : std::pow((target + 0.055) / 1.055, 2.4);
+        float x = float(linear);
+        for (int step = 0; step < 8; ++step) {
+            for (float y : {x, -x}) EXPECT_EQ(encodeSrgb8Fast(y), encodeSrgb8(y)) << y;
+            x = std::nextafter(x, 0.0f);
+        }
+        x = float(linear);
+        for (int step = 0; step < 8; ++step, x = std::nextafter(x, 2.0f))
+            ASSERT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << x;
+    }
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.1f);
+    for (int i = 0; i < 200000; ++i) {
+        float x = u(rng);
+        ASSERT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << x;
+        ASSERT_EQ(int(encodeSrgb8(x)), iecSrgb8(x)) << x;
+    }
+    EXPECT_EQ(encodeSrgb8Fast(std::nanf("")), 0);
+    EXPECT_EQ(encodeSrgb8Fast(INFINITY), 255);
+}
+
+}  // namespace
+}  // namespace rt
