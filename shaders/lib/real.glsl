@@ -22,6 +22,17 @@ bool inOpenRange(real t, real tMin, real tMax) { return t > tMin && t < tMax; }
 
 real maxComponent(rvec3 v) { return max(max(v.x, v.y), v.z); }
 
+// γ(n) = n·u / (1 - n·u), u the unit roundoff (Higham, Accuracy and Stability
+// of Numerical Algorithms §3.1): bounds the relative error of n roundings.
+real gammaBound(int n) {
+#if RT_REAL_DOUBLE
+    const real u = real(1.1102230246251565e-16);  // 2^-53
+#else
+    const real u = real(5.9604644775390625e-8);   // 2^-24
+#endif
+    return real(n) * u / (real(1) - real(n) * u);
+}
+
 // A value above x by at least one ulp (x > 0): a range (tMin, nextUp(x)) then
 // admits t == x, which nearest-hit tie breaking needs.
 real nextUp(real x) {

@@ -16,17 +16,6 @@ struct SurfaceSample {
     rvec3 pError;   // |p_i - exact_i| <= pError_i
 };
 
-// γ(n) = n·u / (1 - n·u), u the unit roundoff (Higham, Accuracy and Stability
-// of Numerical Algorithms §3.1): bounds the relative error of n roundings.
-real gammaBound(int n) {
-#if RT_REAL_DOUBLE
-    const real u = real(1.1102230246251565e-16);  // 2^-53
-#else
-    const real u = real(5.9604644775390625e-8);   // 2^-24
-#endif
-    return real(n) * u / (real(1) - real(n) * u);
-}
-
 // Reprojected radially (refineSphereHit): the radial vector carries about five
 // roundings of its own length, adding the centre one more.
 SurfaceSample sphereSurface(Ray ray, real t, rvec3 center, real radius) {
@@ -38,7 +27,15 @@ SurfaceSample sphereSurface(Ray ray, real t, rvec3 center, real radius) {
     return s;
 }
 
-// Interpolated from barycentrics: pbrt-v4's bound γ(7)·Σ|b_i·v_i|.
+// Interpolated from barycentrics: pbrt-v4's bound γ(7)·Σ|b_i·v_i| for the
+// point itself, plus a margin for the next ray's own test against this
+// triangle. The watertight test computes t from the vertices relative to the
+// origin, so its rounding grows with the triangle's extent L, not with p: an
+// axis-aligned floor has a point error of exactly 0 along its normal, yet a
+// ray leaving it is tested against vertices up to L away. γ(16)·L along the
+// normal keeps such rays off the plane by more than that rounding (pbrt-v4
+// instead rejects t below an error bound, which also drops real hits near
+// the origin, in concave corners or under a close occluder).
 // Triangles are two-sided; the side is the sign of d·n, which for a normal
 // computed from the vertices themselves is reliable.
 SurfaceSample triangleSurface(Ray ray, rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary) {
@@ -47,7 +44,9 @@ SurfaceSample triangleSurface(Ray ray, rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary)
     s.n = triangleNormal(v0, v1, v2);
     if (dot(s.n, ray.dir) > real(0)) s.n = -s.n;
     real b0 = real(1) - bary.x - bary.y;
-    s.pError = gammaBound(7) * (abs(b0 * v0) + abs(bary.x * v1) + abs(bary.y * v2));
+    rvec3 extent = max(max(abs(v1 - v0), abs(v2 - v0)), abs(v2 - v1));
+    s.pError = gammaBound(7) * (abs(b0 * v0) + abs(bary.x * v1) + abs(bary.y * v2)) +
+               rvec3(gammaBound(16) * maxComponent(extent));
     return s;
 }
 

@@ -200,6 +200,35 @@ TEST(Render, ReflectionDepthAddsOneWeightedTermPerBounce) {
     }
 }
 
+// An axis-aligned floor has an error bound of exactly 0 along its normal, so
+// its shadow feelers start in its own plane; at every light elevation, and
+// for the triangle's shared diagonal too, no floor pixel may shadow itself.
+TEST(Render, AxisAlignedFloorNeverShadowsItself) {
+    Scene s = baseScene(160, 90);
+    s.camera.eye = {0.3f, 1.5f, -6};
+    s.camera.lookAt = {0, 0, 6};
+    s.materials.push_back({"floor", {0.05f, 0.05f, 0.05f}, {0.8f, 0.8f, 0.8f}});
+    addFloor(s, 0.0f, 30.0f, 0);
+    for (vec3 light : {vec3(0, 8, 4), vec3(10, 2, 5), vec3(-20, 0.5f, 8), vec3(3, 0.05f, 30)}) {
+        s.lights = {{light, {1, 1, 1}}};
+        Image image = renderScene(s);
+        int floorPixels = 0, wrong = 0;
+        for (uint32_t j = 0; j < 90; ++j)
+            for (uint32_t i = 0; i < 160; ++i) {
+                dvec3 d = pixelRay(s, i, j), o(s.camera.eye);
+                if (d.y >= 0) continue;
+                dvec3 p = o + (-o.y / d.y) * d;
+                if (std::abs(p.x) > 29 || std::abs(p.z) > 29) continue;
+                dvec3 l = glm::normalize(dvec3(light) - p);
+                dvec3 expected = phong(s.materials[0], {0, 1, 0}, l, -d, s.lights[0], dvec3(s.render.ambient));
+                ++floorPixels;
+                wrong += std::abs(pixelColor(image, i, j).g - expected.g) > 2e-3;
+            }
+        EXPECT_GT(floorPixels, 3000);
+        EXPECT_EQ(wrong, 0) << "light at " << light.x << "," << light.y << "," << light.z;
+    }
+}
+
 // A light behind a two-sided triangle lights nothing on the camera's side.
 TEST(Render, NothingIsLitFromBehind) {
     Scene s = baseScene();
