@@ -142,9 +142,6 @@ int runRender(const RenderArgs& a) {
         if (!a.quiet) std::cerr << "warning: " << w << "\n";
     rt::Scene& scene = loaded.scene;
     applyOverrides(a, scene);
-    if (uint64_t(scene.render.width) * uint64_t(scene.render.height) > (1ull << 28))
-        return fail(kExitUsage, "image of " + std::to_string(scene.render.width) + "x" +
-                                    std::to_string(scene.render.height) + " exceeds 268435456 pixels");
     std::string windowError;
     std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
     if (!window) return fail(kExitUsage, windowError);

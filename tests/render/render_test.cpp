@@ -256,3 +256,47 @@ TEST(Render, EveryShippedSceneRendersFinite) {
 
 }  // namespace
 }  // namespace rt::test
+
+namespace rt::test {
+namespace {
+
+// The kernel is specialized to what the scene holds: no cylinders means a
+// cylinder count of 0 (the loop compiles away), no reflective material means
+// depth 0 (no bounce loop), and the report says so.
+TEST(Specialization, KernelHoldsOnlyWhatTheSceneHas) {
+    Scene s = baseScene();
+    s.materials.push_back({"matte", {0.1f, 0.1f, 0.1f}, {0.7f, 0.7f, 0.7f}});
+    s.spheres.push_back({{0, 0, 0}, 1.0f, 0});
+    s.lights.push_back({{0, 5, -5}, {1, 1, 1}});
+    GpuScene g = packScene(s, {});
+    EXPECT_EQ(g.specialization[RT_SPEC_SPHERE_COUNT], 1u);
+    EXPECT_EQ(g.specialization[RT_SPEC_TRIANGLE_COUNT], 0u);
+    EXPECT_EQ(g.specialization[RT_SPEC_CYLINDER_COUNT], 0u);
+    EXPECT_EQ(g.specialization[RT_SPEC_MAX_DEPTH], 0u);  // max_depth 5, but nothing reflects
+    std::string report = describeSpecialization(g);
+    EXPECT_NE(report.find("cylinders=0"), std::string::npos) << report;
+    EXPECT_NE(report.find("depth=0"), std::string::npos) << report;
+
+    s.materials[0].reflectivity = 0.5f;
+    EXPECT_EQ(packScene(s, {}).specialization[RT_SPEC_MAX_DEPTH], 5u);
+}
+
+// The general kernel (counts and depth read at run time) computes the same
+// image as the one specialized to the scene.
+TEST(Specialization, GeneralKernelRendersTheSamePixels) {
+    LoadedScene loaded = loadSceneFile(std::string(RT_SCENES_DIR) + "/showcase.json");
+    loaded.scene.render.width = 120;
+    loaded.scene.render.height = 68;
+    PackOptions general;
+    general.specialize = false;
+    vk::RenderStats stats;
+    Image a = vk::render(gpuContext(), packScene(loaded.scene, {}), {}, stats);
+    Image b = vk::render(gpuContext(), packScene(loaded.scene, general), {}, stats);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) differing += a.rgba[i] != b.rgba[i];
+    EXPECT_EQ(differing, 0u);
+}
+
+}  // namespace
+}  // namespace rt::test

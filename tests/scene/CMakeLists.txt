@@ -1,6 +1,7 @@
 add_executable(test_scene
   corpus_test.cpp
   key_suggestion_test.cpp
+  mesh_test.cpp
   methods_test.cpp
   scene_files_test.cpp
   scene_parse_test.cpp
@@ -8,7 +9,8 @@ add_executable(test_scene
   text_position_test.cpp
 )
 target_link_libraries(test_scene PRIVATE rt_scene GTest::gtest_main rt_warnings)
-target_compile_definitions(test_scene PRIVATE RT_SCENE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
+target_compile_definitions(test_scene PRIVATE RT_SCENE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
+                                              RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 include(GoogleTest)
 gtest_discover_tests(test_scene)

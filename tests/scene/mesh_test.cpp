@@ -1,0 +1,140 @@
+// Mesh objects: OBJ loading through tinyobjloader, the transform order, smooth
+// normals, and every bad-mesh case with the file and line in the message.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "scene_loader.h"
+
+namespace rt::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MeshTest : public ::testing::Test {
+protected:
+    fs::path dir = fs::temp_directory_path() / ("rt_mesh_test_" + std::to_string(::getpid()));
+    void SetUp() override { fs::create_directories(dir); }
+    void TearDown() override { fs::remove_all(dir); }
+
+    void writeObj(const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; }
+
+    LoadedScene load(const std::string& meshObject) {
+        std::string scene = R"({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+                                "objects": [)" + meshObject + "]}";
+        return parseScene(scene, "scene.json", dir);
+    }
+
+    std::string errorFor(const std::string& meshObject) {
+        try {
+            load(meshObject);
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        ADD_FAILURE() << "expected a SceneError for " << meshObject;
+        return {};
+    }
+};
+
+const char* kQuad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+
+TEST_F(MeshTest, QuadIsTriangulatedIntoTwoTrianglesCoveringIt) {
+    writeObj("quad.obj", kQuad);
+    Scene s = load(R"({"type": "mesh", "file": "quad.obj", "material": "m"})").scene;
+    ASSERT_EQ(s.triangles.size(), 2u);
+    float area = 0.0f;
+    for (const Triangle& t : s.triangles) {
+        vec3 n = glm::cross(t.v1 - t.v0, t.v2 - t.v0);
+        area += 0.5f * glm::length(n);
+        EXPECT_EQ(n.x, 0.0f);
+        EXPECT_EQ(n.y, 0.0f);
+        for (vec3 v : {t.v0, t.v1, t.v2}) EXPECT_TRUE((v.x == 0 || v.x == 1) && (v.y == 0 || v.y == 1) && v.z == 0);
+        EXPECT_EQ(t.normals, -1);  // flat unless "smooth"
+    }
+    EXPECT_FLOAT_EQ(area, 1.0f);  // the unit quad, no overlap, no gap
+}
+
+// Scale, then rotate about x, y, z in that order, then translate: the vertex
+// (1, 0, 0) scaled by 2 is (2, 0, 0); rotating 90° about z gives (0, 2, 0);
+// the x rotation before it would have left it alone; translation adds.
+TEST_F(MeshTest, TransformAppliesScaleThenRotationsXYZThenTranslation) {
+    writeObj("quad.obj", kQuad);
+    Scene s = load(R"({"type": "mesh", "file": "quad.obj", "material": "m", "scale": 2,
+                       "rotate_deg": [90, 0, 90], "translate": [10, 20, 30]})").scene;
+    // (1,0,0) -> scale (2,0,0) -> Rx(90) (2,0,0) -> Rz(90) (0,2,0) -> +t (10,22,30).
+    vec3 v1 = s.triangles[0].v1;
+    EXPECT_NEAR(v1.x, 10.0f, 1e-5f);
+    EXPECT_NEAR(v1.y, 22.0f, 1e-5f);
+    EXPECT_NEAR(v1.z, 30.0f, 1e-5f);
+    // (0,1,0) -> scale (0,2,0) -> Rx(90) (0,0,2) -> Rz(90) (0,0,2) -> +t (10,20,32).
+    vec3 v3 = s.triangles[1].v2;
+    EXPECT_NEAR(v3.x, 10.0f, 1e-5f);
+    EXPECT_NEAR(v3.y, 20.0f, 1e-5f);
+    EXPECT_NEAR(v3.z, 32.0f, 1e-5f);
+}
+
+TEST_F(MeshTest, NonUniformScaleTransformsSmoothNormalsByTheInverseTranspose) {
+    // A 45° face: its normal (1,1,0)/√2; scaling x by 2 tilts it to (1,2,0)/√5.
+    writeObj("tilt.obj", "v 0 0 0\nv 1 -1 0\nv 0 0 1\nvn 0.70710678 0.70710678 0\nf 1//1 2//1 3//1\n");
+    Scene s = load(R"({"type": "mesh", "file": "tilt.obj", "material": "m", "scale": [2, 1, 1], "smooth": true})").scene;
+    ASSERT_EQ(s.vertexNormals.size(), 1u);
+    ASSERT_EQ(s.triangles[0].normals, 0);
+    vec3 n = s.vertexNormals[0].n0;
+    EXPECT_NEAR(n.x, 1.0f / std::sqrt(5.0f), 1e-5f);
+    EXPECT_NEAR(n.y, 2.0f / std::sqrt(5.0f), 1e-5f);
+    // The transformed normal is still perpendicular to the transformed face.
+    const Triangle& t = s.triangles[0];
+    EXPECT_NEAR(glm::dot(n, t.v1 - t.v0), 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(n, t.v2 - t.v0), 0.0f, 1e-5f);
+}
+
+TEST_F(MeshTest, ShippedModelLoadsWithItsTriangleCount) {
+    LoadedScene loaded = loadSceneFile(fs::path(RT_SCENES_DIR) / "mesh_knot.json");
+    EXPECT_EQ(loaded.scene.triangles.size(), 102400u + 2u);  // the knot plus the floor
+    EXPECT_EQ(loaded.scene.vertexNormals.size(), 102400u);
+}
+
+TEST_F(MeshTest, BadMeshesNameTheFileAndWhatIsWrong) {
+    struct Case {
+        const char* obj;
+        const char* expected;
+    };
+    const Case cases[] = {
+        {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "bad.obj:2: vertex coordinate \"nan\" is not a finite number"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n", "bad.obj:3: vertex coordinate \"inf\""},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 1e999\nf 1 2 3\n", "bad.obj:3: vertex coordinate \"1e999\""},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "bad.obj: Vertex indices out of bounds (line 4"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9\n", "refers to a vertex that does not exist"},
+        {"v 0 0 0\nv 1 0 0\n", "bad.obj: the mesh has no faces"},
+        {"", "bad.obj: the mesh has no faces"},
+    };
+    for (const Case& c : cases) {
+        writeObj("bad.obj", c.obj);
+        std::string message = errorFor(R"({"type": "mesh", "file": "bad.obj", "material": "m"})");
+        EXPECT_NE(message.find("scene.json: objects[0].file: "), std::string::npos) << message;
+        EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    }
+}
+
+TEST_F(MeshTest, FileAndOptionMistakes) {
+    writeObj("quad.obj", kQuad);
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "missing.obj", "material": "m"})").find("missing.obj: no such mesh file"),
+              std::string::npos);
+    fs::create_directories(dir / "folder.obj");
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "folder.obj", "material": "m"})").find("is a directory"),
+              std::string::npos);
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "quad.obj", "material": "m", "smooth": true})")
+                  .find("\"smooth\": true needs a vertex normal"),
+              std::string::npos);
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "quad.obj", "material": "m", "scale": 0})").find("objects[0].scale"),
+              std::string::npos);
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "quad.obj", "material": "m", "scael": 2})").find("did you mean \"scale\""),
+              std::string::npos);
+    EXPECT_NE(errorFor(R"({"type": "mesh", "material": "m"})").find("\"file\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rt::test
