@@ -41,6 +41,11 @@ add_test(NAME scene2pov_matches_reference_model
          COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tools -v)
 set_tests_properties(scene2pov_matches_reference_model PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The renderer itself against POV-Ray on every seed scene (8-bit images).
+add_test(NAME renderer_matches_povray
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/povray_oracle_check.py -v)
+set_tests_properties(renderer_matches_povray PROPERTIES ENVIRONMENT "RT_RAYTRACE_BINARY=$<TARGET_FILE:raytrace>")
+
 # Where each numerical method fails (the accuracy issue's stability suite).
 add_subdirectory(stability)
 

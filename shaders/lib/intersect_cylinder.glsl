@@ -127,18 +127,29 @@ rvec3 refineCylinderHit(rvec3 p, rvec3 base, rvec3 top, real radius, int part) {
     return len > real(0) ? base + axial + radial * (radius / len) : p;
 }
 
-// Whether a hit (with tMin = 0) is on the inside of the surface: for the wall,
-// exactly when the ray starts within the infinite cylinder (|ba × oc| < r|ba|);
-// for a cap, when the ray leaves the slab through it (moves along its outward
+// Whether a hit on the given part is on the inside of the surface. For the
+// wall: the ray starts within the infinite cylinder, or it starts outside but
+// its entry root lies beyond the segment, so it came in through an open end.
+// For a cap: the ray leaves the slab through it (moves along its outward
 // normal). Decided from the ray, not the sign of d·n, which rounding flips for
-// grazing rays once the coordinates are large against the radius.
+// grazing rays once coordinates are large against the radius; for a grazing
+// ray from outside the entry root is the hit itself, on the segment.
 bool cylinderHitFromInside(Ray ray, rvec3 base, rvec3 top, real radius, int part) {
     rvec3 ba = top - base;
     real bard = dot(ba, ray.dir);
     if (part == CYLINDER_BASE_CAP) return bard < real(0);
     if (part == CYLINDER_TOP_CAP) return bard > real(0);
-    rvec3 bxo = cross(ba, ray.origin - base);
-    return dot(bxo, bxo) < radius * radius * dot(ba, ba);
+    rvec3 oc = ray.origin - base;
+    rvec3 bxo = cross(ba, oc);
+    real baba = dot(ba, ba);
+    real k0 = dot(bxo, bxo) - radius * radius * baba;
+    if (k0 < real(0)) return true;
+    rvec3 bxd = cross(ba, ray.dir);
+    real k2 = dot(bxd, bxd);
+    real k1 = dot(bxo, bxd);
+    real tEntry = (-k1 - sqrt(max(real(0), k1 * k1 - k2 * k0))) / k2;
+    real yEntry = dot(ba, oc) + tEntry * bard;
+    return !(yEntry >= real(0) && yEntry <= baba);
 }
 
 // Unnormalized outward normal of the part hit.

@@ -1,0 +1,60 @@
+"""The renderer against POV-Ray 3.7, an independent implementation of the same
+shading model (scene2pov maps the scene; tests/tools/test_scene2pov.py proves
+that mapping against a Python model of the equations). Every seed scene, at a
+small size: the two 8-bit images must agree to one level almost everywhere.
+A pixel may differ more only where a ray grazes an edge or silhouette and the
+two renderers' float arithmetic decides differently: at most 0.05 % of pixels
+(the open cylinder seen from inside once was 0.18 %: this catches it).
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path[:0] = [HERE, os.path.join(REPO, "tools")]
+import scene2pov  # noqa: E402
+from png_read import read_png_rgb8  # noqa: E402
+
+RAYTRACE = os.environ.get("RT_RAYTRACE_BINARY", os.path.join(REPO, "build", "raytrace"))
+SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
+WIDTH, HEIGHT = 240, 135
+
+
+class RendererAgreesWithPovRay(unittest.TestCase):
+    def setUp(self):
+        self.workdir = tempfile.mkdtemp(prefix="raytrace-vs-povray-")
+        self.addCleanup(shutil.rmtree, self.workdir)
+
+    def render_both(self, name):
+        scene_path = os.path.join(REPO, "scenes", name + ".json")
+        ours = os.path.join(self.workdir, name + ".ours.png")
+        done = subprocess.run([RAYTRACE, "render", scene_path, "-o", ours, "--width", str(WIDTH),
+                               "--height", str(HEIGHT), "-q"], capture_output=True, text=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        pov = os.path.join(self.workdir, name + ".pov")
+        theirs = os.path.join(self.workdir, name + ".povray.png")
+        with open(pov, "w") as f:
+            f.write(scene2pov.scene_to_pov(json.load(open(scene_path)), scene_path, width=WIDTH, height=HEIGHT))
+        done = subprocess.run(scene2pov.povray_command(pov, theirs, WIDTH, HEIGHT, threads=2),
+                              capture_output=True, text=True)
+        self.assertEqual(done.returncode, 0, done.stderr[-2000:])
+        return read_png_rgb8(ours)[2], read_png_rgb8(theirs)[2]
+
+    def test_seed_scenes(self):
+        for name in SEED_SCENES:
+            with self.subTest(scene=name):
+                ours, theirs = self.render_both(name)
+                off = [(i, j, ours[j][i], theirs[j][i]) for j in range(HEIGHT) for i in range(WIDTH)
+                       if max(abs(a - b) for a, b in zip(ours[j][i], theirs[j][i])) > 1]
+                print(f"{name}: {len(off)} of {WIDTH * HEIGHT} pixels differ by more than one level", file=sys.stderr)
+                self.assertLessEqual(len(off), 0.0005 * WIDTH * HEIGHT,
+                                     f"{len(off)} pixels differ by more than one level; first: {off[:5]}")
+
+
+if __name__ == "__main__":
+    unittest.main()
