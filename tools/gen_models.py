@@ -36,8 +36,13 @@ def write_torus_knot(path, segments=400, sides=128, tube=0.16):
         t = 2 * math.pi * i / segments
         c = torus_knot_point(t)
         tangent = normalize(sub(torus_knot_point(t + 1e-4), torus_knot_point(t - 1e-4)))
-        # A frame around the tangent: any vector not parallel to it gives the first axis.
-        u = normalize(cross(tangent, (0.0, 1.0, 0.0)))
+        # The frame follows the offset of the knot from the torus core circle,
+        # which never vanishes and is periodic in t, so the tube neither
+        # twists nor has a seam where the loop closes.
+        core = (math.cos(2 * t), 0.0, math.sin(2 * t))
+        away = sub(c, core)
+        along = sum(away[k] * tangent[k] for k in range(3))
+        u = normalize(tuple(away[k] - along * tangent[k] for k in range(3)))
         v = cross(tangent, u)
         for j in range(sides):
             a = 2 * math.pi * j / sides

@@ -15,9 +15,10 @@ using Specialization = std::array<uint32_t, RT_SPEC_COUNT>;
 
 enum class Accel { Auto, None, Bvh };
 
-// `auto` switches from the flat loop to the BVH at this many primitives
-// (measured by tools/bench/scaling.py on lavapipe).
-constexpr size_t kBvhCrossoverPrimitives = 32;
+// `auto` switches from the flat loop to the BVH at this many primitives.
+// tools/bench/scaling.py on lavapipe (1920x1080, depth 5) put the crossover
+// at about 42 spheres and below 16 mesh triangles (docs/bench/scaling.md).
+constexpr size_t kBvhCrossoverPrimitives = 24;
 
 struct GpuScene {
     gpu::FrameParams frame{};
