@@ -42,30 +42,35 @@ gpu::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
 
 const vk::Context& gpuContext() { return shared().ctx; }
 
-std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries, Precision precision) {
+std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const void* queries, size_t count,
+                                      size_t querySize, size_t resultSize) {
     const vk::Context& ctx = gpuContext();
     vk::KernelDesc desc;
-    desc.spirv = precision == Precision::Float64 ? spirv::intersect_test_f64() : spirv::intersect_test_f32();
+    desc.spirv = spirv;
     desc.bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
     desc.pushConstantSize = sizeof(uint32_t);
     vk::Kernel kernel = vk::createKernel(ctx, desc);
-    size_t count = std::max<size_t>(1, queries.size());
-    vk::Buffer in = vk::createBuffer(ctx, count * sizeof(gpu::TestQuery), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                     vk::BufferUse::Upload);
-    vk::Buffer out = vk::createBuffer(ctx, count * sizeof(gpu::TestResult), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+    size_t slots = std::max<size_t>(1, count);  // no zero-sized buffers
+    vk::Buffer in = vk::createBuffer(ctx, slots * querySize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferUse::Upload);
+    vk::Buffer out = vk::createBuffer(ctx, slots * resultSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                       vk::BufferUse::Readback);
-    std::memcpy(in.mapped, queries.data(), queries.size() * sizeof(gpu::TestQuery));
+    if (count) std::memcpy(in.mapped, queries, count * querySize);
     vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_QUERIES, in);
     vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_RESULTS, out);
-    uint32_t n = uint32_t(queries.size());
+    uint32_t n = uint32_t(count);
     vk::runOnce(ctx, kernel, vk::groupCount(n, 64), 1, &n, sizeof(n));
     vk::invalidateForHost(ctx, out);
-    std::vector<gpu::TestResult> results(queries.size());
-    std::memcpy(results.data(), out.mapped, results.size() * sizeof(gpu::TestResult));
+    std::vector<std::byte> results(count * resultSize);
+    if (count) std::memcpy(results.data(), out.mapped, results.size());
     vk::destroyBuffer(ctx, in);
     vk::destroyBuffer(ctx, out);
     vk::destroyKernel(ctx, kernel);
     return results;
+}
+
+std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries, Precision precision) {
+    return runQueryKernel<gpu::TestResult>(
+        precision == Precision::Float64 ? spirv::intersect_test_f64() : spirv::intersect_test_f32(), queries);
 }
 
 gpu::TestQuery sphereQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 center, float radius, uint32_t method,

@@ -3,6 +3,9 @@
 // like the CLI; with validation on, any validation message fails the run.
 #pragma once
 
+#include <cstddef>
+#include <cstring>
+#include <span>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -14,6 +17,20 @@
 namespace rt::test {
 
 const vk::Context& gpuContext();
+
+// Runs a query kernel (queries at TEST_BINDING_QUERIES, results at
+// TEST_BINDING_RESULTS, the query count as push constant, 64 per group) once
+// over `count` queries of `querySize` bytes; returns the results' bytes.
+std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const void* queries, size_t count,
+                                      size_t querySize, size_t resultSize);
+
+template <class Result, class Query>
+std::vector<Result> runQueryKernel(std::span<const uint32_t> spirv, const std::vector<Query>& queries) {
+    std::vector<std::byte> bytes = runQueryKernel(spirv, queries.data(), queries.size(), sizeof(Query), sizeof(Result));
+    std::vector<Result> results(queries.size());
+    std::memcpy(results.data(), bytes.data(), bytes.size());
+    return results;
+}
 
 std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries,
                                         Precision precision = Precision::Float32);
