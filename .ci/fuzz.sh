@@ -1,7 +1,7 @@
 #!/bin/sh
 # Bounded libFuzzer run over the scene loader (bytes -> parseScene ->
 # packScene). Fails on any crash, sanitizer report, leak or timeout.
-# Needs: apt-get install -y clang-14 libfuzzer-14-dev
+# Needs: apt-get install -y clang-14 libfuzzer-14-dev libclang-rt-14-dev
 # Env: FUZZ_SECONDS (default 60), BUILD_DIR (default build-fuzz).
 set -eu
 cd "$(dirname "$0")/.."
