@@ -1,7 +1,9 @@
 // raytrace: the command line. Exit codes: 0 success, 2 for every problem found
 // before rendering starts (usage, scene, output path), 1 for failures during
 // or after rendering (device, memory, write), 130 when interrupted.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -288,7 +290,14 @@ int main(int argc, char** argv) {
     render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(rt::cylinderMethodNames()));
     render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(rt::offsetMethodNames()));
     render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+                float value = 0.0f;
+                return CLI::detail::lexical_cast(text, value) && value > 0.0f && std::isfinite(value)
+                           ? std::string()
+                           : "expected a number > 0, found " + text;
+            },
+            "> 0", "positive"));
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
     render->add_option("--tile-pixels", r.tilePixels,
@@ -327,6 +336,12 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
+        // CLI11 reports a misspelt command as a missing one; name it instead.
+        const std::vector<std::string> commands{"render", "validate", "info", "devices"};
+        if (argc > 1 && argv[1][0] != '-' &&
+            std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
+            return fail(kExitUsage, std::string("unknown command \"") + argv[1] +
+                                        "\"; expected render, validate, info or devices (see raytrace --help)");
         return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
     }
     if (render->parsed()) return runRender(r);

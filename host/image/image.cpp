@@ -96,6 +96,8 @@ std::optional<std::string> checkOutputPath(const std::filesystem::path& path) {
         return path.string() + ": unsupported output extension \"" + path.extension().string() +
                "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr";
     fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+        return path.string() + ": directory " + dir.string() + " is a file, not a directory";
     if (!fs::is_directory(dir, ec)) return path.string() + ": directory " + dir.string() + " does not exist";
     if (::access(dir.c_str(), W_OK) != 0) return path.string() + ": directory " + dir.string() + " is not writable";
     if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
