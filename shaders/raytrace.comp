@@ -164,7 +164,7 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     hit = noHit(tMax);
     rvec3 invDir = safeInverseDirection(ray.dir);
     WatertightRay wr;
-    if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
+    if (triangleCount() > 0 && TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
 
     uint stackNode[RT_BVH_STACK_SIZE];
     real stackEnter[RT_BVH_STACK_SIZE];
@@ -211,9 +211,15 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
                 uint index = ref & RT_PRIM_INDEX_MASK;
                 SceneHit candidate = noHit(tLimit);
                 bool found;
-                if (kind == RT_PRIM_SPHERE) found = testSphere(ray, index, tMin, tLimit, candidate);
-                else if (kind == RT_PRIM_TRIANGLE) found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
-                else found = testCylinder(ray, index, tMin, tLimit, candidate);
+                // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
+                if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
+                    found = testSphere(ray, index, tMin, tLimit, candidate);
+                else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
+                    found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
+                else if (cylinderCount() > 0)
+                    found = testCylinder(ray, index, tMin, tLimit, candidate);
+                else
+                    found = false;
                 if (!found) continue;
                 if (anyHit && candidate.t < tMax) {
                     hit = candidate;
