@@ -17,8 +17,8 @@ enum class Accel { Auto, None, Bvh };
 
 // `auto` switches from the flat loop to the BVH at this many primitives.
 // tools/bench/scaling.py on lavapipe (1920x1080, depth 5) put the crossover
-// at about 42 spheres and below 16 mesh triangles (docs/bench/scaling.md).
-constexpr size_t kBvhCrossoverPrimitives = 24;
+// at about 14 spheres and below 16 mesh triangles (docs/bench/scaling.md).
+constexpr size_t kBvhCrossoverPrimitives = 16;
 
 struct GpuScene {
     gpu::FrameParams frame{};
