@@ -21,7 +21,7 @@ import image_compare
 import povray_export
 import report
 import scene_gen
-from raytrace_cli import REPO, Raytrace
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments
 from timing import Summary, interleave
 
 SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
@@ -104,17 +104,11 @@ def markdown(rows, args, device, notes):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
-    parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--warmup", type=int, default=1)
-    parser.add_argument("--width", type=int, default=1920)
-    parser.add_argument("--height", type=int, default=1080)
-    parser.add_argument("--max-depth", type=int, default=5)
+    add_benchmark_arguments(parser, rounds=5)
     parser.add_argument("--povray-threads", type=int, default=povray_export.DEFAULT_POVRAY_THREADS)
     parser.add_argument("--accel", help="pass --accel MODE to raytrace (when it has the flag)")
     parser.add_argument("--scene", action="append", default=[], help="extra scene JSON (e.g. a stress scene)")
     parser.add_argument("--only", action="append", help="run only these scene names")
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)

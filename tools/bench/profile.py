@@ -17,7 +17,7 @@ import os
 import tempfile
 
 import report
-from raytrace_cli import REPO, Raytrace
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments
 from timing import Summary, interleave, run_timed
 
 PHASES = [("load", "scene load (parse, validate)"), ("pack", "pack scene for the GPU"),
@@ -31,14 +31,8 @@ TINY_SIZE = 64
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+    add_benchmark_arguments(parser, rounds=3)
     parser.add_argument("--scene", default=os.path.join(REPO, "scenes", "showcase.json"))
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--warmup", type=int, default=1)
-    parser.add_argument("--width", type=int, default=1920)
-    parser.add_argument("--height", type=int, default=1080)
-    parser.add_argument("--max-depth", type=int, default=5)
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)

@@ -78,3 +78,15 @@ class Raytrace:
             elif "(default)" in line and current:
                 return current
         return listed[0] if listed else "unknown device"
+
+
+def add_benchmark_arguments(parser, rounds):
+    """The flags the A/B benchmarks share; defaults are the issue's benchmark
+    setting (1920x1080, depth 5) and a build in build/."""
+    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+    parser.add_argument("--rounds", type=int, default=rounds)
+    parser.add_argument("--warmup", type=int, default=1)
+    parser.add_argument("--width", type=int, default=1920)
+    parser.add_argument("--height", type=int, default=1080)
+    parser.add_argument("--max-depth", type=int, default=5)
+    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))

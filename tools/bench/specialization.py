@@ -20,7 +20,7 @@ import os
 import tempfile
 
 import report
-from raytrace_cli import REPO, Raytrace
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments
 from timing import Summary, interleave
 
 GENERAL_FLAG = "--no-specialize"
@@ -92,13 +92,7 @@ def markdown(rows, args, device, notes):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
-    parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--warmup", type=int, default=1)
-    parser.add_argument("--width", type=int, default=1920)
-    parser.add_argument("--height", type=int, default=1080)
-    parser.add_argument("--max-depth", type=int, default=5)
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    add_benchmark_arguments(parser, rounds=5)
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)
