@@ -138,18 +138,30 @@ SceneHit noHit(real tMax) {
 // Every primitive in turn: spheres, triangles, cylinders, each by index. A
 // later primitive replaces the best hit only when strictly nearer, so equal
 // distances go to the earlier one — the order the BVH path reproduces.
-bool traceFlat(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+bool traceFlat(Ray ray, real tMin, real tMax, out SceneHit hit) {
     hit = noHit(tMax);
-    for (uint i = 0; i < sphereCount(); ++i)
-        if (testSphere(ray, i, tMin, hit.t, hit) && anyHit) return true;
+    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, hit.t, hit);
     if (triangleCount() > 0) {
         WatertightRay wr;
         if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
-        for (uint i = 0; i < triangleCount(); ++i)
-            if (testTriangle(ray, wr, i, tMin, hit.t, hit) && anyHit) return true;
+        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, hit.t, hit);
     }
-    for (uint i = 0; i < cylinderCount(); ++i)
-        if (testCylinder(ray, i, tMin, hit.t, hit) && anyHit) return true;
+    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, hit.t, hit);
+    return hit.kind != KIND_NONE;
+}
+
+// Whether anything lies in (tMin, tMax). Every primitive is tested: an early
+// exit saves nothing on a device that runs lanes in lockstep unless all of
+// them take it, and it keeps the loops from being unrolled.
+bool occludedFlat(Ray ray, real tMin, real tMax) {
+    SceneHit hit = noHit(tMax);
+    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, tMax, hit);
+    if (triangleCount() > 0) {
+        WatertightRay wr;
+        if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
+        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, tMax, hit);
+    }
+    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, tMax, hit);
     return hit.kind != KIND_NONE;
 }
 
@@ -246,11 +258,17 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     return hit.kind != KIND_NONE;
 }
 
-// Nearest hit in (tMin, tMax) over all primitives; with anyHit the first hit
-// found ends the walk (shadow feelers only need to know whether one exists).
-bool traceScene(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
-    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, anyHit, hit);
-    return traceFlat(ray, tMin, tMax, anyHit, hit);
+// Nearest hit in (tMin, tMax) over all primitives; occluded() only asks whether
+// there is one (shadow feelers), which ends a BVH walk at the first hit.
+bool traceScene(Ray ray, real tMin, real tMax, out SceneHit hit) {
+    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, false, hit);
+    return traceFlat(ray, tMin, tMax, hit);
+}
+
+bool occluded(Ray ray, real tMin, real tMax) {
+    SceneHit hit;
+    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, true, hit);
+    return occludedFlat(ray, tMin, tMax);
 }
 
 struct SurfacePoint {
@@ -306,7 +324,7 @@ void main() {
         vec3 throughput = vec3(1.0);
         for (uint depth = 0; depth <= maxDepth(); ++depth) {
             SceneHit hit;
-            if (!traceScene(ray, real(0), REAL_MAX, false, hit)) {
+            if (!traceScene(ray, real(0), REAL_MAX, hit)) {
                 color += throughput * frame.background.rgb;
                 break;
             }
@@ -328,18 +346,19 @@ void main() {
 
             vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
             for (uint li = 0; li < lightCount(); ++li) {
+                // A guarded body rather than `continue`, so the loop unrolls.
                 rvec3 toLight = rvec3(lights[li].position.xyz) - p;
-                if (!(dot(n, toLight) > real(0))) continue;
-                rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, pError, n, normalize(toLight),
-                                               real(frame.offsetParams.x));
-                Ray feeler;
-                feeler.origin = shadowOrigin;
-                feeler.dir = rvec3(lights[li].position.xyz) - shadowOrigin;  // light at t = 1
-                ++shadowRays;
-                SceneHit blocker;
-                if (traceScene(feeler, real(0), real(1), true, blocker)) continue;
-                localColor += phongDirectTerm(nf, normalize(vec3(toLight)), v, m.kdReflectivity.rgb,
-                                         m.ks.rgb, m.kaShininess.w, lights[li].intensity.rgb);
+                if (dot(n, toLight) > real(0)) {
+                    rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, pError, n, normalize(toLight),
+                                                   real(frame.offsetParams.x));
+                    Ray feeler;
+                    feeler.origin = shadowOrigin;
+                    feeler.dir = rvec3(lights[li].position.xyz) - shadowOrigin;  // light at t = 1
+                    ++shadowRays;
+                    if (!occluded(feeler, real(0), real(1)))
+                        localColor += phongDirectTerm(nf, normalize(vec3(toLight)), v, m.kdReflectivity.rgb,
+                                                      m.ks.rgb, m.kaShininess.w, lights[li].intensity.rgb);
+                }
             }
             color += throughput * localColor;
 

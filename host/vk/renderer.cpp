@@ -76,7 +76,7 @@ std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precis
             throw std::runtime_error("precision float64 needs shaderFloat64, which " + ctx.info.name + " lacks");
         return spirv::raytrace_f64();
     }
-    return ctx.float64Enabled ? spirv::raytrace_f32_fp64() : spirv::raytrace_f32();
+    return spirv::raytrace_f32();
 }
 
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,

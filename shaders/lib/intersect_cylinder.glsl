@@ -77,39 +77,37 @@ bool intersectCylinderRobust(Ray ray, rvec3 base, rvec3 top, real radius, bool c
     real k2 = dot(bxd, bxd);
     real k1 = dot(bxo, bxd);
     real k0 = dot(bxo, bxo) - radius * radius * baba;
-    t = tMax;
+    // Straight-line code, no loops or early exits: on SIMD devices that run
+    // lanes under a mask (lavapipe) both would cost every lane anyway, and
+    // they keep the callers' loops over primitives from being unrolled.
+    real h = k1 * k1 - k2 * k0;
+    bool sideRoots = k2 > real(0) && h >= real(0);
+    real sqrtH = sqrt(max(h, real(0)));
+    real q = -(k1 + (k1 >= real(0) ? sqrtH : -sqrtH));
+    real r0 = q / k2;
+    real r1 = q != real(0) ? k0 / q : r0;
+    real rootNear = min(r0, r1);
+    real rootFar = max(r0, r1);
+    real yNear = baoc + rootNear * bard;
+    real yFar = baoc + rootFar * bard;
+    bool nearOk = sideRoots && yNear >= real(0) && yNear <= baba && inOpenRange(rootNear, tMin, tMax);
+    bool farOk = sideRoots && yFar >= real(0) && yFar <= baba && inOpenRange(rootFar, tMin, tMax);
+    bool found = nearOk || farOk;
+    t = nearOk ? rootNear : farOk ? rootFar : tMax;
     part = CYLINDER_SIDE;
-    bool found = false;
-    if (k2 > real(0)) {
-        real h = k1 * k1 - k2 * k0;
-        if (h >= real(0)) {
-            real q = -(k1 + (k1 >= real(0) ? sqrt(h) : -sqrt(h)));
-            real r0 = q / k2;
-            real r1 = q != real(0) ? k0 / q : r0;
-            real roots[2] = {min(r0, r1), max(r0, r1)};
-            for (int i = 0; i < 2 && !found; ++i) {
-                real y = baoc + roots[i] * bard;
-                if (y >= real(0) && y <= baba && inOpenRange(roots[i], tMin, t)) {
-                    t = roots[i];
-                    found = true;
-                }
-            }
-        }
-    }
-    if (caps && bard != real(0)) {
-        for (int cap = 0; cap < 2; ++cap) {
-            real capY = cap == 0 ? real(0) : baba;
-            real tCap = (capY - baoc) / bard;
-            if (!inOpenRange(tCap, tMin, t)) continue;
-            rvec3 p = oc + tCap * ray.dir - (cap == 0 ? rvec3(0) : ba);
-            if (dot(p, p) <= radius * radius) {
-                t = tCap;
-                part = cap == 0 ? CYLINDER_BASE_CAP : CYLINDER_TOP_CAP;
-                found = true;
-            }
-        }
-    }
-    return found;
+    // Each cap in turn, base first, replacing the hit only when nearer.
+    bool capTests = caps && bard != real(0);
+    real tBase = (real(0) - baoc) / bard;
+    rvec3 pBase = oc + tBase * ray.dir - rvec3(0);
+    bool baseOk = capTests && inOpenRange(tBase, tMin, t) && dot(pBase, pBase) <= radius * radius;
+    t = baseOk ? tBase : t;
+    part = baseOk ? CYLINDER_BASE_CAP : part;
+    real tTop = (baba - baoc) / bard;
+    rvec3 pTop = oc + tTop * ray.dir - ba;
+    bool topOk = capTests && inOpenRange(tTop, tMin, t) && dot(pTop, pTop) <= radius * radius;
+    t = topOk ? tTop : t;
+    part = topOk ? CYLINDER_TOP_CAP : part;
+    return found || baseOk || topOk;
 }
 
 // Moves a computed hit point onto the part it hit: radially onto the wall, or
