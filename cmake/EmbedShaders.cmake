@@ -3,7 +3,7 @@
 # Compiles each GLSL variant to SPIR-V at build time (glslangValidator, with a
 # depfile so editing an included .glsl rebuilds) and embeds the words into a
 # static library, so the binary needs no shader files at run time.
-# <defines> is a comma-separated list such as "RT_REAL_DOUBLE=0,RT_HAS_FLOAT64=1".
+# <defines> is a comma-separated list such as "RT_REAL_DOUBLE=1,RT_WORKGROUP_X=8".
 # The library exposes `std::span<const uint32_t> <name>()` for each variant in
 # the namespace rt::spirv, declared in the generated header <name.h>.
 function(rt_embed_shaders target)

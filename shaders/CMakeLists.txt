@@ -1,13 +1,11 @@
-# Three builds of one kernel source: float32 without any double instruction
-# (devices lacking shaderFloat64), float32 with the watertight test's double
-# fallback, and the float64 reference.
+# Two builds of one kernel source: float32 (no double instruction, so it runs
+# on devices without shaderFloat64) and the float64 reference.
 rt_embed_shaders(rt_shaders
   SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}"
   HEADER_NAME embedded_shaders.h
   VARIANTS
-    raytrace_f32      raytrace.comp "RT_REAL_DOUBLE=0,RT_HAS_FLOAT64=0"
-    raytrace_f32_fp64 raytrace.comp "RT_REAL_DOUBLE=0,RT_HAS_FLOAT64=1"
-    raytrace_f64      raytrace.comp "RT_REAL_DOUBLE=1,RT_HAS_FLOAT64=1")
+    raytrace_f32 raytrace.comp "RT_REAL_DOUBLE=0"
+    raytrace_f64 raytrace.comp "RT_REAL_DOUBLE=1")
 
 # The shared layout header, for C++ targets.
 add_library(rt_host_device INTERFACE)

@@ -11,8 +11,8 @@ rt_embed_shaders(rt_test_shaders
   INCLUDE_DIRS "${PROJECT_SOURCE_DIR}/shaders"
   HEADER_NAME test_shaders.h
   VARIANTS
-    intersect_test_f32 intersect_test.comp "RT_REAL_DOUBLE=0,RT_HAS_FLOAT64=0"
-    intersect_test_f64 intersect_test.comp "RT_REAL_DOUBLE=1,RT_HAS_FLOAT64=1"
+    intersect_test_f32 intersect_test.comp "RT_REAL_DOUBLE=0"
+    intersect_test_f64 intersect_test.comp "RT_REAL_DOUBLE=1"
     layout_test        layout_test.comp    "RT_REAL_DOUBLE=0")
 
 add_library(rt_gpu_test_env STATIC gpu/gpu_test_env.cpp)

@@ -99,8 +99,11 @@ WatertightRay makeWatertightRay(rvec3 dir) {
 //    and shear so it becomes the z axis itself.
 // 2. The 2D edge functions U, V, W at the origin decide inside/outside. They are
 //    `precise` so no compiler fuses them into FMAs differently for two triangles
-//    sharing an edge; an edge function of exactly 0 is recomputed in double
-//    (where the device has it) so the sign of a shared edge is decided once.
+//    sharing an edge: both then compute the same value with opposite signs. The
+//    paper recomputes an edge function of exactly 0 in double; we do not: a 0
+//    counts as inside for both triangles, so an edge stays closed either way
+//    (the full stability sweep finds 0 cracks without it), and on lavapipe the
+//    fallback ran under a mask on every test, costing ~25% of render time.
 // 3. Mixed signs: miss (no backface culling). det = U + V + W = 0: degenerate.
 // 4. t from the scaled z of the vertices, interpolated with U, V, W.
 bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2,
@@ -123,13 +126,6 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
     precise real U = Cx * By - Cy * Bx;
     precise real V = Ax * Cy - Ay * Cx;
     precise real W = Bx * Ay - By * Ax;
-#if !RT_REAL_DOUBLE && RT_HAS_FLOAT64
-    if (U == 0.0 || V == 0.0 || W == 0.0) {
-        U = float(double(Cx) * double(By) - double(Cy) * double(Bx));
-        V = float(double(Ax) * double(Cy) - double(Ay) * double(Cx));
-        W = float(double(Bx) * double(Ay) - double(By) * double(Ax));
-    }
-#endif
     if ((U < real(0) || V < real(0) || W < real(0)) && (U > real(0) || V > real(0) || W > real(0)))
         return false;
     real det = U + V + W;

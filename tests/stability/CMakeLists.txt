@@ -5,7 +5,7 @@ rt_embed_shaders(rt_stability_shaders
   INCLUDE_DIRS "${PROJECT_SOURCE_DIR}/shaders"
   HEADER_NAME stability_shaders.h
   VARIANTS
-    spawn_test_f32 spawn_test.comp "RT_REAL_DOUBLE=0,RT_HAS_FLOAT64=0")
+    spawn_test_f32 spawn_test.comp "RT_REAL_DOUBLE=0")
 
 add_executable(test_stability
   stability_csv.cpp
