@@ -303,6 +303,29 @@ SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
     return s;
 }
 
+// Where the feeler towards a light at lightPosition starts. `spawn` is the
+// origin itself for the offsets along the normal, which do not depend on the
+// direction, and the hit point for the fixed offset, which does.
+rvec3 feelerOrigin(rvec3 spawn, rvec3 lightPosition) {
+    if (OFFSET_METHOD == RT_OFFSET_FIXED)
+        return offsetRayFixed(spawn, normalize(lightPosition - spawn), real(frame.offsetParams.x));
+    return spawn;
+}
+
+Ray feelerRay(rvec3 origin, rvec3 lightPosition) {
+    Ray feeler;
+    feeler.origin = origin;
+    feeler.dir = lightPosition - origin;  // the light at t = 1
+    return feeler;
+}
+
+// Diffuse and specular light from light li reaching p unblocked.
+vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
+    vec3 toLight = vec3(rvec3(lights[li].position.xyz) - p);
+    return phongDirectTerm(nf, normalize(toLight), v, m.kdReflectivity.rgb, m.ks.rgb, m.kaShininess.w,
+                           lights[li].intensity.rgb);
+}
+
 void main() {
     uvec2 local = gl_GlobalInvocationID.xy;
     bool inTile = local.x < tile.size.x && local.y < tile.size.y;
@@ -345,19 +368,18 @@ void main() {
             }
 
             vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
+            // Offsets along the normal do not depend on the feeler's direction:
+            // one origin serves every light. The fixed offset starts from p.
+            rvec3 spawn = OFFSET_METHOD == RT_OFFSET_FIXED
+                              ? p
+                              : offsetRay(OFFSET_METHOD, p, pError, n, n, real(frame.offsetParams.x));
             for (uint li = 0; li < lightCount(); ++li) {
                 // A guarded body rather than `continue`, so the loop unrolls.
-                rvec3 toLight = rvec3(lights[li].position.xyz) - p;
-                if (dot(n, toLight) > real(0)) {
-                    rvec3 shadowOrigin = offsetRay(OFFSET_METHOD, p, pError, n, normalize(toLight),
-                                                   real(frame.offsetParams.x));
-                    Ray feeler;
-                    feeler.origin = shadowOrigin;
-                    feeler.dir = rvec3(lights[li].position.xyz) - shadowOrigin;  // light at t = 1
+                rvec3 lightPosition = rvec3(lights[li].position.xyz);
+                if (dot(n, lightPosition - p) > real(0)) {
                     ++shadowRays;
-                    if (!occluded(feeler, real(0), real(1)))
-                        localColor += phongDirectTerm(nf, normalize(vec3(toLight)), v, m.kdReflectivity.rgb,
-                                                      m.ks.rgb, m.kaShininess.w, lights[li].intensity.rgb);
+                    if (!occluded(feelerRay(feelerOrigin(spawn, lightPosition), lightPosition), real(0), real(1)))
+                        localColor += directLight(li, p, nf, v, m);
                 }
             }
             color += throughput * localColor;
