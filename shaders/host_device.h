@@ -15,20 +15,34 @@ using uvec2 = glm::uvec2;
 using uint = uint32_t;
 #endif
 
-// Descriptor set 0 bindings of the render kernel.
+// Descriptor set 0 bindings of the render kernel. The scene arrays are read
+// as uniform texel buffers: RGBA32F texels, one per vec4 member of the std430
+// struct (RT_TEXELS_* per element; uint members read back with
+// floatBitsToUint), except the primitive list (R32_UINT). lavapipe (Mesa 22.3)
+// reads a storage buffer lane by lane with a bounds check per lane; a texel
+// fetch is a gather: the BVH path renders 1.5x faster (docs/bench/ablation.md).
 #define RT_BINDING_FRAME 0      // uniform FrameParams
-#define RT_BINDING_SPHERES 1    // readonly GpuSphere[]
-#define RT_BINDING_TRIANGLES 2  // readonly GpuTriangle[]
-#define RT_BINDING_CYLINDERS 3  // readonly GpuCylinder[]
-#define RT_BINDING_MATERIALS 4  // readonly GpuMaterial[]
-#define RT_BINDING_LIGHTS 5     // readonly GpuLight[]
+#define RT_BINDING_SPHERES 1    // texels of GpuSphere[]
+#define RT_BINDING_TRIANGLES 2  // texels of GpuTriangle[]
+#define RT_BINDING_CYLINDERS 3  // texels of GpuCylinder[]
+#define RT_BINDING_MATERIALS 4  // texels of GpuMaterial[]
+#define RT_BINDING_LIGHTS 5     // texels of GpuLight[]
 #define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
 #define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
-#define RT_BINDING_BVH_NODES 8  // readonly GpuBvhNode[] (one dummy node without a BVH)
-#define RT_BINDING_BVH_PRIMS 9  // readonly uint[]: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
-#define RT_BINDING_NORMALS 10   // readonly GpuVertexNormals[] of smooth-shaded triangles
+#define RT_BINDING_BVH_NODES 8  // texels of GpuBvhNode[] (one dummy node without a BVH)
+#define RT_BINDING_BVH_PRIMS 9  // R32_UINT texels: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
+#define RT_BINDING_NORMALS 10   // texels of GpuVertexNormals[] of smooth-shaded triangles
 #define RT_BINDING_AOVS 11      // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
 #define RT_BINDING_COUNT 12
+
+// Texels per element of each scene array (its size / 16 bytes).
+#define RT_TEXELS_SPHERE 2
+#define RT_TEXELS_TRIANGLE 4
+#define RT_TEXELS_CYLINDER 3
+#define RT_TEXELS_MATERIAL 3
+#define RT_TEXELS_LIGHT 2
+#define RT_TEXELS_BVH_NODE 3
+#define RT_TEXELS_VERTEX_NORMALS 3
 
 // Specialization constant ids. The host derives every value from the scene,
 // so each scene gets a kernel that contains only what it uses.
@@ -45,6 +59,7 @@ using uint = uint32_t;
 #define RT_SPEC_USE_BVH 10         // 1: traverse the BVH, 0: loop over every primitive
 #define RT_SPEC_SPECIALIZED 11     // 0: the general kernel, counts and depth read from FrameParams
 #define RT_SPEC_WRITE_AOVS 12      // 1: write the primary hit's AOVs to RT_BINDING_AOVS
+
 #define RT_SPEC_COUNT 13
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.

@@ -35,18 +35,49 @@ layout(constant_id = RT_SPEC_SPECIALIZED) const uint SPECIALIZED = 1;
 layout(constant_id = RT_SPEC_WRITE_AOVS) const uint WRITE_AOVS = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
-layout(std430, binding = RT_BINDING_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
-layout(std430, binding = RT_BINDING_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
-layout(std430, binding = RT_BINDING_CYLINDERS) readonly buffer CylinderBlock { GpuCylinder cylinders[]; };
-layout(std430, binding = RT_BINDING_MATERIALS) readonly buffer MaterialBlock { GpuMaterial materials[]; };
-layout(std430, binding = RT_BINDING_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
+layout(binding = RT_BINDING_SPHERES) uniform samplerBuffer sphereTexels;
+layout(binding = RT_BINDING_TRIANGLES) uniform samplerBuffer triangleTexels;
+layout(binding = RT_BINDING_CYLINDERS) uniform samplerBuffer cylinderTexels;
+layout(binding = RT_BINDING_MATERIALS) uniform samplerBuffer materialTexels;
+layout(binding = RT_BINDING_LIGHTS) uniform samplerBuffer lightTexels;
 layout(std430, binding = RT_BINDING_OUTPUT) writeonly buffer OutputBlock { vec4 pixels[]; };
 layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters counters; };
-layout(std430, binding = RT_BINDING_BVH_NODES) readonly buffer BvhNodeBlock { GpuBvhNode bvhNodes[]; };
-layout(std430, binding = RT_BINDING_BVH_PRIMS) readonly buffer BvhPrimBlock { uint bvhPrimitives[]; };
-layout(std430, binding = RT_BINDING_NORMALS) readonly buffer NormalBlock { GpuVertexNormals vertexNormals[]; };
+layout(binding = RT_BINDING_BVH_NODES) uniform samplerBuffer bvhNodeTexels;
+layout(binding = RT_BINDING_BVH_PRIMS) uniform usamplerBuffer bvhPrimitiveTexels;
+layout(binding = RT_BINDING_NORMALS) uniform samplerBuffer normalTexels;
 layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
+
+// Texel k of element i of a scene array (host_device.h, RT_TEXELS_*).
+vec4 texel(samplerBuffer array, uint texelsPerElement, uint i, uint k) {
+    return texelFetch(array, int(texelsPerElement * i + k));
+}
+uint texelUint(samplerBuffer array, uint texelsPerElement, uint i, uint k) {
+    return floatBitsToUint(texel(array, texelsPerElement, i, k).x);
+}
+
+vec4 sphereCenterRadius(uint i) { return texel(sphereTexels, RT_TEXELS_SPHERE, i, 0); }
+uint sphereMaterial(uint i) { return texelUint(sphereTexels, RT_TEXELS_SPHERE, i, 1); }
+vec4 triangleVertex(uint i, uint k) { return texel(triangleTexels, RT_TEXELS_TRIANGLE, i, k); }
+uvec2 triangleMaterialNormals(uint i) { return floatBitsToUint(texel(triangleTexels, RT_TEXELS_TRIANGLE, i, 3).xy); }
+vec4 cylinderBaseRadius(uint i) { return texel(cylinderTexels, RT_TEXELS_CYLINDER, i, 0); }
+vec4 cylinderTopCaps(uint i) { return texel(cylinderTexels, RT_TEXELS_CYLINDER, i, 1); }
+uint cylinderMaterial(uint i) { return texelUint(cylinderTexels, RT_TEXELS_CYLINDER, i, 2); }
+vec3 vertexNormal(uint i, uint k) { return texel(normalTexels, RT_TEXELS_VERTEX_NORMALS, i, k).xyz; }
+vec3 lightPosition(uint i) { return texel(lightTexels, RT_TEXELS_LIGHT, i, 0).xyz; }
+vec3 lightIntensity(uint i) { return texel(lightTexels, RT_TEXELS_LIGHT, i, 1).rgb; }
+GpuMaterial material(uint i) {
+    GpuMaterial m;
+    m.kaShininess = texel(materialTexels, RT_TEXELS_MATERIAL, i, 0);
+    m.kdReflectivity = texel(materialTexels, RT_TEXELS_MATERIAL, i, 1);
+    m.ks = texel(materialTexels, RT_TEXELS_MATERIAL, i, 2);
+    return m;
+}
+vec3 bvhNodeMin(uint i) { return texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 0).xyz; }
+vec3 bvhNodeMax(uint i) { return texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 1).xyz; }
+// (childOrFirst, count) of GpuBvhNode.
+uvec2 bvhNodeLink(uint i) { return floatBitsToUint(texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 2).xy); }
+uint bvhPrimitive(uint k) { return texelFetch(bvhPrimitiveTexels, int(k)).x; }
 
 const uint KIND_NONE = 0;
 const uint KIND_SPHERE = 1;
@@ -71,7 +102,7 @@ uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.imageSize.z; }
 
 // One primitive against (tMin, tMax); on a hit, fills hit with it.
 bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 cr = spheres[i].centerRadius;
+    vec4 cr = sphereCenterRadius(i);
     real t;
     bool found = SPHERE_METHOD == RT_SPHERE_NAIVE
                      ? intersectSphereNaive(ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t)
@@ -85,9 +116,9 @@ bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
 }
 
 bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
-    rvec3 v0 = rvec3(triangles[i].v0.xyz);
-    rvec3 v1 = rvec3(triangles[i].v1.xyz);
-    rvec3 v2 = rvec3(triangles[i].v2.xyz);
+    rvec3 v0 = rvec3(triangleVertex(i, 0).xyz);
+    rvec3 v1 = rvec3(triangleVertex(i, 1).xyz);
+    rvec3 v2 = rvec3(triangleVertex(i, 2).xyz);
     real t;
     rvec2 bary;
     bool found;
@@ -107,8 +138,8 @@ bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout
 }
 
 bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 br = cylinders[i].baseRadius;
-    vec4 tc = cylinders[i].topCaps;
+    vec4 br = cylinderBaseRadius(i);
+    vec4 tc = cylinderTopCaps(i);
     real t;
     int part;
     bool found = CYLINDER_METHOD == RT_CYLINDER_BASIC
@@ -182,20 +213,19 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     real stackEnter[RT_BVH_STACK_SIZE];
     uint stackSize = 0;
     real tEnter;
-    if (!intersectAabb(ray.origin, invDir, rvec3(bvhNodes[0].boundsMin.xyz), rvec3(bvhNodes[0].boundsMax.xyz),
-                       tMin, tMax, tEnter))
+    if (!intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(0)), rvec3(bvhNodeMax(0)), tMin, tMax, tEnter))
         return false;
     uint nodeIndex = 0;
     while (true) {
-        GpuBvhNode node = bvhNodes[nodeIndex];
-        if (node.count == 0) {
+        uvec2 node = bvhNodeLink(nodeIndex);  // (childOrFirst, count)
+        if (node.y == 0) {
             uint near = nodeIndex + 1;
-            uint far = node.childOrFirst;
+            uint far = node.x;
             real tNear, tFar;
-            bool hitNear = intersectAabb(ray.origin, invDir, rvec3(bvhNodes[near].boundsMin.xyz),
-                                         rvec3(bvhNodes[near].boundsMax.xyz), tMin, hit.t, tNear);
-            bool hitFar = intersectAabb(ray.origin, invDir, rvec3(bvhNodes[far].boundsMin.xyz),
-                                        rvec3(bvhNodes[far].boundsMax.xyz), tMin, hit.t, tFar);
+            bool hitNear = intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(near)), rvec3(bvhNodeMax(near)), tMin,
+                                         hit.t, tNear);
+            bool hitFar = intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(far)), rvec3(bvhNodeMax(far)), tMin,
+                                        hit.t, tFar);
             if (hitNear && hitFar) {
                 if (tFar < tNear) {
                     uint swapNode = near;
@@ -217,8 +247,8 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
             }
         } else {
             real tLimit = nextUp(hit.t);
-            for (uint k = node.childOrFirst; k < node.childOrFirst + node.count; ++k) {
-                uint ref = bvhPrimitives[k];
+            for (uint k = node.x; k < node.x + node.y; ++k) {
+                uint ref = bvhPrimitive(k);
                 uint kind = ref >> RT_PRIM_KIND_SHIFT;
                 uint index = ref & RT_PRIM_INDEX_MASK;
                 SceneHit candidate = noHit(tLimit);
@@ -282,23 +312,25 @@ SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
     SurfacePoint s;
     s.shadingN = vec3(0.0);
     if (hit.kind == KIND_SPHERE) {
-        vec4 cr = spheres[hit.index].centerRadius;
-        s.material = spheres[hit.index].material;
+        vec4 cr = sphereCenterRadius(hit.index);
+        s.material = sphereMaterial(hit.index);
         s.geometry = sphereSurface(ray, hit.t, rvec3(cr.xyz), real(cr.w));
     } else if (hit.kind == KIND_TRIANGLE) {
-        GpuTriangle tri = triangles[hit.index];
-        s.material = tri.material;
-        s.geometry = triangleSurface(ray, rvec3(tri.v0.xyz), rvec3(tri.v1.xyz), rvec3(tri.v2.xyz), hit.bary);
-        if (tri.normals != 0) {
-            GpuVertexNormals vn = vertexNormals[tri.normals - 1];
+        uvec2 materialNormals = triangleMaterialNormals(hit.index);
+        s.material = materialNormals.x;
+        s.geometry = triangleSurface(ray, rvec3(triangleVertex(hit.index, 0).xyz), rvec3(triangleVertex(hit.index, 1).xyz),
+                                     rvec3(triangleVertex(hit.index, 2).xyz), hit.bary);
+        if (materialNormals.y != 0) {
+            uint normals = materialNormals.y - 1;
             vec2 b = vec2(hit.bary);
-            s.shadingN = normalize(vn.n0.xyz * (1.0 - b.x - b.y) + vn.n1.xyz * b.x + vn.n2.xyz * b.y);
+            s.shadingN = normalize(vertexNormal(normals, 0) * (1.0 - b.x - b.y) + vertexNormal(normals, 1) * b.x +
+                                   vertexNormal(normals, 2) * b.y);
         }
     } else {
-        GpuCylinder cyl = cylinders[hit.index];
-        s.material = cyl.material;
-        s.geometry = cylinderSurface(ray, hit.t, rvec3(cyl.baseRadius.xyz), rvec3(cyl.topCaps.xyz), real(cyl.baseRadius.w),
-                                     hit.cylinderPart);
+        vec4 br = cylinderBaseRadius(hit.index);
+        vec4 tc = cylinderTopCaps(hit.index);
+        s.material = cylinderMaterial(hit.index);
+        s.geometry = cylinderSurface(ray, hit.t, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), hit.cylinderPart);
     }
     return s;
 }
@@ -321,9 +353,9 @@ Ray feelerRay(rvec3 origin, rvec3 lightPosition) {
 
 // Diffuse and specular light from light li reaching p unblocked.
 vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
-    vec3 toLight = vec3(rvec3(lights[li].position.xyz) - p);
+    vec3 toLight = vec3(rvec3(lightPosition(li)) - p);
     return phongDirectTerm(nf, normalize(toLight), v, m.kdReflectivity.rgb, m.ks.rgb, m.kaShininess.w,
-                           lights[li].intensity.rgb);
+                           lightIntensity(li));
 }
 
 void main() {
@@ -355,7 +387,7 @@ void main() {
             rvec3 p = surface.geometry.p;
             rvec3 pError = surface.geometry.pError;
             rvec3 n = normalize(surface.geometry.n);  // faces the incoming ray
-            GpuMaterial m = materials[surface.material];
+            GpuMaterial m = material(surface.material);
             // Shading uses the smooth normal where there is one, on the viewer's side.
             vec3 nf = vec3(n);
             if (surface.shadingN != vec3(0.0))
@@ -375,10 +407,10 @@ void main() {
                               : offsetRay(OFFSET_METHOD, p, pError, n, n, real(frame.offsetParams.x));
             for (uint li = 0; li < lightCount(); ++li) {
                 // A guarded body rather than `continue`, so the loop unrolls.
-                rvec3 lightPosition = rvec3(lights[li].position.xyz);
-                if (dot(n, lightPosition - p) > real(0)) {
+                rvec3 light = rvec3(lightPosition(li));
+                if (dot(n, light - p) > real(0)) {
                     ++shadowRays;
-                    if (!occluded(feelerRay(feelerOrigin(spawn, lightPosition), lightPosition), real(0), real(1)))
+                    if (!occluded(feelerRay(feelerOrigin(spawn, light), light), real(0), real(1)))
                         localColor += directLight(li, p, nf, v, m);
                 }
             }

@@ -23,6 +23,10 @@ static_assert(sizeof(gpu::GpuLight) == 32);
 static_assert(sizeof(gpu::FrameParams) == 144 && offsetof(gpu::FrameParams, sceneCounts) == 128);
 static_assert(sizeof(gpu::GpuVertexNormals) == 48);
 static_assert(sizeof(gpu::GpuBvhNode) == 48 && offsetof(gpu::GpuBvhNode, childOrFirst) == 32);
+static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::GpuTriangle) == 16 * RT_TEXELS_TRIANGLE &&
+              sizeof(gpu::GpuCylinder) == 16 * RT_TEXELS_CYLINDER && sizeof(gpu::GpuMaterial) == 16 * RT_TEXELS_MATERIAL &&
+              sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT && sizeof(gpu::GpuBvhNode) == 16 * RT_TEXELS_BVH_NODE &&
+              sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
 static_assert(sizeof(gpu::TileParams) == 16);
 static_assert(sizeof(gpu::RayCounters) == 16);
 

@@ -66,6 +66,7 @@ Kernel createKernel(const Context& ctx, const KernelDesc& desc) {
 }
 
 void destroyKernel(const Context& ctx, Kernel& k) {
+    for (VkBufferView view : k.views) vkDestroyBufferView(ctx.device, view, nullptr);
     if (k.pool) vkDestroyDescriptorPool(ctx.device, k.pool, nullptr);
     if (k.pipeline) vkDestroyPipeline(ctx.device, k.pipeline, nullptr);
     if (k.layout) vkDestroyPipelineLayout(ctx.device, k.layout, nullptr);
@@ -82,6 +83,24 @@ void bindBuffer(const Context& ctx, const Kernel& k, uint32_t set, uint32_t bind
     write.descriptorCount = 1;
     write.descriptorType = k.bindings.at(binding);
     write.pBufferInfo = &info;
+    vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+}
+
+void bindTexelBuffer(const Context& ctx, Kernel& k, uint32_t set, uint32_t binding, const Buffer& buffer,
+                     VkFormat format) {
+    VkBufferViewCreateInfo viewInfo{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    viewInfo.buffer = buffer.buffer;
+    viewInfo.format = format;
+    viewInfo.range = VK_WHOLE_SIZE;
+    VkBufferView view = VK_NULL_HANDLE;
+    RT_VK_CHECK(vkCreateBufferView(ctx.device, &viewInfo, nullptr, &view));
+    k.views.push_back(view);
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = k.sets.at(set);
+    write.dstBinding = binding;
+    write.descriptorCount = 1;
+    write.descriptorType = k.bindings.at(binding);
+    write.pTexelBufferView = &view;
     vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
 }
 

@@ -29,11 +29,15 @@ struct Kernel {
     VkDescriptorPool pool = VK_NULL_HANDLE;
     std::vector<VkDescriptorSet> sets;
     std::vector<VkDescriptorType> bindings;
+    std::vector<VkBufferView> views;  // of the texel-buffer bindings, destroyed with the kernel
 };
 
 Kernel createKernel(const Context& ctx, const KernelDesc& desc);
 void destroyKernel(const Context& ctx, Kernel& kernel);
 void bindBuffer(const Context& ctx, const Kernel& kernel, uint32_t set, uint32_t binding, const Buffer& buffer);
+// Binds the whole buffer as a texel buffer of `format` (the binding's type must be a texel buffer).
+void bindTexelBuffer(const Context& ctx, Kernel& kernel, uint32_t set, uint32_t binding, const Buffer& buffer,
+                     VkFormat format);
 
 // Group counts covering threadsX x threadsY with the kernel's workgroup size.
 inline uint32_t groupCount(uint32_t threads, uint32_t groupSize) { return (threads + groupSize - 1) / groupSize; }

@@ -21,11 +21,12 @@ double secondsSince(Clock::time_point start) {
 
 constexpr uint32_t kSlots = 2;  // tiles in flight: one rendering while one is read back
 
+// A scene array, read by the kernel as a uniform texel buffer.
 template <typename T>
 Buffer uploadArray(const Context& ctx, const std::vector<T>& items) {
     // Vulkan has no zero-sized buffers; an empty array still gets one element.
     VkDeviceSize size = std::max<VkDeviceSize>(sizeof(T), items.size() * sizeof(T));
-    Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Upload);
+    Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, BufferUse::Upload);
     std::memset(b.mapped, 0, size);
     if (!items.empty()) std::memcpy(b.mapped, items.data(), items.size() * sizeof(T));
     return b;
@@ -101,16 +102,23 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     res.buffers.push_back(uploadArray(ctx, scene.bvhPrimitives));
     res.buffers.push_back(uploadArray(ctx, scene.normals));
     stats.uploadSeconds = secondsSince(start);
-    // res.buffers[i] belongs to the i-th of these bindings.
-    const uint32_t sceneBindings[] = {RT_BINDING_FRAME,     RT_BINDING_SPHERES,   RT_BINDING_TRIANGLES,
-                                      RT_BINDING_CYLINDERS, RT_BINDING_MATERIALS, RT_BINDING_LIGHTS,
-                                      RT_BINDING_BVH_NODES, RT_BINDING_BVH_PRIMS, RT_BINDING_NORMALS};
+    // res.buffers[i + 1] (after the frame) belongs to the i-th of these texel-buffer bindings.
+    struct TexelBinding {
+        uint32_t binding;
+        VkFormat format;
+    };
+    const TexelBinding sceneBindings[] = {
+        {RT_BINDING_SPHERES, VK_FORMAT_R32G32B32A32_SFLOAT},   {RT_BINDING_TRIANGLES, VK_FORMAT_R32G32B32A32_SFLOAT},
+        {RT_BINDING_CYLINDERS, VK_FORMAT_R32G32B32A32_SFLOAT}, {RT_BINDING_MATERIALS, VK_FORMAT_R32G32B32A32_SFLOAT},
+        {RT_BINDING_LIGHTS, VK_FORMAT_R32G32B32A32_SFLOAT},    {RT_BINDING_BVH_NODES, VK_FORMAT_R32G32B32A32_SFLOAT},
+        {RT_BINDING_BVH_PRIMS, VK_FORMAT_R32_UINT},           {RT_BINDING_NORMALS, VK_FORMAT_R32G32B32A32_SFLOAT}};
 
     start = Clock::now();
     KernelDesc desc;
     desc.spirv = renderKernelSpirv(ctx, scene.precision);
     desc.bindings.assign(RT_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     desc.bindings[RT_BINDING_FRAME] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    for (const TexelBinding& t : sceneBindings) desc.bindings[t.binding] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     desc.pushConstantSize = sizeof(gpu::TileParams);
     desc.specialization = scene.specialization;
     desc.setCount = kSlots;
@@ -149,8 +157,9 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         alloc.commandBufferCount = 1;
         RT_VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &s.cmd));
         uint32_t set = uint32_t(&s - res.slots);
+        bindBuffer(ctx, res.kernel, set, RT_BINDING_FRAME, res.buffers[0]);
         for (uint32_t b = 0; b < std::size(sceneBindings); ++b)
-            bindBuffer(ctx, res.kernel, set, sceneBindings[b], res.buffers[b]);
+            bindTexelBuffer(ctx, res.kernel, set, sceneBindings[b].binding, res.buffers[b + 1], sceneBindings[b].format);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_OUTPUT, s.output);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_COUNTERS, s.counters);
         bindBuffer(ctx, res.kernel, set, RT_BINDING_AOVS, s.aovs);
