@@ -166,6 +166,10 @@ struct FrameParams {
 struct TileParams {
     uvec2 origin;
     uvec2 size;
+    uint rowStride;  // workgroup row y renders block row (y * rowStride) % rows; coprime with rows
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
 
 // Rays traced, by kind; only written when RT_SPEC_COUNT_RAYS is 1.

@@ -358,8 +358,19 @@ vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
                            lightIntensity(li));
 }
 
+// The pixel this invocation renders, in tile coordinates. llvmpipe gives each
+// of its threads one contiguous run of workgroup ids, so in id order a thread
+// could get all the sky and another all the geometry (one tile for the whole
+// showcase took 25 % longer than four). Workgroup rows are therefore spread
+// over the tile by a stride coprime with the row count: every run of ids
+// covers the whole tile.
+uvec2 tilePixel() {
+    uint blockRow = (gl_WorkGroupID.y * tile.rowStride) % gl_NumWorkGroups.y;
+    return uvec2(gl_WorkGroupID.x, blockRow) * gl_WorkGroupSize.xy + gl_LocalInvocationID.xy;
+}
+
 void main() {
-    uvec2 local = gl_GlobalInvocationID.xy;
+    uvec2 local = tilePixel();
     bool inTile = local.x < tile.size.x && local.y < tile.size.y;
     uint primaryRays = 0, shadowRays = 0, reflectionRays = 0;
 

@@ -27,7 +27,7 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
               sizeof(gpu::GpuCylinder) == 16 * RT_TEXELS_CYLINDER && sizeof(gpu::GpuMaterial) == 16 * RT_TEXELS_MATERIAL &&
               sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT && sizeof(gpu::GpuBvhNode) == 16 * RT_TEXELS_BVH_NODE &&
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
-static_assert(sizeof(gpu::TileParams) == 16);
+static_assert(sizeof(gpu::TileParams) == 32);
 static_assert(sizeof(gpu::RayCounters) == 16);
 
 static_assert(uint32_t(TriangleMethod::Cramer) == RT_TRIANGLE_CRAMER);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstring>
 #include <iterator>
+#include <numeric>
 #include <stdexcept>
 
 #include "buffer.h"
@@ -68,6 +69,14 @@ struct Resources {
         for (Buffer& b : buffers) destroyBuffer(ctx, b);
     }
 };
+
+// A stride near rows / golden ratio and coprime with rows, so y -> y * stride
+// % rows permutes the rows and sends consecutive ones far apart.
+uint32_t spreadingStride(uint32_t rows) {
+    uint32_t stride = std::max<uint32_t>(1, uint32_t(rows * 0.6180339887));
+    while (std::gcd(stride, rows) != 1) ++stride;
+    return stride;
+}
 
 }  // namespace
 
@@ -229,6 +238,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         uint32_t rowStart = region.y0 + t * tileRows;
         s.tile.origin = {region.x0, rowStart};
         s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
+        s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y, RT_WORKGROUP_Y));
         std::memset(s.counters.mapped, 0, sizeof(gpu::RayCounters));
 
         RT_VK_CHECK(vkResetFences(ctx.device, 1, &s.fence));
