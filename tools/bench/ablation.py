@@ -40,7 +40,8 @@ VARIANTS = [
     ("one-feeler-origin", "66e1f26", None, "one offset origin per shading point for all lights"),
     ("bvh-packets (rejected)", "66e1f26", "bvh-packets.patch",
      "subgroup packet BVH traversal with elected uniform loads, on one-feeler-origin"),
-    ("texel-buffers", "1c0172d", None, "scene arrays read as uniform texel buffers (the kernel that ships)"),
+    ("texel-buffers", "1c0172d", None, "scene arrays read as uniform texel buffers"),
+    ("spread-rows", "3475072", None, "workgroup rows spread over the tile, balancing llvmpipe's per-thread runs"),
 ]
 
 DEFAULT_SCENES = ["scenes/showcase.json", "scenes/mesh_knot.json"]
