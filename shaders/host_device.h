@@ -29,7 +29,7 @@ using uint = uint32_t;
 #define RT_BINDING_LIGHTS 5     // texels of GpuLight[]
 #define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
 #define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
-#define RT_BINDING_BVH_NODES 8  // texels of GpuBvhNode[] (one dummy node without a BVH)
+#define RT_BINDING_BVH_NODES 8  // texels of GpuBvh4Node[] (one dummy node without a BVH)
 #define RT_BINDING_BVH_PRIMS 9  // R32_UINT texels: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
 #define RT_BINDING_NORMALS 10   // texels of GpuVertexNormals[] of smooth-shaded triangles
 #define RT_BINDING_AOVS 11      // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
@@ -42,6 +42,7 @@ using uint = uint32_t;
 #define RT_TEXELS_MATERIAL 3
 #define RT_TEXELS_LIGHT 2
 #define RT_TEXELS_BVH_NODE 3
+#define RT_TEXELS_BVH4_NODE 7
 #define RT_TEXELS_VERTEX_NORMALS 3
 
 // Specialization constant ids. The host derives every value from the scene,
@@ -88,8 +89,18 @@ using uint = uint32_t;
 #define RT_PRIM_KIND_SHIFT 30
 #define RT_PRIM_INDEX_MASK 0x3FFFFFFFu
 
-// Entries of the kernel's BVH traversal stack; the builder bounds the tree depth below it.
+// Entries of the kernel's BVH traversal stack; the builder bounds the binary
+// tree's depth below RT_BVH_STACK_SIZE, so the 4-wide tree made from it is at
+// most half as deep and pushes at most 3 entries per level.
 #define RT_BVH_STACK_SIZE 64
+#define RT_BVH4_STACK_SIZE (3 * RT_BVH_STACK_SIZE / 2 + 3)
+
+// A child link of a GpuBvh4Node: an interior node's index, or a leaf, or nothing.
+#define RT_BVH4_LEAF 0x80000000u         // set: a leaf of count primitive entries from first
+#define RT_BVH4_COUNT_SHIFT 26           // leaf: count in bits 26..30 (at most 31)
+#define RT_BVH4_COUNT_MASK 0x1Fu
+#define RT_BVH4_FIRST_MASK 0x03FFFFFFu   // leaf: first entry of the primitive list
+#define RT_BVH4_EMPTY 0xFFFFFFFFu        // no child in this slot
 
 // 8x8 suits lavapipe's 8-wide SIMD and keeps neighbouring rays coherent.
 #define RT_WORKGROUP_X 8
@@ -142,6 +153,20 @@ struct GpuBvhNode {
     uint count;         // 0: interior node; else primitives in the leaf
     uint pad0;
     uint pad1;
+};
+
+// A node of the 4-wide BVH the kernel walks, collapsed from the binary one
+// (Wald, Benthin, Boulos, "Getting Rid of Packets", RT 2008; Embree's BVH4):
+// the four child boxes side by side, so a lane tests all four with vec4
+// arithmetic and a walk takes about half the steps of the binary tree's.
+struct GpuBvh4Node {
+    vec4 minX;  // component c: child c's box
+    vec4 minY;
+    vec4 minZ;
+    vec4 maxX;
+    vec4 maxY;
+    vec4 maxZ;
+    uvec4 child;  // component c: RT_BVH4_* link of child c
 };
 
 struct GpuLight {

@@ -73,10 +73,8 @@ GpuMaterial material(uint i) {
     m.ks = texel(materialTexels, RT_TEXELS_MATERIAL, i, 2);
     return m;
 }
-vec3 bvhNodeMin(uint i) { return texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 0).xyz; }
-vec3 bvhNodeMax(uint i) { return texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 1).xyz; }
-// (childOrFirst, count) of GpuBvhNode.
-uvec2 bvhNodeLink(uint i) { return floatBitsToUint(texel(bvhNodeTexels, RT_TEXELS_BVH_NODE, i, 2).xy); }
+vec4 bvh4Bounds(uint i, uint k) { return texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, k); }  // minX..maxZ
+uvec4 bvh4Children(uint i) { return floatBitsToUint(texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, 6)); }
 uint bvhPrimitive(uint k) { return texelFetch(bvhPrimitiveTexels, int(k)).x; }
 
 const uint KIND_NONE = 0;
@@ -199,55 +197,76 @@ bool occludedFlat(Ray ray, real tMin, real tMax) {
 // The position of a primitive in traceFlat's order.
 uint flatOrder(SceneHit h) { return (h.kind << RT_PRIM_KIND_SHIFT) | h.index; }
 
-// BVH walk with a fixed stack, nearer child first, skipping subtrees that
-// start beyond the best hit. For nearest hits a candidate at exactly the best
+// Orders two (entry distance, link) pairs nearer first.
+void orderPair(inout real dA, inout uint cA, inout real dB, inout uint cB) {
+    bool swap = dB < dA;
+    real d = dA;
+    uint c = cA;
+    dA = swap ? dB : dA;
+    cA = swap ? cB : cA;
+    dB = swap ? d : dB;
+    cB = swap ? c : cB;
+}
+
+// Walk of the 4-wide BVH with a fixed stack: at an interior node all four
+// child boxes are tested at once, the children hit are visited nearest first
+// (the others pushed, farthest first), and a subtree whose box starts beyond
+// the best hit is skipped. For nearest hits a candidate at exactly the best
 // distance wins when it comes earlier in traceFlat's order, so both paths pick
-// the same primitive; shadow feelers end at the first hit.
+// the same primitive whatever order the leaves come in; shadow feelers end at
+// the first hit.
 bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     hit = noHit(tMax);
     rvec3 invDir = safeInverseDirection(ray.dir);
     WatertightRay wr;
     if (triangleCount() > 0 && TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
 
-    uint stackNode[RT_BVH_STACK_SIZE];
-    real stackEnter[RT_BVH_STACK_SIZE];
+    uint stackLink[RT_BVH4_STACK_SIZE];
+    real stackEnter[RT_BVH4_STACK_SIZE];
     uint stackSize = 0;
-    real tEnter;
-    if (!intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(0)), rvec3(bvhNodeMax(0)), tMin, tMax, tEnter))
-        return false;
-    uint nodeIndex = 0;
+    uint link = 0;  // the root, an interior node
     while (true) {
-        uvec2 node = bvhNodeLink(nodeIndex);  // (childOrFirst, count)
-        if (node.y == 0) {
-            uint near = nodeIndex + 1;
-            uint far = node.x;
-            real tNear, tFar;
-            bool hitNear = intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(near)), rvec3(bvhNodeMax(near)), tMin,
-                                         hit.t, tNear);
-            bool hitFar = intersectAabb(ray.origin, invDir, rvec3(bvhNodeMin(far)), rvec3(bvhNodeMax(far)), tMin,
-                                        hit.t, tFar);
-            if (hitNear && hitFar) {
-                if (tFar < tNear) {
-                    uint swapNode = near;
-                    near = far;
-                    far = swapNode;
-                    real swapT = tNear;
-                    tNear = tFar;
-                    tFar = swapT;
-                }
-                stackNode[stackSize] = far;
-                stackEnter[stackSize] = tFar;
+        if ((link & RT_BVH4_LEAF) == 0) {
+            rvec4 tEnter;
+            bvec4 boxHit = intersectAabb4(ray.origin, invDir, rvec4(bvh4Bounds(link, 0)), rvec4(bvh4Bounds(link, 1)),
+                                          rvec4(bvh4Bounds(link, 2)), rvec4(bvh4Bounds(link, 3)),
+                                          rvec4(bvh4Bounds(link, 4)), rvec4(bvh4Bounds(link, 5)), tMin, hit.t, tEnter);
+            uvec4 child = bvh4Children(link);
+            bvec4 visit = bvec4(uvec4(boxHit) & uvec4(notEqual(child, uvec4(RT_BVH4_EMPTY))));
+            // Sorting network on the entry distances, children missed last.
+            real d0 = visit.x ? tEnter.x : REAL_MAX, d1 = visit.y ? tEnter.y : REAL_MAX;
+            real d2 = visit.z ? tEnter.z : REAL_MAX, d3 = visit.w ? tEnter.w : REAL_MAX;
+            uint c0 = child.x, c1 = child.y, c2 = child.z, c3 = child.w;
+            orderPair(d0, c0, d1, c1);
+            orderPair(d2, c2, d3, c3);
+            orderPair(d0, c0, d2, c2);
+            orderPair(d1, c1, d3, c3);
+            orderPair(d1, c1, d2, c2);
+            uint visits = uint(visit.x) + uint(visit.y) + uint(visit.z) + uint(visit.w);
+            if (visits > 3) {
+                stackLink[stackSize] = c3;
+                stackEnter[stackSize] = d3;
                 ++stackSize;
-                nodeIndex = near;
-                continue;
             }
-            if (hitNear || hitFar) {
-                nodeIndex = hitNear ? near : far;
+            if (visits > 2) {
+                stackLink[stackSize] = c2;
+                stackEnter[stackSize] = d2;
+                ++stackSize;
+            }
+            if (visits > 1) {
+                stackLink[stackSize] = c1;
+                stackEnter[stackSize] = d1;
+                ++stackSize;
+            }
+            if (visits > 0) {
+                link = c0;
                 continue;
             }
         } else {
+            uint first = link & RT_BVH4_FIRST_MASK;
+            uint count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
             real tLimit = nextUp(hit.t);
-            for (uint k = node.x; k < node.x + node.y; ++k) {
+            for (uint k = first; k < first + count; ++k) {
                 uint ref = bvhPrimitive(k);
                 uint kind = ref >> RT_PRIM_KIND_SHIFT;
                 uint index = ref & RT_PRIM_INDEX_MASK;
@@ -279,7 +298,7 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
         while (stackSize > 0 && !resumed) {
             --stackSize;
             if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
-                nodeIndex = stackNode[stackSize];
+                link = stackLink[stackSize];
                 resumed = true;
             }
         }

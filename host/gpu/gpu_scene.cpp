@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "bvh.h"
+#include "bvh_wide.h"
 #include "methods.h"
 
 namespace rt {
@@ -27,6 +28,7 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
               sizeof(gpu::GpuCylinder) == 16 * RT_TEXELS_CYLINDER && sizeof(gpu::GpuMaterial) == 16 * RT_TEXELS_MATERIAL &&
               sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT && sizeof(gpu::GpuBvhNode) == 16 * RT_TEXELS_BVH_NODE &&
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
+static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::TileParams) == 32);
 static_assert(sizeof(gpu::RayCounters) == 16);
 
@@ -106,6 +108,7 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
         out.bvhNodes = std::move(bvh.nodes);
         out.bvhPrimitives = std::move(bvh.primitives);
         out.bvhDepth = bvh.depth;
+        out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
     }
 
     const uint32_t depth = anyReflective ? uint32_t(r.maxDepth) : 0u;

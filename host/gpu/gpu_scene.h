@@ -26,7 +26,8 @@ struct GpuScene {
     std::vector<gpu::GpuTriangle> triangles;
     std::vector<gpu::GpuVertexNormals> normals;
     std::vector<gpu::GpuCylinder> cylinders;
-    std::vector<gpu::GpuBvhNode> bvhNodes;  // empty without a BVH
+    std::vector<gpu::GpuBvhNode> bvhNodes;    // the binary tree; empty without a BVH
+    std::vector<gpu::GpuBvh4Node> bvh4Nodes;  // the 4-wide tree the kernel walks, collapsed from it
     std::vector<uint32_t> bvhPrimitives;
     uint32_t bvhDepth = 0;
     double bvhBuildSeconds = 0.0;

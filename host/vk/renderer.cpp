@@ -107,7 +107,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     res.buffers.push_back(uploadArray(ctx, scene.cylinders));
     res.buffers.push_back(uploadArray(ctx, scene.materials));
     res.buffers.push_back(uploadArray(ctx, scene.lights));
-    res.buffers.push_back(uploadArray(ctx, scene.bvhNodes));
+    res.buffers.push_back(uploadArray(ctx, scene.bvh4Nodes));
     res.buffers.push_back(uploadArray(ctx, scene.bvhPrimitives));
     res.buffers.push_back(uploadArray(ctx, scene.normals));
     stats.uploadSeconds = secondsSince(start);

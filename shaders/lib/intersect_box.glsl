@@ -33,4 +33,19 @@ bool intersectAabb(rvec3 origin, rvec3 invDir, rvec3 lo, rvec3 hi, real tMin, re
     return tEnter <= tExit;
 }
 
+// intersectAabb against four boxes at once, box c in component c of the six
+// bound vectors: the same operations per box in the same order, so a box
+// passes here exactly when it passes intersectAabb.
+bvec4 intersectAabb4(rvec3 origin, rvec3 invDir, rvec4 minX, rvec4 minY, rvec4 minZ, rvec4 maxX, rvec4 maxY,
+                     rvec4 maxZ, real tMin, real tMax, out rvec4 tEnter) {
+    rvec4 t0x = (minX - origin.x) * invDir.x, t1x = (maxX - origin.x) * invDir.x;
+    rvec4 t0y = (minY - origin.y) * invDir.y, t1y = (maxY - origin.y) * invDir.y;
+    rvec4 t0z = (minZ - origin.z) * invDir.z, t1z = (maxZ - origin.z) * invDir.z;
+    rvec4 nearX = min(t0x, t1x), nearY = min(t0y, t1y), nearZ = min(t0z, t1z);
+    rvec4 farX = max(t0x, t1x), farY = max(t0y, t1y), farZ = max(t0z, t1z);
+    tEnter = max(rvec4(tMin), max(max(nearX, nearY), nearZ));
+    rvec4 tExit = min(rvec4(tMax), min(min(farX, farY), farZ)) * BOX_DISTANCE_MARGIN;
+    return lessThanEqual(tEnter, tExit);
+}
+
 #endif

@@ -8,10 +8,12 @@
 #define real double
 #define rvec2 dvec2
 #define rvec3 dvec3
+#define rvec4 dvec4
 #else
 #define real float
 #define rvec2 vec2
 #define rvec3 vec3
+#define rvec4 vec4
 #endif
 
 // Largest finite float; used as "no hit yet" so comparisons stay finite.

@@ -2,12 +2,14 @@
 // equal flat-loop renders pixel for pixel (the same nearest hit, ties resolved
 // the same way), including hand-built trees.
 #include <cstring>
+#include <functional>
 #include <random>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "bvh.h"
+#include "bvh_wide.h"
 #include "gpu_scene.h"
 #include "gpu_test_env.h"
 #include "renderer.h"
@@ -93,6 +95,47 @@ TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
             EXPECT_TRUE(contains(n, box)) << "leaf " << i << " primitive " << ref;
         }
     }
+}
+
+// The wide tree: every primitive entry in exactly one leaf, every child box
+// holding what its link leads to, and half the binary depth, so the kernel's
+// stack (three entries pushed per wide level at most) cannot overflow.
+TEST(BvhStructure, WideTreeKeepsEveryEntryOnceInsideItsBoxes) {
+    Scene s = randomScene(5, 300, 300, 100);
+    Bvh bvh = buildBvh(s);
+    Bvh4 wide = collapseToBvh4(bvh.nodes);
+    ASSERT_FALSE(wide.nodes.empty());
+    EXPECT_LE(wide.depth, (bvh.depth + 1) / 2);
+    EXPECT_LT(3 * wide.depth, uint32_t(RT_BVH4_STACK_SIZE));
+
+    std::vector<int> reached(bvh.primitives.size(), 0);
+    // Box of everything below a link, from the primitives it reaches.
+    std::function<Aabb(uint32_t)> contents = [&](uint32_t link) {
+        Aabb box;
+        if (link & RT_BVH4_LEAF) {
+            uint32_t first = link & RT_BVH4_FIRST_MASK, count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
+            for (uint32_t k = first; k < first + count; ++k) {
+                ++reached.at(k);
+                uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
+                box.grow(kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
+                         : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
+                                                    : bounds(s.cylinders[index]));
+            }
+            return box;
+        }
+        const gpu::GpuBvh4Node& n = wide.nodes.at(link);
+        for (int c = 0; c < 4; ++c) {
+            if (n.child[c] == RT_BVH4_EMPTY) continue;
+            Aabb inside = contents(n.child[c]);
+            EXPECT_TRUE(n.minX[c] <= inside.lo.x && n.minY[c] <= inside.lo.y && n.minZ[c] <= inside.lo.z &&
+                        inside.hi.x <= n.maxX[c] && inside.hi.y <= n.maxY[c] && inside.hi.z <= n.maxZ[c])
+                << "node " << link << " child " << c;
+            box.grow(inside);
+        }
+        return box;
+    };
+    contents(0);
+    for (size_t k = 0; k < reached.size(); ++k) EXPECT_EQ(reached[k], 1) << "entry " << k;
 }
 
 TEST(BvhStructure, IdenticalPrimitivesStillGiveSmallLeavesAndBoundedDepth) {
@@ -184,11 +227,13 @@ TEST(BvhHandBuilt, SingleLeafAndMissedRoot) {
     Aabb box = bounds(s.spheres[0]);
     g.bvhNodes = {{{box.lo.x, box.lo.y, box.lo.z, 0}, {box.hi.x, box.hi.y, box.hi.z, 0}, 0, 1}};
     g.bvhPrimitives = {RT_PRIM_SPHERE << RT_PRIM_KIND_SHIFT};
+    g.bvh4Nodes = collapseToBvh4(g.bvhNodes).nodes;  // the tree the kernel walks
     g.specialization[RT_SPEC_USE_BVH] = 1;
     expectIdentical(renderPacked(g), flat, "one leaf");
 
     g.bvhNodes[0].boundsMin = {100, 100, 100, 0};
     g.bvhNodes[0].boundsMax = {101, 101, 101, 0};
+    g.bvh4Nodes = collapseToBvh4(g.bvhNodes).nodes;
     Image culled = renderPacked(g);
     for (size_t i = 0; i < culled.rgba.size(); i += 4) ASSERT_EQ(culled.rgba[i], s.render.background.x);
 }
