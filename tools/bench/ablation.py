@@ -42,6 +42,7 @@ VARIANTS = [
      "subgroup packet BVH traversal with elected uniform loads, on one-feeler-origin"),
     ("texel-buffers", "1c0172d", None, "scene arrays read as uniform texel buffers"),
     ("spread-rows", "3475072", None, "workgroup rows spread over the tile, balancing llvmpipe's per-thread runs"),
+    ("bvh4", "9c34ea1", None, "BVH walked 4-wide, collapsed from the binary tree (the kernel that ships)"),
 ]
 
 DEFAULT_SCENES = ["scenes/showcase.json", "scenes/mesh_knot.json"]
