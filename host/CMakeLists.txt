@@ -4,9 +4,22 @@ add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
-add_library(rt_image STATIC image/image.cpp image/aov_files.cpp)
+# Image files without OpenImageIO: channels, sRGB, the checked all-or-none
+# writer and the loader of the encoder module below.
+add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PRIVATE PkgConfig::OIIO rt_warnings)
+target_link_libraries(rt_image PRIVATE ${CMAKE_DL_LIBS} rt_warnings)
+
+# The encoder, the only code linked to OpenImageIO: a module loaded with dlopen
+# when a render writes an image, so that no other command pays for OpenImageIO's
+# ~260 shared libraries. It sits beside the binary in the build tree and in
+# lib/raytrace/ of an installed prefix (see image/image_module.h).
+add_library(raytrace_image_module MODULE image/encode_oiio.cpp)
+target_include_directories(raytrace_image_module PRIVATE image)
+target_link_libraries(raytrace_image_module PRIVATE PkgConfig::OIIO rt_warnings)
+set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-image PREFIX ""
+                      LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}" CXX_VISIBILITY_PRESET hidden)
+install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp)
 target_include_directories(rt_vk PUBLIC vk)
@@ -20,6 +33,8 @@ target_link_libraries(rt_cli PUBLIC rt_vk rt_scene PRIVATE nlohmann_json::nlohma
 add_executable(raytrace main.cpp)
 target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+# Anything that builds or tests the binary gets the module it loads.
+add_dependencies(raytrace raytrace_image_module)
 install(TARGETS raytrace RUNTIME DESTINATION bin)
 
 # Help text generated from the binary's own --help, installed as a man page and plain text.

@@ -18,6 +18,7 @@
 #include "context.h"
 #include "gpu_scene.h"
 #include "image.h"
+#include "image_module.h"
 #include "methods.h"
 #include "preflight.h"
 #include "progress.h"
@@ -176,11 +177,16 @@ int runRender(const RenderArgs& a) {
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
+    std::future<rt::ImageModule> imageModule;
     rt::Progress progress = rt::startProgress(a.quiet);
     try {
         phase = Clock::now();
         ctx = rt::vk::createContext({preference, validationRequested()});
         report.times.device = secondsSince(phase);
+        // Only now: dlopen holds the dynamic linker's lock, so loading OpenImageIO
+        // earlier would hold up the Vulkan driver's own load. It overlaps the
+        // pipeline compile and the render instead.
+        imageModule = rt::loadImageModuleAsync();
         report.device = &ctx.info;
         if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
             rt::vk::destroyContext(ctx);
@@ -202,7 +208,8 @@ int runRender(const RenderArgs& a) {
         writeOptions.exrHalf = a.exrHalf;
         writeOptions.software = kVersion;
         writeOptions.description = rt::imageDescription(report, secondsSince(start));
-        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions);
+        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions,
+                            imageModule.get());
         report.times.write = secondsSince(phase);
     } catch (const rt::vk::RenderCancelled&) {
         rt::finishProgress(progress);

@@ -1,11 +1,11 @@
 #include "render_report.h"
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "atomic_write.h"
 
 namespace rt {
 namespace {
@@ -88,9 +88,8 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["render_time_source"] = s.gpuTimeFromTimestamps ? "timestamps" : "wall_clock";
     j["tiles"] = s.tiles;
     j["mrays_per_s"] = mraysPerSecond(s);
-    std::ofstream out(path);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(path.string() + ": cannot write the stats file");
+    std::string text = j.dump(2) + "\n";
+    writeFilesAtomically({{path, std::vector<uint8_t>(text.begin(), text.end())}});
 }
 
 }  // namespace rt

@@ -31,6 +31,7 @@ std::string summaryLine(const RenderReport& report);
 std::string statsText(const RenderReport& report);
 // The image's description metadata: scene, window, device and render time.
 std::string imageDescription(const RenderReport& report, double renderSeconds);
+// Replaces the file atomically like the images; throws ImageError "PATH: reason".
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
 
 }  // namespace rt

@@ -7,10 +7,10 @@
 #include <cstring>
 #include <system_error>
 
-#include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include "atomic_write.h"
+#include "image_module.h"
 
 namespace rt {
 namespace {
@@ -19,15 +19,6 @@ std::string lowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
-}
-
-// fsync so that a crash after the rename cannot leave a name pointing at
-// unwritten blocks.
-void syncFile(const std::filesystem::path& path) {
-    int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) return;
-    ::fsync(fd);
-    ::close(fd);
 }
 
 }  // namespace
@@ -132,97 +123,21 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
     file.storage.insert(file.storage.end(), names.size(), storage);
 }
 
-namespace {
-
-OIIO::TypeDesc typeOf(Storage storage) {
-    switch (storage) {
-    case Storage::Srgb8: return OIIO::TypeDesc::UINT8;
-    case Storage::Half: return OIIO::TypeDesc::HALF;
-    case Storage::Float: break;
-    }
-    return OIIO::TypeDesc::FLOAT;
-}
-
-std::filesystem::path temporaryPath(const std::filesystem::path& path) {
-    std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
-    std::string name = ".";
-    name += path.stem().string();
-    name += ".tmp";
-    name += std::to_string(::getpid());
-    name += lowerExtension(path);
-    return dir / name;
-}
-
-// Writes `file` to `temp` and syncs it; returns an error message, empty on success.
-std::string writeTemporary(const ImageFile& file, const std::filesystem::path& temp, const WriteOptions& options) {
-    const bool eightBit = !isFloatFormat(file.path);
-    const int channels = int(file.channels.size());
-    OIIO::ImageSpec spec(int(file.width), int(file.height), channels, typeOf(file.storage[0]));
-    spec.channelnames = file.channels;
-    bool mixed = std::any_of(file.storage.begin(), file.storage.end(),
-                             [&](Storage st) { return st != file.storage[0]; });
-    if (mixed)
-        for (Storage st : file.storage) spec.channelformats.push_back(typeOf(st));
-    if (!options.software.empty()) spec.attribute("Software", options.software);
-    if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
-    std::string ext = lowerExtension(file.path);
-    if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
-    // zlib level 6 (the default) spends most of a 1080p write compressing; level 1
-    // is several times faster for files a few percent larger.
-    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
-    spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
-
-    std::vector<uint8_t> encoded;
-    const void* data = file.values.data();
-    OIIO::TypeDesc dataType = OIIO::TypeDesc::FLOAT;
-    if (eightBit) {
-        encoded.resize(file.values.size());
-        std::transform(file.values.begin(), file.values.end(), encoded.begin(), encodeSrgb8Fast);
-        data = encoded.data();
-        dataType = OIIO::TypeDesc::UINT8;
-    }
-    auto out = OIIO::ImageOutput::create(temp.string());
-    if (!out) return "cannot create an image writer: " + OIIO::geterror();
-    if (!out->open(temp.string(), spec)) return "cannot open for writing: " + out->geterror();
-    if (!out->write_image(dataType, data)) {
-        std::string err = out->geterror();
-        out->close();
-        return "write failed: " + err;
-    }
-    if (!out->close()) return "write failed while closing: " + out->geterror();
-    syncFile(temp);
-    return {};
-}
-
-}  // namespace
-
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options) {
-    namespace fs = std::filesystem;
-    std::vector<fs::path> temps;
-    auto fail = [&](const fs::path& path, const std::string& why) {
-        std::error_code ec;
-        for (const fs::path& t : temps) fs::remove(t, ec);
-        throw ImageError(path.string() + ": " + why);
-    };
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule& module) {
+    std::vector<FileBytes> encoded;
     for (const ImageFile& file : files) {
-        if (!isSupportedOutputExtension(file.path)) fail(file.path, "unsupported output extension");
-        temps.push_back(temporaryPath(file.path));
-        std::string error = writeTemporary(file, temps.back(), options);
-        if (!error.empty()) fail(file.path, error);
-    }
-    for (size_t i = 0; i < files.size(); ++i) {
-        std::error_code ec;
-        fs::rename(temps[i], files[i].path, ec);
-        if (ec) {
-            temps.erase(temps.begin(), temps.begin() + std::ptrdiff_t(i));
-            fail(files[i].path, "cannot move the finished image into place: " + ec.message());
+        if (!isSupportedOutputExtension(file.path)) throw ImageError(file.path.string() + ": unsupported output extension");
+        std::vector<uint8_t> srgb8;
+        if (!isFloatFormat(file.path)) {
+            srgb8.resize(file.values.size());
+            std::transform(file.values.begin(), file.values.end(), srgb8.begin(), encodeSrgb8Fast);
         }
+        FileBytes out{file.path, {}};
+        std::string error;
+        if (!module.encode(file, srgb8, options, out.bytes, error)) throw ImageError(file.path.string() + ": " + error);
+        encoded.push_back(std::move(out));
     }
-}
-
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
-    writeImageFiles({colorFile(path, image, options)}, options);
+    writeFilesAtomically(encoded);
 }
 
 }  // namespace rt

@@ -70,13 +70,12 @@ bool isFloatFormat(const std::filesystem::path& path);
 // unsupported extension, a directory, a missing or unwritable directory.
 std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
 
-// Writes atomically: a temporary file in the same directory, synced, then
-// renamed over the target, so the target is either the old file or the whole
-// new image. Throws ImageError naming the path.
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
+struct ImageModule;
 
-// Writes several files all or none: every file goes to a synced temporary
-// first; only when all of them are complete are they renamed into place.
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options);
+// Encodes every file with the image writer module, in memory, then writes
+// them all or none (writeFilesAtomically): each target is either its old file
+// or the whole new image. Throws ImageError "PATH: reason", where an I/O
+// failure's reason is strerror's text.
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule& module);
 
 }  // namespace rt

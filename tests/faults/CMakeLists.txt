@@ -12,3 +12,12 @@ foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt)
 endforeach()
 # Timing-sensitive: it must not share the two cores with another render.
 set_tests_properties(faults.interrupt PROPERTIES RUN_SERIAL TRUE)
+
+# Writing the output: full disk / file-size limit for every format, sidecars
+# and stats, and the image writer module (missing, broken, not loaded at start).
+foreach(name write_failures image_module)
+  add_test(NAME faults.${name}
+    COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_write_faults.py" $<TARGET_FILE:raytrace>
+            "${PROJECT_SOURCE_DIR}/scenes" ${name})
+  set_tests_properties(faults.${name} PROPERTIES TIMEOUT 600)
+endforeach()

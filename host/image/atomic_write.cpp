@@ -1,0 +1,123 @@
+#include "atomic_write.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "image.h"
+
+namespace rt {
+namespace {
+
+[[noreturn]] void throwErrno(const std::filesystem::path& path, int error) {
+    throw ImageError(path.string() + ": " + std::strerror(error));
+}
+
+// write() until done: a short write is not an error, the next call reports it.
+int writeAll(int fd, const uint8_t* data, size_t size) {
+    while (size > 0) {
+        ssize_t n = ::write(fd, data, size);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            return errno;
+        }
+        data += n;
+        size -= size_t(n);
+    }
+    return 0;
+}
+
+// The file's bytes on disk, synced, so that a crash after the rename cannot
+// leave the name pointing at unwritten blocks. Returns 0 or an errno value.
+int writeSynced(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
+    ::unlink(path.c_str());  // a stale temporary of a dead process with the same pid
+    int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) return errno;
+    int error = writeAll(fd, bytes.data(), bytes.size());
+    if (!error && ::fsync(fd) != 0) error = errno;
+    if (::close(fd) != 0 && !error) error = errno;
+    return error;
+}
+
+bool isDirectory(const std::filesystem::path& path) {
+    std::error_code ec;
+    return std::filesystem::is_directory(path, ec);
+}
+
+struct Staged {
+    std::filesystem::path temp, backup;
+    bool backedUp = false;  // the old target is linked at `backup`
+    bool placed = false;    // `temp` is renamed over the target
+};
+
+}  // namespace
+
+std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag) {
+    std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
+    std::string name = ".";
+    name += path.stem().string();
+    name += ".";
+    name += tag;
+    name += std::to_string(::getpid());
+    name += ext;
+    return dir / name;
+}
+
+void writeFilesAtomically(const std::vector<FileBytes>& files) {
+    std::vector<Staged> staged(files.size());
+    auto undo = [&] {
+        for (size_t i = 0; i < files.size(); ++i) {
+            Staged& s = staged[i];
+            if (s.placed) {
+                if (s.backedUp) ::rename(s.backup.c_str(), files[i].path.c_str());
+                else ::unlink(files[i].path.c_str());
+            } else if (!s.temp.empty()) {
+                ::unlink(s.temp.c_str());
+            }
+            if (s.backedUp && !s.placed) ::unlink(s.backup.c_str());
+        }
+    };
+    for (size_t i = 0; i < files.size(); ++i) {
+        staged[i].temp = stagingPath(files[i].path, "tmp");
+        if (int error = writeSynced(staged[i].temp, files[i].bytes)) {
+            undo();
+            throwErrno(files[i].path, error);
+        }
+    }
+    if (files.size() > 1)
+        for (size_t i = 0; i < files.size(); ++i) {
+            Staged& s = staged[i];
+            s.backup = stagingPath(files[i].path, "old");
+            ::unlink(s.backup.c_str());
+            if (::link(files[i].path.c_str(), s.backup.c_str()) == 0) {
+                s.backedUp = true;
+            } else if (errno != ENOENT && !(errno == EPERM && isDirectory(files[i].path))) {
+                // (A target that became a directory since the checks cannot be
+                // linked, but needs no backup: the rename reports EISDIR.)
+                int error = errno;
+                undo();
+                throwErrno(files[i].path, error);
+            }
+        }
+    for (size_t i = 0; i < files.size(); ++i) {
+        if (::rename(staged[i].temp.c_str(), files[i].path.c_str()) != 0) {
+            int error = errno;
+            undo();
+            throwErrno(files[i].path, error);
+        }
+        staged[i].placed = true;
+    }
+    for (const Staged& s : staged)
+        if (s.backedUp) ::unlink(s.backup.c_str());
+}
+
+}  // namespace rt

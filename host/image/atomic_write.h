@@ -1,0 +1,31 @@
+// Files replaced all or none, with every system call checked: the bytes go to
+// a temporary beside each target with write(), fsync() and close() checked,
+// and only then are the temporaries renamed over the targets. A failure ends
+// in ImageError "PATH: <strerror text>" (PATH as the caller gave it), every
+// target as it was and no temporary left.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace rt {
+
+struct FileBytes {
+    std::filesystem::path path;
+    std::vector<uint8_t> bytes;
+};
+
+// The temporary that `path` is staged in: ".STEM.<tag><pid>.EXT" in the same
+// directory (so the rename stays within one filesystem, and a glob for the
+// extension still finds it when cleaning up by hand).
+std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag);
+
+// Writes every file, all or none. With several files, each existing target
+// is first hard-linked to a backup; if a later rename fails, the targets
+// already replaced get their old contents back (or are removed if they did
+// not exist) before the error is thrown. A directory that cannot hold hard
+// links fails the write before anything is replaced.
+void writeFilesAtomically(const std::vector<FileBytes>& files);
+
+}  // namespace rt

@@ -1,0 +1,80 @@
+// The image writer module (raytrace-image.so): the only code that links
+// OpenImageIO. It encodes into memory through an IOProxy and never opens a
+// file, because OpenImageIO's PNG and JPEG writers do not report a short
+// write (a full disk); the caller writes the bytes with checked calls.
+#include <algorithm>
+#include <cctype>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "image_module.h"
+
+namespace rt {
+namespace {
+
+OIIO::TypeDesc typeOf(Storage storage) {
+    switch (storage) {
+    case Storage::Srgb8: return OIIO::TypeDesc::UINT8;
+    case Storage::Half: return OIIO::TypeDesc::HALF;
+    case Storage::Float: break;
+    }
+    return OIIO::TypeDesc::FLOAT;
+}
+
+std::string lowerExtension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions& options) {
+    OIIO::ImageSpec spec(int(file.width), int(file.height), int(file.channels.size()), typeOf(file.storage[0]));
+    spec.channelnames = file.channels;
+    bool mixed = std::any_of(file.storage.begin(), file.storage.end(),
+                             [&](Storage st) { return st != file.storage[0]; });
+    if (mixed)
+        for (Storage st : file.storage) spec.channelformats.push_back(typeOf(st));
+    if (!options.software.empty()) spec.attribute("Software", options.software);
+    if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
+    std::string ext = lowerExtension(file.path);
+    if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
+    // zlib level 6 (the default) spends most of a 1080p write compressing; level 1
+    // is several times faster for files a few percent larger.
+    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
+    spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
+    return spec;
+}
+
+bool encodeImage(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options,
+                 std::vector<uint8_t>& bytes, std::string& error) {
+    const std::string name = file.path.string();  // picks the format by its extension
+    auto out = OIIO::ImageOutput::create(name);
+    if (!out) {
+        error = "cannot create an image writer: " + OIIO::geterror();
+        return false;
+    }
+    bytes.clear();
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    if (!out->set_ioproxy(&memory) || !out->open(name, specFor(file, !srgb8.empty(), options))) {
+        error = "cannot encode: " + out->geterror();
+        return false;
+    }
+    bool written = srgb8.empty() ? out->write_image(OIIO::TypeDesc::FLOAT, file.values.data())
+                                 : out->write_image(OIIO::TypeDesc::UINT8, srgb8.data());
+    bool closed = out->close();
+    if (!written || !closed) {
+        error = "cannot encode: " + out->geterror();
+        return false;
+    }
+    return true;
+}
+
+const ImageModuleApi kApi{kImageModuleVersion, encodeImage};
+
+}  // namespace
+}  // namespace rt
+
+extern "C" __attribute__((visibility("default"))) const rt::ImageModuleApi* raytrace_image_module() {
+    return &rt::kApi;
+}

@@ -1,0 +1,57 @@
+// The OpenImageIO encoder lives in its own shared module, raytrace-image.so,
+// loaded with dlopen only when a render writes an image: OpenImageIO pulls in
+// ~260 shared libraries, which would otherwise cost every process (even
+// --version) about 0.2 s at exec.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <future>
+#include <string>
+#include <vector>
+
+#include "image.h"
+
+namespace rt {
+
+// Encodes `file` in the format its extension names into `bytes`, in memory
+// (the caller writes them, checking every step). For 8-bit formats `srgb8`
+// holds file.values already sRGB-encoded (encodeSrgb8Fast); for float formats
+// it is empty and file.values are written. Returns false and sets `error`
+// when the encoder refuses.
+using EncodeImageFunction = bool (*)(const ImageFile& file, const std::vector<uint8_t>& srgb8,
+                                     const WriteOptions& options, std::vector<uint8_t>& bytes, std::string& error);
+
+// What the module exports, by the C name kImageModuleEntry. The version
+// changes whenever ImageFile, WriteOptions or the function's signature does,
+// so a stale module is refused instead of misread.
+struct ImageModuleApi {
+    uint32_t version;
+    EncodeImageFunction encode;
+};
+constexpr uint32_t kImageModuleVersion = 1;
+constexpr const char* kImageModuleEntry = "raytrace_image_module";
+constexpr const char* kImageModuleFile = "raytrace-image.so";
+
+struct ImageModule {
+    std::filesystem::path path;
+    EncodeImageFunction encode = nullptr;
+};
+
+// Where the module may be, in order: beside the executable (the build tree),
+// then ../lib/raytrace/ from it (an installed prefix). Found through
+// /proc/self/exe, so the binary runs from any directory.
+std::vector<std::filesystem::path> imageModuleCandidates();
+
+// Loads the first candidate that exists. Throws ImageError naming the file:
+// missing (every place looked), not loadable (dlerror's reason), or without a
+// matching entry point.
+ImageModule loadImageModule();
+
+// loadImageModule on a background thread, so that the dynamic linker's work
+// overlaps device creation and the render. get() rethrows; like every
+// std::async future, destroying it waits for the load, so no thread outlives
+// the caller (a process that exits early still waits for the dynamic linker).
+std::future<ImageModule> loadImageModuleAsync();
+
+}  // namespace rt

@@ -1,0 +1,168 @@
+"""Writing the rendered files, through the real CLI: a write that fails part
+way (EFBIG under RLIMIT_FSIZE, ENOSPC on a small tmpfs) ends in exit 1 with
+`error: PATH: <strerror text>`, leaves every existing file byte-identical and
+no temporary behind, for every output format, the AOV sidecars and the
+--stats-json file; a missing or broken image writer module is an error that
+names it; --version and validate load neither OpenImageIO nor a Vulkan driver.
+
+Usage: test_write_faults.py RAYTRACE REPO_SCENE_DIR TEST_NAME
+"""
+
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import unittest
+
+RAYTRACE = REPO_SCENES = None
+FORMATS = ["png", "jpg", "tif", "ppm", "exr", "hdr"]
+OLD = b"the previous contents, which must survive\n"
+
+
+def scene():
+    return os.path.join(REPO_SCENES, "showcase.json")
+
+
+def render(args, file_limit=None, binary=None, cwd=None):
+    def limit():
+        # Ignored, SIGXFSZ no longer kills the process: write() fails with EFBIG.
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (file_limit, file_limit))
+
+    return subprocess.run([binary or RAYTRACE, "render", scene(), "--quiet", *args], capture_output=True, text=True,
+                          timeout=300, cwd=cwd, preexec_fn=limit if file_limit is not None else None)
+
+
+def plant(path):
+    with open(path, "wb") as f:
+        f.write(OLD)
+
+
+def sizes_of(args, names):
+    """The byte size of each named output of a render with `args` that works."""
+    with tempfile.TemporaryDirectory() as out:
+        done = render(args, cwd=out)
+        if done.returncode != 0:
+            raise AssertionError(done.stderr)
+        return {n: os.path.getsize(os.path.join(out, n)) for n in names}
+
+
+class WriteFailures(unittest.TestCase):
+    def assertFailedCleanly(self, done, out, shown, reason, planted):
+        self.assertEqual(done.returncode, 1, done.stderr)
+        self.assertIn(f"error: {shown}: {reason}\n", done.stderr)
+        for name in planted:
+            with open(os.path.join(out, name), "rb") as f:
+                self.assertEqual(f.read(), OLD, f"{name} was changed")
+        self.assertEqual(sorted(os.listdir(out)), sorted(planted), "a temporary or partial file was left behind")
+
+    def test_every_format_reports_file_too_large(self):
+        for ext in FORMATS:
+            with self.subTest(format=ext), tempfile.TemporaryDirectory() as out:
+                name = "y." + ext
+                plant(os.path.join(out, name))
+                # 160x90 encodes to more than 1 KiB in every format (even JPEG).
+                done = render(["-o", name, "--width", "160", "--height", "90"], file_limit=1024, cwd=out)
+                self.assertFailedCleanly(done, out, name, "File too large", [name])
+
+    def test_sidecars_all_or_none(self):
+        args = ["-o", "y.png", "--width", "64", "--height", "36", "--aov", "normal"]
+        planted = ["y.png", "y.normal.exr"]
+        size = sizes_of(args, planted)
+        # Room for the 8-bit colour file, not for the sidecar's three float
+        # channels, written after it.
+        limit = size["y.png"] + 1
+        self.assertLess(limit, size["y.normal.exr"])
+        with tempfile.TemporaryDirectory() as out:
+            for name in planted:
+                plant(os.path.join(out, name))
+            done = render(args, file_limit=limit, cwd=out)
+            self.assertFailedCleanly(done, out, "y.normal.exr", "File too large", planted)
+
+    def test_stats_file_is_written_atomically(self):
+        args = ["-o", "y.ppm", "--width", "8", "--height", "8", "--stats-json", "stats.json"]
+        size = sizes_of(args, ["y.ppm", "stats.json"])
+        self.assertLess(size["y.ppm"], size["stats.json"])
+        with tempfile.TemporaryDirectory() as out:
+            plant(os.path.join(out, "stats.json"))
+            done = render(args, file_limit=size["y.ppm"] + 1, cwd=out)
+            self.assertEqual(done.returncode, 1, done.stderr)
+            self.assertIn("error: stats.json: File too large\n", done.stderr)
+            with open(os.path.join(out, "stats.json"), "rb") as f:
+                self.assertEqual(f.read(), OLD)
+            # The image was complete before the stats were written, and stays.
+            self.assertEqual(sorted(os.listdir(out)), ["stats.json", "y.ppm"])
+            self.assertEqual(os.path.getsize(os.path.join(out, "y.ppm")), size["y.ppm"])
+
+    def test_full_disk_reports_no_space(self):
+        with tempfile.TemporaryDirectory() as mnt:
+            mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16k", "tmpfs", mnt],
+                                     capture_output=True, text=True)
+            if mounted.returncode != 0:
+                print(f"SKIPPED: ENOSPC case, cannot mount a tmpfs: {mounted.stderr.strip()}", file=sys.stderr)
+                self.skipTest("cannot mount a tmpfs: " + mounted.stderr.strip())
+            try:
+                for ext in FORMATS:
+                    with self.subTest(format=ext):
+                        target = os.path.join(mnt, "y." + ext)
+                        plant(target)
+                        # 640x360 is far more than 16 KiB in every format.
+                        done = render(["-o", target, "--width", "640", "--height", "360"])
+                        self.assertFailedCleanly(done, mnt, target, "No space left on device", ["y." + ext])
+                        os.remove(target)
+            finally:
+                subprocess.run(["umount", mnt], check=True)
+
+
+class ImageModule(unittest.TestCase):
+    def copy_binary(self, out):
+        binary = os.path.join(out, "bin", "raytrace")
+        os.mkdir(os.path.dirname(binary))
+        shutil.copy(RAYTRACE, binary)
+        return binary
+
+    def test_missing_module_is_named(self):
+        with tempfile.TemporaryDirectory() as out:
+            binary = self.copy_binary(out)
+            plant(os.path.join(out, "y.png"))
+            done = render(["-o", "y.png", "--width", "16", "--height", "16"], binary=binary, cwd=out)
+            self.assertEqual(done.returncode, 1, done.stderr)
+            self.assertIn(f"error: {out}/bin/raytrace-image.so: image writer module not found", done.stderr)
+            self.assertIn(f"{out}/lib/raytrace/raytrace-image.so", done.stderr)
+            self.assertEqual(sorted(os.listdir(out)), ["bin", "y.png"])
+
+    def test_broken_module_is_named(self):
+        with tempfile.TemporaryDirectory() as out:
+            binary = self.copy_binary(out)
+            module = os.path.join(out, "bin", "raytrace-image.so")
+            with open(module, "wb") as f:
+                f.write(b"not an ELF file")
+            plant(os.path.join(out, "y.png"))
+            done = render(["-o", "y.png", "--width", "16", "--height", "16"], binary=binary, cwd=out)
+            self.assertEqual(done.returncode, 1, done.stderr)
+            self.assertIn(f"error: {module}: cannot load the image writer module: ", done.stderr)
+            with open(os.path.join(out, "y.png"), "rb") as f:
+                self.assertEqual(f.read(), OLD)
+
+    def test_commands_that_write_no_image_load_neither_oiio_nor_a_driver(self):
+        for args in (["--version"], ["validate", scene()], ["info", scene()]):
+            with self.subTest(command=args[0]):
+                done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=60,
+                                      env=dict(os.environ, LD_DEBUG="libs"))
+                self.assertEqual(done.returncode, 0, done.stderr)
+                loaded = [l for l in done.stderr.splitlines() if "calling init:" in l]
+                self.assertTrue(loaded, "LD_DEBUG=libs printed nothing: cannot check")
+                for line in loaded:
+                    self.assertNotIn("OpenImageIO", line)
+                    self.assertNotIn("raytrace-image", line)
+                    self.assertNotIn("lvp", line)  # lavapipe's ICD, libvulkan_lvp.so
+
+
+if __name__ == "__main__":
+    RAYTRACE, REPO_SCENES, name = sys.argv[1:4]
+    case = {"write_failures": WriteFailures, "image_module": ImageModule}[name]
+    result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
+    sys.exit(0 if result.wasSuccessful() else 1)
