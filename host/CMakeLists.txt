@@ -4,15 +4,16 @@ add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
-# Image files without OpenImageIO: channels, sRGB, the checked all-or-none
-# writer and the loader of the encoder module below.
-add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/image_module.cpp)
+# Image files without OpenImageIO: channels, sRGB, PNG through libpng, the
+# checked all-or-none writer and the loader of the encoder module below.
+add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/encode_png.cpp
+                     image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PRIVATE ${CMAKE_DL_LIBS} rt_warnings)
+target_link_libraries(rt_image PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
 
-# The encoder, the only code linked to OpenImageIO: a module loaded with dlopen
-# when a render writes an image, so that no other command pays for OpenImageIO's
-# ~260 shared libraries. It sits beside the binary in the build tree and in
+# The encoder for every other format, the only code linked to OpenImageIO: a
+# module loaded with dlopen when a render writes such a file, so that nothing
+# else pays for OpenImageIO's ~260 shared libraries. It sits beside the binary in the build tree and in
 # lib/raytrace/ of an installed prefix (see image/image_module.h).
 add_library(raytrace_image_module MODULE image/encode_oiio.cpp)
 target_include_directories(raytrace_image_module PRIVATE image)

@@ -186,7 +186,9 @@ int runRender(const RenderArgs& a) {
         // Only now: dlopen holds the dynamic linker's lock, so loading OpenImageIO
         // earlier would hold up the Vulkan driver's own load. It overlaps the
         // pipeline compile and the render instead.
-        imageModule = rt::loadImageModuleAsync();
+        std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
+        outputs.push_back(a.output);
+        if (rt::needsImageModule(outputs)) imageModule = rt::loadImageModuleAsync();
         report.device = &ctx.info;
         if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
             rt::vk::destroyContext(ctx);
@@ -208,8 +210,10 @@ int runRender(const RenderArgs& a) {
         writeOptions.exrHalf = a.exrHalf;
         writeOptions.software = kVersion;
         writeOptions.description = rt::imageDescription(report, secondsSince(start));
+        std::optional<rt::ImageModule> module;
+        if (imageModule.valid()) module = imageModule.get();
         rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions,
-                            imageModule.get());
+                            module ? &*module : nullptr);
         report.times.write = secondsSince(phase);
     } catch (const rt::vk::RenderCancelled&) {
         rt::finishProgress(progress);

@@ -1,5 +1,5 @@
 // The image writer module (raytrace-image.so): the only code that links
-// OpenImageIO. It encodes into memory through an IOProxy and never opens a
+// OpenImageIO, for every format but PNG (encode_png.cpp). It encodes into memory through an IOProxy and never opens a
 // file, because OpenImageIO's PNG and JPEG writers do not report a short
 // write (a full disk); the caller writes the bytes with checked calls.
 #include <algorithm>
@@ -39,9 +39,6 @@ OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions
     if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
     std::string ext = lowerExtension(file.path);
     if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
-    // zlib level 6 (the default) spends most of a 1080p write compressing; level 1
-    // is several times faster for files a few percent larger.
-    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
     spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
     return spec;
 }

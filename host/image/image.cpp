@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "atomic_write.h"
+#include "encode_png.h"
 #include "image_module.h"
 
 namespace rt {
@@ -123,7 +124,7 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
     file.storage.insert(file.storage.end(), names.size(), storage);
 }
 
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule& module) {
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module) {
     std::vector<FileBytes> encoded;
     for (const ImageFile& file : files) {
         if (!isSupportedOutputExtension(file.path)) throw ImageError(file.path.string() + ": unsupported output extension");
@@ -133,8 +134,14 @@ void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& op
             std::transform(file.values.begin(), file.values.end(), srgb8.begin(), encodeSrgb8Fast);
         }
         FileBytes out{file.path, {}};
-        std::string error;
-        if (!module.encode(file, srgb8, options, out.bytes, error)) throw ImageError(file.path.string() + ": " + error);
+        if (isPng(file.path)) {
+            out.bytes = encodePng(file, srgb8, options);
+        } else {
+            if (!module) throw ImageError(file.path.string() + ": the image writer module was not loaded");
+            std::string error;
+            if (!module->encode(file, srgb8, options, out.bytes, error))
+                throw ImageError(file.path.string() + ": " + error);
+        }
         encoded.push_back(std::move(out));
     }
     writeFilesAtomically(encoded);

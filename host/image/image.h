@@ -72,10 +72,11 @@ std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;
 
-// Encodes every file with the image writer module, in memory, then writes
+// Encodes every file in memory (PNG with libpng, the rest with the image
+// writer module, which may be null when every file is a PNG), then writes
 // them all or none (writeFilesAtomically): each target is either its old file
 // or the whole new image. Throws ImageError "PATH: reason", where an I/O
 // failure's reason is strerror's text.
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule& module);
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module);
 
 }  // namespace rt

@@ -5,6 +5,8 @@
 
 #include <dlfcn.h>
 
+#include "encode_png.h"
+
 namespace rt {
 
 std::vector<std::filesystem::path> imageModuleCandidates() {
@@ -13,6 +15,10 @@ std::vector<std::filesystem::path> imageModuleCandidates() {
     if (ec) return {};
     std::filesystem::path dir = exe.parent_path();
     return {dir / kImageModuleFile, dir.parent_path() / "lib" / "raytrace" / kImageModuleFile};
+}
+
+bool needsImageModule(const std::vector<std::filesystem::path>& outputs) {
+    return std::any_of(outputs.begin(), outputs.end(), [](const std::filesystem::path& p) { return !isPng(p); });
 }
 
 ImageModule loadImageModule() {

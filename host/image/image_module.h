@@ -1,7 +1,8 @@
 // The OpenImageIO encoder lives in its own shared module, raytrace-image.so,
-// loaded with dlopen only when a render writes an image: OpenImageIO pulls in
-// ~260 shared libraries, which would otherwise cost every process (even
-// --version) about 0.2 s at exec.
+// loaded with dlopen only when a render writes a file other than a PNG (those
+// go through libpng, encode_png.h): OpenImageIO pulls in ~260 shared
+// libraries, which would otherwise cost every process (even --version) about
+// 0.2 s at exec.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,9 @@ struct ImageModuleApi {
 constexpr uint32_t kImageModuleVersion = 1;
 constexpr const char* kImageModuleEntry = "raytrace_image_module";
 constexpr const char* kImageModuleFile = "raytrace-image.so";
+
+// Whether writing these files needs the module (any of them not a PNG).
+bool needsImageModule(const std::vector<std::filesystem::path>& outputs);
 
 struct ImageModule {
     std::filesystem::path path;

@@ -25,9 +25,10 @@ add_executable(test_cli
   cli_formats_test.cpp
   cli_aov_test.cpp
   cli_region_test.cpp
-  cli_commands_test.cpp)
-target_link_libraries(test_cli PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json glm::glm GTest::gtest_main
-  rt_warnings)
+  cli_commands_test.cpp
+  png_encode_test.cpp)
+target_link_libraries(test_cli PRIVATE PkgConfig::OIIO rt_image nlohmann_json::nlohmann_json glm::glm
+  GTest::gtest_main rt_warnings)
 target_compile_definitions(test_cli PRIVATE
   RT_CLI_BINARY="$<TARGET_FILE:raytrace>"
   RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"

@@ -3,7 +3,8 @@ way (EFBIG under RLIMIT_FSIZE, ENOSPC on a small tmpfs) ends in exit 1 with
 `error: PATH: <strerror text>`, leaves every existing file byte-identical and
 no temporary behind, for every output format, the AOV sidecars and the
 --stats-json file; a missing or broken image writer module is an error that
-names it; --version and validate load neither OpenImageIO nor a Vulkan driver.
+names it; --version, validate and info load neither OpenImageIO nor a Vulkan
+driver, and a PNG render does not load OpenImageIO.
 
 Usage: test_write_faults.py RAYTRACE REPO_SCENE_DIR TEST_NAME
 """
@@ -127,12 +128,20 @@ class ImageModule(unittest.TestCase):
     def test_missing_module_is_named(self):
         with tempfile.TemporaryDirectory() as out:
             binary = self.copy_binary(out)
-            plant(os.path.join(out, "y.png"))
-            done = render(["-o", "y.png", "--width", "16", "--height", "16"], binary=binary, cwd=out)
+            plant(os.path.join(out, "y.jpg"))
+            done = render(["-o", "y.jpg", "--width", "16", "--height", "16"], binary=binary, cwd=out)
             self.assertEqual(done.returncode, 1, done.stderr)
             self.assertIn(f"error: {out}/bin/raytrace-image.so: image writer module not found", done.stderr)
             self.assertIn(f"{out}/lib/raytrace/raytrace-image.so", done.stderr)
-            self.assertEqual(sorted(os.listdir(out)), ["bin", "y.png"])
+            self.assertEqual(sorted(os.listdir(out)), ["bin", "y.jpg"])
+            # PNG needs no module (libpng in the binary); AOV sidecars (EXR) do.
+            done = render(["-o", "y.png", "--width", "16", "--height", "16"], binary=binary, cwd=out)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            done = render(["-o", "z.png", "--width", "16", "--height", "16", "--aov", "depth"], binary=binary,
+                          cwd=out)
+            self.assertEqual(done.returncode, 1, done.stderr)
+            self.assertIn("image writer module not found", done.stderr)
+            self.assertEqual(sorted(os.listdir(out)), ["bin", "y.jpg", "y.png"])
 
     def test_broken_module_is_named(self):
         with tempfile.TemporaryDirectory() as out:
@@ -140,25 +149,36 @@ class ImageModule(unittest.TestCase):
             module = os.path.join(out, "bin", "raytrace-image.so")
             with open(module, "wb") as f:
                 f.write(b"not an ELF file")
-            plant(os.path.join(out, "y.png"))
-            done = render(["-o", "y.png", "--width", "16", "--height", "16"], binary=binary, cwd=out)
+            plant(os.path.join(out, "y.exr"))
+            done = render(["-o", "y.exr", "--width", "16", "--height", "16"], binary=binary, cwd=out)
             self.assertEqual(done.returncode, 1, done.stderr)
             self.assertIn(f"error: {module}: cannot load the image writer module: ", done.stderr)
-            with open(os.path.join(out, "y.png"), "rb") as f:
+            with open(os.path.join(out, "y.exr"), "rb") as f:
                 self.assertEqual(f.read(), OLD)
+
+    def loaded_libraries(self, args, cwd=None):
+        done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=300, cwd=cwd,
+                              env=dict(os.environ, LD_DEBUG="libs"))
+        self.assertEqual(done.returncode, 0, done.stderr)
+        loaded = [l for l in done.stderr.splitlines() if "calling init:" in l]
+        self.assertTrue(loaded, "LD_DEBUG=libs printed nothing: cannot check")
+        return "\n".join(loaded)
 
     def test_commands_that_write_no_image_load_neither_oiio_nor_a_driver(self):
         for args in (["--version"], ["validate", scene()], ["info", scene()]):
             with self.subTest(command=args[0]):
-                done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=60,
-                                      env=dict(os.environ, LD_DEBUG="libs"))
-                self.assertEqual(done.returncode, 0, done.stderr)
-                loaded = [l for l in done.stderr.splitlines() if "calling init:" in l]
-                self.assertTrue(loaded, "LD_DEBUG=libs printed nothing: cannot check")
-                for line in loaded:
-                    self.assertNotIn("OpenImageIO", line)
-                    self.assertNotIn("raytrace-image", line)
-                    self.assertNotIn("lvp", line)  # lavapipe's ICD, libvulkan_lvp.so
+                loaded = self.loaded_libraries(args)
+                self.assertNotIn("OpenImageIO", loaded)
+                self.assertNotIn("raytrace-image", loaded)
+                self.assertNotIn("lvp", loaded)  # lavapipe's ICD, libvulkan_lvp.so
+
+    def test_png_needs_no_oiio_and_other_formats_load_it(self):
+        with tempfile.TemporaryDirectory() as out:
+            small = ["render", scene(), "--width", "16", "--height", "16", "--quiet", "-o"]
+            self.assertNotIn("OpenImageIO", self.loaded_libraries([*small, "y.png"], cwd=out))
+            loaded = self.loaded_libraries([*small, "y.jpg"], cwd=out)
+            self.assertIn("raytrace-image.so", loaded)
+            self.assertIn("OpenImageIO", loaded)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,101 @@
+#include "encode_png.h"
+
+#include <algorithm>
+#include <cctype>
+#include <csetjmp>
+#include <cstdio>
+#include <string>
+
+#include <png.h>
+
+namespace rt {
+namespace {
+
+struct PngWrite {
+    const ImageFile* file;
+    const uint8_t* pixels;
+    const WriteOptions* options;
+    std::vector<uint8_t>* bytes;
+    char error[256];
+};
+
+void appendBytes(png_structp png, png_bytep data, png_size_t size) {
+    auto* bytes = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
+    bytes->insert(bytes->end(), data, data + size);
+}
+
+void flushNothing(png_structp) {}
+
+void onPngError(png_structp png, png_const_charp message) {
+    auto* w = static_cast<PngWrite*>(png_get_error_ptr(png));
+    std::snprintf(w->error, sizeof w->error, "%s", message);
+    png_longjmp(png, 1);
+}
+
+void onPngWarning(png_structp, png_const_charp) {}
+
+// libpng reports errors by longjmp, so this frame holds nothing with a
+// destructor. Returns false with w.error set on failure.
+bool writePng(PngWrite& w) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &w, onPngError, onPngWarning);
+    if (!png) {
+        std::snprintf(w.error, sizeof w.error, "out of memory");
+        return false;
+    }
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    const ImageFile& f = *w.file;
+    const size_t channels = f.channels.size();
+    png_set_write_fn(png, w.bytes, appendBytes, flushNothing);
+    // What OpenImageIO 2.4 sets (pngoutput.cpp, png_pvt.h write_info), with
+    // zlib level 1 as the project asked of it: level 6 (the default) spends most
+    // of a 1080p write compressing, level 1 is several times faster for files a
+    // few percent larger. Then the sRGB chunk trio, a zero oFFs and one tEXt
+    // per attribute in the order they were added to its ImageSpec.
+    png_set_compression_level(png, 1);
+    png_set_IHDR(png, info, f.width, f.height, 8, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
+    png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
+    png_text text[3] = {};
+    int count = 0;
+    auto addText = [&](const char* key, const std::string& value) {
+        text[count].compression = PNG_TEXT_COMPRESSION_NONE;
+        text[count].key = const_cast<char*>(key);
+        text[count].text = const_cast<char*>(value.c_str());
+        ++count;
+    };
+    static const std::string colorSpace = "sRGB";
+    if (!w.options->software.empty()) addText("Software", w.options->software);
+    if (!w.options->description.empty()) addText("Description", w.options->description);
+    addText("oiio:ColorSpace", colorSpace);
+    png_set_text(png, info, text, count);
+    png_write_info(png, info);
+    const size_t rowBytes = size_t(f.width) * channels;
+    for (uint32_t y = 0; y < f.height; ++y) png_write_row(png, w.pixels + y * rowBytes);
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+}  // namespace
+
+bool isPng(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".png";
+}
+
+std::vector<uint8_t> encodePng(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options) {
+    if ((file.channels.size() != 1 && file.channels.size() != 3) || srgb8.size() != file.values.size())
+        throw ImageError(file.path.string() + ": this PNG writer takes 1 or 3 8-bit channels");
+    std::vector<uint8_t> bytes;
+    PngWrite w{&file, srgb8.data(), &options, &bytes, {}};
+    if (!writePng(w)) throw ImageError(file.path.string() + ": cannot encode: " + w.error);
+    return bytes;
+}
+
+}  // namespace rt
