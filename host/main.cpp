@@ -135,6 +135,9 @@ int runRender(const RenderArgs& a) {
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
         if (auto problem = rt::checkOutputPath(sidecar)) return fail(kExitUsage, *problem);
+    // The device is created on a thread while the scene loads and packs.
+    const std::string preference = devicePreference(a.device);
+    rt::vk::PendingContext pendingContext({preference, validationRequested()});
     rt::LoadedScene loaded;
     try {
         loaded = rt::loadSceneFile(a.scene);
@@ -149,7 +152,6 @@ int runRender(const RenderArgs& a) {
     std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
     if (!window) return fail(kExitUsage, windowError);
     report.times.load = secondsSince(start);
-    const std::string preference = devicePreference(a.device);
     try {
         if (auto unmatched = unmatchedDevicePreference(preference)) return fail(kExitUsage, *unmatched);
     } catch (const std::exception& e) {
@@ -180,9 +182,8 @@ int runRender(const RenderArgs& a) {
     std::future<rt::ImageModule> imageModule;
     rt::Progress progress = rt::startProgress(a.quiet);
     try {
-        phase = Clock::now();
-        ctx = rt::vk::createContext({preference, validationRequested()});
-        report.times.device = secondsSince(phase);
+        ctx = pendingContext.get();
+        report.times.device = pendingContext.creationSeconds();
         // Only now: dlopen holds the dynamic linker's lock, so loading OpenImageIO
         // earlier would hold up the Vulkan driver's own load. It overlaps the
         // pipeline compile and the render instead.

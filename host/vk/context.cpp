@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 
@@ -232,6 +233,26 @@ Context createContext(const ContextOptions& options) {
     }
     return ctx;
 }
+
+PendingContext::PendingContext(ContextOptions options)
+    : context_(std::async(std::launch::async, [this, options = std::move(options)] {
+          auto start = std::chrono::steady_clock::now();
+          Context ctx = createContext(options);
+          seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          return ctx;
+      })) {}
+
+PendingContext::~PendingContext() {
+    if (!context_.valid()) return;
+    try {
+        Context ctx = context_.get();
+        destroyContext(ctx);
+    } catch (...) {
+        // Creation failed and nobody asked why: the caller already failed for another reason.
+    }
+}
+
+Context PendingContext::get() { return context_.get(); }
 
 void destroyContext(Context& ctx) {
     if (ctx.device) vkDestroyDevice(ctx.device, nullptr);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,24 @@ std::vector<DeviceInfo> listDevices(VkInstance instance);
 // Throws VulkanError for API failures and std::runtime_error when no device fits.
 Context createContext(const ContextOptions& options);
 void destroyContext(Context& context);
+
+// createContext on a background thread, started at construction, so that
+// device creation overlaps the caller's own work (loading the scene). get()
+// waits and rethrows; a context never taken is destroyed with the object.
+class PendingContext {
+public:
+    explicit PendingContext(ContextOptions options);
+    ~PendingContext();
+    PendingContext(const PendingContext&) = delete;
+    PendingContext& operator=(const PendingContext&) = delete;
+    Context get();
+    // How long createContext itself took on its thread (valid after get()).
+    double creationSeconds() const { return seconds_; }
+
+private:
+    std::future<Context> context_;
+    double seconds_ = 0;
+};
 
 // Validation messages (errors and warnings) reported since start-up.
 uint32_t validationMessageCount();
