@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 #include <system_error>
 
 #include <unistd.h>
@@ -35,21 +35,34 @@ uint8_t encodeSrgb8(float linear) {
 namespace {
 
 // thresholds[k] is the smallest float that encodeSrgb8 maps above level k,
-// found by bisection over float bit patterns (the map is monotonic), so the
-// table lookup gives encodeSrgb8's result for every float without a pow.
-struct SrgbThresholds {
-    std::array<float, 255> thresholds;
-    SrgbThresholds() {
+// found by bisection over float bit patterns (the map is monotonic). A float
+// in (0, 1) then finds its level without a pow: its top bits (exponent and 8
+// mantissa bits, a bucket 1/256 of an octave wide) index the level of the
+// bucket's first float, and the thresholds inside the bucket step it up. A
+// bucket spans under half a level where the curve is a power and under 0.04
+// on the linear segment, so the loop runs at most once or twice; a binary
+// search of the 255 thresholds per value took twice as long as the PNG
+// encode of a 1080p image.
+struct SrgbTable {
+    static constexpr int kBucketShift = 15;
+    static constexpr uint32_t kOne = 0x3F800000u;  // bits of 1.0f
+    std::array<float, 256> thresholds;             // [255] = 1.0f, which maps to 255
+    std::vector<uint8_t> bucketLevel = std::vector<uint8_t>(kOne >> kBucketShift);
+    SrgbTable() {
         for (int k = 0; k < 255; ++k) {
-            uint32_t lo = 0, hi = 0x3F800000u;  // bits of 0.0f and 1.0f
+            uint32_t lo = 0, hi = kOne;
             while (lo < hi) {
                 uint32_t mid = lo + (hi - lo) / 2;
-                float x;
-                std::memcpy(&x, &mid, sizeof x);
-                if (encodeSrgb8(x) > k) hi = mid;
+                if (encodeSrgb8(std::bit_cast<float>(mid)) > k) hi = mid;
                 else lo = mid + 1;
             }
-            std::memcpy(&thresholds[k], &lo, sizeof(float));
+            thresholds[k] = std::bit_cast<float>(lo);
+        }
+        thresholds[255] = 1.0f;
+        for (uint32_t b = 0; b < bucketLevel.size(); ++b) {
+            float first = std::bit_cast<float>(b << kBucketShift);
+            bucketLevel[b] = uint8_t(std::upper_bound(thresholds.begin(), thresholds.end() - 1, first) -
+                                     thresholds.begin());
         }
     }
 };
@@ -57,10 +70,12 @@ struct SrgbThresholds {
 }  // namespace
 
 uint8_t encodeSrgb8Fast(float linear) {
-    static const SrgbThresholds table;
-    if (!(linear > 0.0f)) return 0;
-    return uint8_t(std::upper_bound(table.thresholds.begin(), table.thresholds.end(), linear) -
-                   table.thresholds.begin());
+    static const SrgbTable table;
+    if (!(linear > 0.0f)) return 0;  // also NaN
+    if (linear >= 1.0f) return 255;
+    uint32_t level = table.bucketLevel[std::bit_cast<uint32_t>(linear) >> SrgbTable::kBucketShift];
+    while (linear >= table.thresholds[level]) ++level;
+    return uint8_t(level);
 }
 
 float decodeSrgb8(uint8_t encoded) {

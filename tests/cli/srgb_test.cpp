@@ -1,5 +1,6 @@
 // The 8-bit sRGB encoding against IEC 61966-2-1 written out here: the
 // reference formula and the table-driven encoder the image writer uses.
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -49,6 +50,18 @@ TEST(Srgb8, TableEncoderEqualsTheFormulaEverywhereThatMatters) {
     }
     EXPECT_EQ(encodeSrgb8Fast(std::nanf("")), 0);
     EXPECT_EQ(encodeSrgb8Fast(INFINITY), 255);
+}
+
+// The table encoder indexes buckets by the top 17 bits of the float: check
+// the first and last float of every bucket below 1.0, where a wrong bucket
+// level or a missed threshold would show.
+TEST(Srgb8, TableEncoderEqualsTheFormulaAtEveryBucketEdge) {
+    for (uint32_t bucket = 0; bucket < (0x3F800000u >> 15); ++bucket) {
+        for (uint32_t bits : {bucket << 15, ((bucket + 1) << 15) - 1}) {
+            float x = std::bit_cast<float>(bits);
+            ASSERT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << x << " (bits " << bits << ")";
+        }
+    }
 }
 
 }  // namespace
