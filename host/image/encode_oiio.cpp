@@ -39,6 +39,11 @@ OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions
     if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
     std::string ext = lowerExtension(file.path);
     if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
+    // Through an IOProxy, OpenImageIO 2.4 points a TIFF's first directory at
+    // its EXIF sub-directory, leaving a file no reader opens ("missing
+    // required ImageLength"); without the EXIF block (whose only entry would
+    // be ColorSpace = 1, sRGB) the file is whole.
+    if (ext == ".tif" || ext == ".tiff") spec.attribute("tiff:write_exif", 0);
     spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
     return spec;
 }
