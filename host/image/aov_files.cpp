@@ -1,16 +1,9 @@
 #include "aov_files.h"
 
-#include <algorithm>
-#include <cctype>
-
 namespace rt {
 namespace {
 
-bool isExr(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".exr";
-}
+bool isExr(const std::filesystem::path& path) { return lowerExtension(path) == ".exr"; }
 
 ImageFile emptyFile(const std::filesystem::path& path, const Image& like) {
     ImageFile file;

@@ -1,7 +1,5 @@
 #include "atomic_write.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -60,8 +58,7 @@ struct Staged {
 
 std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag) {
     std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::string ext = lowerExtension(path);
     // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
     std::string name = ".";
     name += path.stem().string();

@@ -1,7 +1,9 @@
 // The image writer module (raytrace-image.so): the only code that links
-// OpenImageIO, for every format but PNG (encode_png.cpp). It encodes into memory through an IOProxy and never opens a
-// file, because OpenImageIO's PNG and JPEG writers do not report a short
-// write (a full disk); the caller writes the bytes with checked calls.
+// OpenImageIO, for every format but PNG (encode_png.cpp). It encodes into
+// memory through an IOProxy and never opens a file, because OpenImageIO's
+// JPEG writer (like its PNG writer) does not report a short write (a full
+// disk); the caller writes the bytes with checked calls. It links nothing of
+// ours, so it keeps its own lowerExtension.
 #include <algorithm>
 #include <cctype>
 

@@ -1,7 +1,5 @@
 #include "encode_png.h"
 
-#include <algorithm>
-#include <cctype>
 #include <csetjmp>
 #include <cstdio>
 #include <string>
@@ -83,11 +81,7 @@ bool writePng(PngWrite& w) {
 
 }  // namespace
 
-bool isPng(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".png";
-}
+bool isPng(const std::filesystem::path& path) { return lowerExtension(path) == ".png"; }
 
 std::vector<uint8_t> encodePng(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options) {
     if ((file.channels.size() != 1 && file.channels.size() != 3) || srgb8.size() != file.values.size())

@@ -14,15 +14,11 @@
 #include "image_module.h"
 
 namespace rt {
-namespace {
-
 std::string lowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
 }
-
-}  // namespace
 
 uint8_t encodeSrgb8(float linear) {
     if (!(linear > 0.0f)) return 0;  // also NaN

@@ -61,6 +61,9 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage);
 
+// ".png" for "out.PNG": formats are chosen by extension, in any case.
+std::string lowerExtension(const std::filesystem::path& path);
+
 // The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
 // linear float for exr/hdr.
 bool isSupportedOutputExtension(const std::filesystem::path& path);
