@@ -18,6 +18,7 @@
 #include "context.h"
 #include "gpu_scene.h"
 #include "image.h"
+#include "image_module.h"
 #include "methods.h"
 #include "preflight.h"
 #include "progress.h"
@@ -134,6 +135,9 @@ int runRender(const RenderArgs& a) {
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
         if (auto problem = rt::checkOutputPath(sidecar)) return fail(kExitUsage, *problem);
+    // The device is created on a thread while the scene loads and packs.
+    const std::string preference = devicePreference(a.device);
+    rt::vk::PendingContext pendingContext({preference, validationRequested()});
     rt::LoadedScene loaded;
     try {
         loaded = rt::loadSceneFile(a.scene);
@@ -148,7 +152,6 @@ int runRender(const RenderArgs& a) {
     std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
     if (!window) return fail(kExitUsage, windowError);
     report.times.load = secondsSince(start);
-    const std::string preference = devicePreference(a.device);
     try {
         if (auto unmatched = unmatchedDevicePreference(preference)) return fail(kExitUsage, *unmatched);
     } catch (const std::exception& e) {
@@ -176,11 +179,17 @@ int runRender(const RenderArgs& a) {
 
     // 3. Device, render, write.
     rt::vk::Context ctx;
+    std::future<rt::ImageModule> imageModule;
     rt::Progress progress = rt::startProgress(a.quiet);
     try {
-        phase = Clock::now();
-        ctx = rt::vk::createContext({preference, validationRequested()});
-        report.times.device = secondsSince(phase);
+        ctx = pendingContext.get();
+        report.times.device = pendingContext.creationSeconds();
+        // Only now: dlopen holds the dynamic linker's lock, so loading OpenImageIO
+        // earlier would hold up the Vulkan driver's own load. It overlaps the
+        // pipeline compile and the render instead.
+        std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
+        outputs.push_back(a.output);
+        if (rt::needsImageModule(outputs)) imageModule = rt::loadImageModuleAsync();
         report.device = &ctx.info;
         if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
             rt::vk::destroyContext(ctx);
@@ -202,7 +211,10 @@ int runRender(const RenderArgs& a) {
         writeOptions.exrHalf = a.exrHalf;
         writeOptions.software = kVersion;
         writeOptions.description = rt::imageDescription(report, secondsSince(start));
-        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions);
+        std::optional<rt::ImageModule> module;
+        if (imageModule.valid()) module = imageModule.get();
+        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions,
+                            module ? &*module : nullptr);
         report.times.write = secondsSince(phase);
     } catch (const rt::vk::RenderCancelled&) {
         rt::finishProgress(progress);

@@ -2,35 +2,23 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 #include <system_error>
 
-#include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include "atomic_write.h"
+#include "encode_png.h"
+#include "image_module.h"
 
 namespace rt {
-namespace {
-
 std::string lowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
 }
-
-// fsync so that a crash after the rename cannot leave a name pointing at
-// unwritten blocks.
-void syncFile(const std::filesystem::path& path) {
-    int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) return;
-    ::fsync(fd);
-    ::close(fd);
-}
-
-}  // namespace
 
 uint8_t encodeSrgb8(float linear) {
     if (!(linear > 0.0f)) return 0;  // also NaN
@@ -43,21 +31,34 @@ uint8_t encodeSrgb8(float linear) {
 namespace {
 
 // thresholds[k] is the smallest float that encodeSrgb8 maps above level k,
-// found by bisection over float bit patterns (the map is monotonic), so the
-// table lookup gives encodeSrgb8's result for every float without a pow.
-struct SrgbThresholds {
-    std::array<float, 255> thresholds;
-    SrgbThresholds() {
+// found by bisection over float bit patterns (the map is monotonic). A float
+// in (0, 1) then finds its level without a pow: its top bits (exponent and 8
+// mantissa bits, a bucket 1/256 of an octave wide) index the level of the
+// bucket's first float, and the thresholds inside the bucket step it up. A
+// bucket spans under half a level where the curve is a power and under 0.04
+// on the linear segment, so the loop runs at most once or twice; a binary
+// search of the 255 thresholds per value took twice as long as the PNG
+// encode of a 1080p image.
+struct SrgbTable {
+    static constexpr int kBucketShift = 15;
+    static constexpr uint32_t kOne = 0x3F800000u;  // bits of 1.0f
+    std::array<float, 256> thresholds;             // [255] = 1.0f, which maps to 255
+    std::vector<uint8_t> bucketLevel = std::vector<uint8_t>(kOne >> kBucketShift);
+    SrgbTable() {
         for (int k = 0; k < 255; ++k) {
-            uint32_t lo = 0, hi = 0x3F800000u;  // bits of 0.0f and 1.0f
+            uint32_t lo = 0, hi = kOne;
             while (lo < hi) {
                 uint32_t mid = lo + (hi - lo) / 2;
-                float x;
-                std::memcpy(&x, &mid, sizeof x);
-                if (encodeSrgb8(x) > k) hi = mid;
+                if (encodeSrgb8(std::bit_cast<float>(mid)) > k) hi = mid;
                 else lo = mid + 1;
             }
-            std::memcpy(&thresholds[k], &lo, sizeof(float));
+            thresholds[k] = std::bit_cast<float>(lo);
+        }
+        thresholds[255] = 1.0f;
+        for (uint32_t b = 0; b < bucketLevel.size(); ++b) {
+            float first = std::bit_cast<float>(b << kBucketShift);
+            bucketLevel[b] = uint8_t(std::upper_bound(thresholds.begin(), thresholds.end() - 1, first) -
+                                     thresholds.begin());
         }
     }
 };
@@ -65,10 +66,12 @@ struct SrgbThresholds {
 }  // namespace
 
 uint8_t encodeSrgb8Fast(float linear) {
-    static const SrgbThresholds table;
-    if (!(linear > 0.0f)) return 0;
-    return uint8_t(std::upper_bound(table.thresholds.begin(), table.thresholds.end(), linear) -
-                   table.thresholds.begin());
+    static const SrgbTable table;
+    if (!(linear > 0.0f)) return 0;  // also NaN
+    if (linear >= 1.0f) return 255;
+    uint32_t level = table.bucketLevel[std::bit_cast<uint32_t>(linear) >> SrgbTable::kBucketShift];
+    while (linear >= table.thresholds[level]) ++level;
+    return uint8_t(level);
 }
 
 float decodeSrgb8(uint8_t encoded) {
@@ -132,97 +135,27 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
     file.storage.insert(file.storage.end(), names.size(), storage);
 }
 
-namespace {
-
-OIIO::TypeDesc typeOf(Storage storage) {
-    switch (storage) {
-    case Storage::Srgb8: return OIIO::TypeDesc::UINT8;
-    case Storage::Half: return OIIO::TypeDesc::HALF;
-    case Storage::Float: break;
-    }
-    return OIIO::TypeDesc::FLOAT;
-}
-
-std::filesystem::path temporaryPath(const std::filesystem::path& path) {
-    std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
-    std::string name = ".";
-    name += path.stem().string();
-    name += ".tmp";
-    name += std::to_string(::getpid());
-    name += lowerExtension(path);
-    return dir / name;
-}
-
-// Writes `file` to `temp` and syncs it; returns an error message, empty on success.
-std::string writeTemporary(const ImageFile& file, const std::filesystem::path& temp, const WriteOptions& options) {
-    const bool eightBit = !isFloatFormat(file.path);
-    const int channels = int(file.channels.size());
-    OIIO::ImageSpec spec(int(file.width), int(file.height), channels, typeOf(file.storage[0]));
-    spec.channelnames = file.channels;
-    bool mixed = std::any_of(file.storage.begin(), file.storage.end(),
-                             [&](Storage st) { return st != file.storage[0]; });
-    if (mixed)
-        for (Storage st : file.storage) spec.channelformats.push_back(typeOf(st));
-    if (!options.software.empty()) spec.attribute("Software", options.software);
-    if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
-    std::string ext = lowerExtension(file.path);
-    if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
-    // zlib level 6 (the default) spends most of a 1080p write compressing; level 1
-    // is several times faster for files a few percent larger.
-    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
-    spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
-
-    std::vector<uint8_t> encoded;
-    const void* data = file.values.data();
-    OIIO::TypeDesc dataType = OIIO::TypeDesc::FLOAT;
-    if (eightBit) {
-        encoded.resize(file.values.size());
-        std::transform(file.values.begin(), file.values.end(), encoded.begin(), encodeSrgb8Fast);
-        data = encoded.data();
-        dataType = OIIO::TypeDesc::UINT8;
-    }
-    auto out = OIIO::ImageOutput::create(temp.string());
-    if (!out) return "cannot create an image writer: " + OIIO::geterror();
-    if (!out->open(temp.string(), spec)) return "cannot open for writing: " + out->geterror();
-    if (!out->write_image(dataType, data)) {
-        std::string err = out->geterror();
-        out->close();
-        return "write failed: " + err;
-    }
-    if (!out->close()) return "write failed while closing: " + out->geterror();
-    syncFile(temp);
-    return {};
-}
-
-}  // namespace
-
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options) {
-    namespace fs = std::filesystem;
-    std::vector<fs::path> temps;
-    auto fail = [&](const fs::path& path, const std::string& why) {
-        std::error_code ec;
-        for (const fs::path& t : temps) fs::remove(t, ec);
-        throw ImageError(path.string() + ": " + why);
-    };
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module) {
+    std::vector<FileBytes> encoded;
     for (const ImageFile& file : files) {
-        if (!isSupportedOutputExtension(file.path)) fail(file.path, "unsupported output extension");
-        temps.push_back(temporaryPath(file.path));
-        std::string error = writeTemporary(file, temps.back(), options);
-        if (!error.empty()) fail(file.path, error);
-    }
-    for (size_t i = 0; i < files.size(); ++i) {
-        std::error_code ec;
-        fs::rename(temps[i], files[i].path, ec);
-        if (ec) {
-            temps.erase(temps.begin(), temps.begin() + std::ptrdiff_t(i));
-            fail(files[i].path, "cannot move the finished image into place: " + ec.message());
+        if (!isSupportedOutputExtension(file.path)) throw ImageError(file.path.string() + ": unsupported output extension");
+        std::vector<uint8_t> srgb8;
+        if (!isFloatFormat(file.path)) {
+            srgb8.resize(file.values.size());
+            std::transform(file.values.begin(), file.values.end(), srgb8.begin(), encodeSrgb8Fast);
         }
+        FileBytes out{file.path, {}};
+        if (isPng(file.path)) {
+            out.bytes = encodePng(file, srgb8, options);
+        } else {
+            if (!module) throw ImageError(file.path.string() + ": the image writer module was not loaded");
+            std::string error;
+            if (!module->encode(file, srgb8, options, out.bytes, error))
+                throw ImageError(file.path.string() + ": " + error);
+        }
+        encoded.push_back(std::move(out));
     }
-}
-
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
-    writeImageFiles({colorFile(path, image, options)}, options);
+    writeFilesAtomically(encoded);
 }
 
 }  // namespace rt

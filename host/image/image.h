@@ -61,6 +61,9 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage);
 
+// ".png" for "out.PNG": formats are chosen by extension, in any case.
+std::string lowerExtension(const std::filesystem::path& path);
+
 // The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
 // linear float for exr/hdr.
 bool isSupportedOutputExtension(const std::filesystem::path& path);
@@ -70,13 +73,13 @@ bool isFloatFormat(const std::filesystem::path& path);
 // unsupported extension, a directory, a missing or unwritable directory.
 std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
 
-// Writes atomically: a temporary file in the same directory, synced, then
-// renamed over the target, so the target is either the old file or the whole
-// new image. Throws ImageError naming the path.
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
+struct ImageModule;
 
-// Writes several files all or none: every file goes to a synced temporary
-// first; only when all of them are complete are they renamed into place.
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options);
+// Encodes every file in memory (PNG with libpng, the rest with the image
+// writer module, which may be null when every file is a PNG), then writes
+// them all or none (writeFilesAtomically): each target is either its old file
+// or the whole new image. Throws ImageError "PATH: reason", where an I/O
+// failure's reason is strerror's text.
+void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module);
 
 }  // namespace rt
