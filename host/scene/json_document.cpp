@@ -1,8 +1,14 @@
 #include "json_document.h"
 
+#include <cstdlib>
+#include <new>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
+
+#include <simdjson.h>
 
 #include "scene_location.h"
 #include "text_position.h"
@@ -11,134 +17,315 @@ namespace rt {
 
 namespace {
 
+namespace od = simdjson::ondemand;
+
+static_assert(kJsonReadPadding >= simdjson::SIMDJSON_PADDING);
+
 constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
 
-// nlohmann-json's parse_error text is "[json.exception.parse_error.101] parse
-// error at line L, column C: <detail>"; its line/column count bytes, so the
-// position is recomputed here and only <detail> is kept.
-std::string detailOf(const Json::exception& error) {
-    const std::string_view what = error.what();
-    const std::size_t column = what.find("column ");
-    const std::size_t colon = what.find(": ", column == std::string_view::npos ? 0 : column);
-    return std::string(colon == std::string_view::npos ? what : what.substr(colon + 2));
+// Stage 1 finds a bad string without saying where; this scan does: the first
+// control character inside a string, else the opening quote of a string that
+// never closes.
+std::size_t locateStringProblem(std::string_view text) {
+    bool inString = false;
+    std::size_t opening = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const auto byte = static_cast<unsigned char>(text[i]);
+        if (!inString) {
+            if (byte == '"') inString = true, opening = i;
+        } else if (byte < 0x20) {
+            return i;
+        } else if (byte == '\\') {
+            if (i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x20) ++i;
+        } else if (byte == '"') {
+            inString = false;
+        }
+    }
+    return inString ? opening : text.size();
 }
 
-// SAX handler that builds the tree like nlohmann's own DOM parser, and also
-// knows the JSON path being parsed, so duplicate keys and overflowing numbers
-// can be reported where they are.
-class DocumentBuilder {
-public:
-    DocumentBuilder(std::string_view text, const std::string& file) : text_(text), file_(file) {}
-
-    Json takeResult() { return std::move(root_); }
-
-    bool null() { return add(nullptr); }
-    bool boolean(bool value) { return add(value); }
-    bool number_integer(Json::number_integer_t value) { return add(value); }
-    bool number_unsigned(Json::number_unsigned_t value) { return add(value); }
-    bool number_float(Json::number_float_t value, const Json::string_t& /*literal*/) { return add(value); }
-    bool string(Json::string_t& value) { return add(std::move(value)); }
-    // Part of the SAX interface; JSON text has no binary values, so the lexer never calls it.
-    bool binary(Json::binary_t& value) { return add(Json::binary(std::move(value))); }
-
-    bool start_object(std::size_t /*elements*/) { return open(Json::object()); }
-    bool start_array(std::size_t /*elements*/) { return open(Json::array()); }
-    bool end_object() { return close(); }
-    bool end_array() { return close(); }
-
-    bool key(Json::string_t& key) {
-        if (open_.back()->contains(key)) {
-            failAt(file_, displayPath(pathOfContainer()),
-                   "duplicate key " + Json(key).dump() + "; each key may appear only once in an object");
-        }
-        keys_.back() = std::move(key);
-        return true;
+// RFC 8259 section 6: -? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?
+bool isJsonNumber(std::string_view token) {
+    std::size_t i = 0;
+    auto digits = [&] {
+        const std::size_t start = i;
+        while (i < token.size() && token[i] >= '0' && token[i] <= '9') ++i;
+        return i > start;
+    };
+    if (i < token.size() && token[i] == '-') ++i;
+    if (i < token.size() && token[i] == '0') {
+        ++i;
+    } else if (!digits()) {
+        return false;
     }
+    if (i < token.size() && token[i] == '.' && (++i, !digits())) return false;
+    if (i < token.size() && (token[i] == 'e' || token[i] == 'E')) {
+        ++i;
+        if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
+        if (!digits()) return false;
+    }
+    return i == token.size();
+}
 
-    bool parse_error(std::size_t position, const std::string& lastToken, const Json::exception& error) {
-        // position counts the bytes read so far: for an overflow that is the
-        // whole number token, otherwise it ends with the unexpected byte.
-        constexpr int kNumberOverflow = 406;
-        if (error.id == kNumberOverflow) {
-            const std::size_t tokenStart = position - lastToken.size();
-            failAt(file_, toString(positionOfByte(text_, tokenStart)),
-                   "number " + lastToken + " (at " + pathOfValue() + ") overflows; expected a finite number");
+std::string_view trimTrailingSpace(std::string_view token) {
+    while (!token.empty() && (token.back() == ' ' || token.back() == '\t' || token.back() == '\n' ||
+                              token.back() == '\r'))
+        token.remove_suffix(1);
+    return token;
+}
+
+// Walks the On-Demand document depth-first, in file order, building the tree.
+class TreeBuilder {
+public:
+    TreeBuilder(std::string_view text, const std::string& file, od::document& document, const ArrayStream* stream)
+        : text_(text), file_(file), document_(document), stream_(stream) {}
+
+    Json root() {
+        Json tree = value(document_, true);
+        // Past the root value the document has no more tokens, unless something follows it.
+        const char* after = nullptr;
+        if (document_.current_location().get(after) == simdjson::SUCCESS) {
+            syntaxError("unexpected " + describeNextByte() + "; expected end of input");
         }
-        failAt(file_, toString(positionOfByte(text_, position == 0 ? 0 : position - 1)), detailOf(error));
+        return tree;
     }
 
 private:
-    Json* insert(Json value) {
-        if (open_.empty()) {
-            root_ = std::move(value);
-            return &root_;
+    struct Step {
+        std::string_view key;  // valid for the whole parse: it points into the parser's string buffer
+        std::size_t index = 0;
+        bool isIndex = false;
+    };
+
+    template <class Value>
+    Json value(Value& v, bool topLevel = false) {
+        od::json_type type{};
+        check(v.type().get(type));
+        switch (type) {
+            case od::json_type::object: {
+                od::object object;
+                check(v.get_object().get(object));
+                return this->object(object, topLevel);
+            }
+            case od::json_type::array: {
+                od::array array;
+                check(v.get_array().get(array));
+                return this->array(array);
+            }
+            case od::json_type::number:
+                return number(v);
+            case od::json_type::string: {
+                std::string_view text;
+                check(v.get_string().get(text));
+                return Json(std::string(text));
+            }
+            case od::json_type::boolean: {
+                bool flag = false;
+                check(v.get_bool().get(flag));
+                return Json(flag);
+            }
+            case od::json_type::null: {
+                bool isNull = false;
+                if (v.is_null().get(isNull) || !isNull) check(simdjson::N_ATOM_ERROR);
+                return Json(nullptr);
+            }
         }
-        Json& parent = *open_.back();
-        if (parent.is_array()) {
-            parent.push_back(std::move(value));
-            return &parent.back();
+        check(simdjson::TAPE_ERROR);
+        return Json();  // unreachable: check throws
+    }
+
+    Json object(od::object& object, bool topLevel) {
+        Json result = Json::object();
+        path_.push_back({});
+        for (auto member : object) {
+            od::field field;
+            check(std::move(member).get(field));
+            std::string_view key;
+            check(field.unescaped_key().get(key));
+            std::string name(key);
+            if (result.contains(name)) {
+                path_.pop_back();
+                failAt(file_, displayPath(pathText()),
+                       "duplicate key " + Json(name).dump() + "; each key may appear only once in an object");
+            }
+            path_.back().key = key;
+            od::value child = field.value();
+            if (topLevel && stream_ && key == stream_->key && streamArray(child, result)) {
+                result[name] = Json::array();
+            } else {
+                result[name] = value(child);
+            }
         }
-        Json& slot = parent[keys_.back()];
-        slot = std::move(value);
-        return &slot;
+        path_.pop_back();
+        return result;
     }
-    bool add(Json value) {
-        insert(std::move(value));
-        return true;
+
+    Json array(od::array& array) {
+        Json result = Json::array();
+        path_.push_back({{}, 0, true});
+        for (auto element : array) {
+            od::value child;
+            check(std::move(element).get(child));
+            result.push_back(value(child));
+            ++path_.back().index;
+        }
+        path_.pop_back();
+        return result;
     }
-    // Pointers into the tree stay valid: a container only grows while it is the
-    // innermost open one, and then nothing holds pointers into its children.
-    bool open(Json container) {
-        open_.push_back(insert(std::move(container)));
-        keys_.emplace_back();
-        return true;
-    }
-    bool close() {
-        open_.pop_back();
-        keys_.pop_back();
+
+    // Hands each element of `v` to the stream if it is an array the stream takes.
+    bool streamArray(od::value& v, const Json& topLevelSoFar) {
+        od::json_type type{};
+        check(v.type().get(type));
+        if (type != od::json_type::array || !stream_->begin(topLevelSoFar)) return false;
+        od::array array;
+        check(v.get_array().get(array));
+        path_.push_back({{}, 0, true});
+        for (auto element : array) {
+            od::value child;
+            check(std::move(element).get(child));
+            stream_->element(value(child), path_.back().index);
+            ++path_.back().index;
+        }
+        path_.pop_back();
         return true;
     }
 
-    // Path of the innermost open container (its children are not included).
-    std::string pathOfContainer() const {
+    // Integers stay integers (messages print them as written); a number too
+    // large for 64 bits becomes a double as in strtod, and one beyond a
+    // double's range is an error at its first byte.
+    template <class Value>
+    Json number(Value& v) {
+        std::string_view token;
+        if constexpr (std::is_same_v<Value, od::value>) {
+            token = v.raw_json_token();
+        } else {
+            check(v.raw_json_token().get(token));
+        }
+        token = trimTrailingSpace(token);
+        od::number number;
+        if (v.get_number().get(number) == simdjson::SUCCESS) {
+            switch (number.get_number_type()) {
+                case od::number_type::signed_integer:
+                    return Json(number.get_int64());
+                case od::number_type::unsigned_integer:
+                    return Json(number.get_uint64());
+                case od::number_type::floating_point_number:
+                    return Json(number.get_double());
+            }
+        }
+        if (!isJsonNumber(token)) check(simdjson::NUMBER_ERROR);
+        const double parsed = std::strtod(std::string(token).c_str(), nullptr);
+        if (parsed == HUGE_VAL || parsed == -HUGE_VAL) {
+            failAt(file_, toString(positionOfByte(text_, std::size_t(token.data() - text_.data()))),
+                   "number " + std::string(token) + " (at " + displayPath(pathText()) +
+                       ") overflows; expected a finite number");
+        }
+        return Json(parsed);
+    }
+
+    std::string pathText() const {
         std::string path;
-        for (std::size_t i = 0; i + 1 < open_.size(); ++i) appendStep(path, i, open_[i]->size() - 1);
+        for (const Step& step : path_) {
+            if (step.isIndex) {
+                path += '[' + std::to_string(step.index) + ']';
+            } else {
+                appendKeyToPath(path, step.key);
+            }
+        }
         return path;
     }
-    // Path of the value being parsed now, which is not in the tree yet.
-    std::string pathOfValue() const {
-        std::string path = pathOfContainer();
-        if (!open_.empty()) appendStep(path, open_.size() - 1, open_.back()->size());
-        return displayPath(path);
+
+    std::size_t offsetNow() {
+        const char* at = nullptr;
+        if (document_.current_location().get(at) != simdjson::SUCCESS) return text_.size();
+        return std::min(text_.size(), std::size_t(at - text_.data()));
     }
-    void appendStep(std::string& path, std::size_t depth, std::size_t arrayIndex) const {
-        if (open_[depth]->is_array()) {
-            path += '[' + std::to_string(arrayIndex) + ']';
-        } else {
-            appendKeyToPath(path, keys_[depth]);
+
+    std::string describeNextByte() {
+        const std::size_t offset = offsetNow();
+        if (offset >= text_.size()) return "end of input";
+        const auto byte = static_cast<unsigned char>(text_[offset]);
+        if (byte > 0x20 && byte < 0x7F) return std::string("'") + char(byte) + "'";
+        static const char* const kHex = "0123456789ABCDEF";
+        return std::string("byte 0x") + kHex[byte >> 4] + kHex[byte & 15];
+    }
+
+    [[noreturn]] void syntaxError(const std::string& message) {
+        failAt(file_, toString(positionOfByte(text_, offsetNow())), "syntax error: " + message);
+    }
+
+    void check(simdjson::error_code error) {
+        switch (error) {
+            case simdjson::SUCCESS:
+                return;
+            case simdjson::T_ATOM_ERROR:
+            case simdjson::F_ATOM_ERROR:
+            case simdjson::N_ATOM_ERROR:
+                syntaxError("invalid literal; expected true, false, null, a number, a string, an array or an object");
+            case simdjson::NUMBER_ERROR:
+                syntaxError("invalid number");
+            case simdjson::STRING_ERROR:
+                syntaxError("invalid string escape");
+            case simdjson::DEPTH_ERROR:
+                syntaxError("arrays and objects nest too deeply");
+            case simdjson::INCOMPLETE_ARRAY_OR_OBJECT:
+                failAt(file_, toString(positionOfByte(text_, text_.size())),
+                       "syntax error: unexpected end of input; an array or object is not closed");
+            case simdjson::MEMALLOC:
+                throw std::bad_alloc();
+            default:
+                syntaxError("unexpected " + describeNextByte());
         }
     }
 
     std::string_view text_;
     const std::string& file_;
-    Json root_;
-    std::vector<Json*> open_;        // open containers, outermost first
-    std::vector<std::string> keys_;  // keys_[i]: last key read in open_[i] (objects only)
+    od::document& document_;
+    const ArrayStream* stream_;
+    std::vector<Step> path_;  // where the value being read sits
 };
+
+// Stage 1 (structure and UTF-8) failed: say where, with a scan of our own.
+[[noreturn]] void failStageOne(simdjson::error_code error, std::string_view text, const std::string& file) {
+    if (error == simdjson::MEMALLOC) throw std::bad_alloc();
+    if (error == simdjson::UTF8_ERROR) {
+        const std::size_t bad = findInvalidUtf8(text).value_or(text.size());
+        failAt(file, toString(positionOfByte(text, bad)), "not valid UTF-8; scene files must be UTF-8 text");
+    }
+    if (error == simdjson::UNESCAPED_CHARS || error == simdjson::UNCLOSED_STRING) {
+        const std::size_t at = locateStringProblem(text);
+        failAt(file, toString(positionOfByte(text, at)),
+               at < text.size() && text[at] != '"' ? "syntax error: control character in a string; write it escaped"
+                                                   : "syntax error: string is never closed");
+    }
+    failAt(file, "1:1", std::string("cannot parse: ") + simdjson::error_message(error));
+}
 
 }  // namespace
 
-Json parseJsonDocument(std::string_view text, const std::string& file) {
-    if (text.starts_with(kByteOrderMark)) text.remove_prefix(kByteOrderMark.size());
-    if (const auto bad = findInvalidUtf8(text)) {
-        failAt(file, toString(positionOfByte(text, *bad)), "not valid UTF-8; scene files must be UTF-8 text");
+Json parseJsonDocument(std::string_view text, std::size_t capacity, const std::string& file,
+                       const ArrayStream* stream) {
+    if (text.starts_with(kByteOrderMark)) {
+        text.remove_prefix(kByteOrderMark.size());
+        capacity -= kByteOrderMark.size();
     }
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
         failAt(file, toString(positionOfByte(text, text.size())), "file is empty or blank; expected a JSON object");
     }
-    DocumentBuilder builder(text, file);
-    Json::sax_parse(text.begin(), text.end(), &builder);
-    return builder.takeResult();
+    std::optional<simdjson::padded_string> copy;
+    if (capacity < text.size() + simdjson::SIMDJSON_PADDING) {
+        copy.emplace(text);
+        text = std::string_view(copy->data(), copy->size());
+        capacity = text.size() + simdjson::SIMDJSON_PADDING;
+    }
+    od::parser parser;
+    od::document document;
+    if (const auto error = parser.iterate(text.data(), text.size(), capacity).get(document)) {
+        failStageOne(error, text, file);
+    }
+    TreeBuilder builder(text, file, document, stream);
+    return builder.root();
 }
 
 }  // namespace rt

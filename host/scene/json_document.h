@@ -1,7 +1,11 @@
-// Scene text -> JSON tree, with every syntax-level problem reported as
-// "<file>: <line>:<column>: <message>".
+// Scene text -> JSON trees, with every syntax-level problem reported as
+// "<file>: <line>:<column>: <message>". simdjson's On-Demand parser (Langdale &
+// Lemire, "Parsing Gigabytes of JSON per Second", VLDB Journal 2019) finds the
+// structure; the small trees the scene parsers read are built from it.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -9,13 +13,30 @@
 
 namespace rt {
 
+// Spare bytes a caller should reserve after the text it parses; with fewer,
+// parseJsonDocument copies the text once.
+constexpr std::size_t kJsonReadPadding = 64;
+
 // ordered_json keeps keys in file order, which is the order of Scene::materials.
 using Json = nlohmann::ordered_json;
+
+// Hands the elements of one top-level array over one at a time instead of
+// keeping them all in the tree, so a million objects never exist as a DOM.
+struct ArrayStream {
+    std::string_view key;  // the top-level key whose array is streamed
+    // Called when that array begins, with the top-level keys read so far;
+    // returning false keeps the array in the tree as usual.
+    std::function<bool(const Json& topLevelSoFar)> begin;
+    std::function<void(Json element, std::size_t index)> element;
+};
 
 // Accepts and skips one leading UTF-8 byte order mark. Rejects text that is not
 // well-formed UTF-8 anywhere (not only inside strings), empty or blank text,
 // JSON syntax errors, numbers that overflow a double (1e999) and duplicate keys
-// in one object (which nlohmann-json would otherwise resolve silently).
-Json parseJsonDocument(std::string_view text, const std::string& file);
+// in one object. `capacity` is how many bytes may be read from text.data()
+// (the parser reads up to 64 past the end; with less the text is copied).
+// A streamed array is left in the tree as an empty array.
+Json parseJsonDocument(std::string_view text, std::size_t capacity, const std::string& file,
+                       const ArrayStream* stream = nullptr);
 
 }  // namespace rt

@@ -14,20 +14,22 @@
 #include <glm/mat4x4.hpp>
 #include <tiny_obj_loader.h>
 
+#include "input_file.h"
+#include "text_position.h"
+
 namespace rt {
 namespace {
 
+constexpr InputKind kMeshInput{"mesh file", "an .obj file"};
+
 std::string readMeshFile(const std::filesystem::path& path, const std::string& name, const Location& where) {
-    std::error_code error;
-    const auto status = std::filesystem::status(path, error);
-    if (status.type() == std::filesystem::file_type::not_found) where.fail(name + ": no such mesh file");
-    if (std::filesystem::is_directory(status)) where.fail(name + ": is a directory; expected an .obj file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) where.fail(name + ": cannot open mesh file: " + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) where.fail(name + ": cannot read mesh file: " + std::strerror(errno));
-    return text.str();
+    TextInput input = readTextInput(path, kMeshInput);
+    if (!input.problem.empty()) where.fail(name + ": " + input.problem);
+    if (input.nulByte) {
+        where.fail(name + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
+                   ": NUL byte; an OBJ file is text");
+    }
+    return std::move(input.text);
 }
 
 // tinyobjloader reads "nan" and "inf" as 0 without a word, so every number of

@@ -1,11 +1,9 @@
 // objects: the geometry. Each entry is dispatched on its "type" to one parser
 // below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
-#include <array>
+#include <bit>
 #include <cstdint>
-#include <map>
 #include <span>
 #include <string_view>
-#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -16,16 +14,30 @@
 
 namespace rt {
 
-namespace {
-
-struct ObjectContext {
+struct ObjectParser::Context {
     Scene& scene;
     std::vector<std::string>& warnings;
     const std::filesystem::path& baseDir;  // mesh files are relative to the scene file
     std::unordered_map<std::string, uint32_t> materialIndex;
-    // Exact center and radius of each sphere seen so far -> path of the first one.
-    std::map<std::array<float, 4>, std::string> firstSphereAt;
+    // Exact center and radius of each sphere seen so far -> its index in "objects".
+    std::unordered_map<SphereKey, std::size_t, SphereKeyHash> firstSphereAt;
+    Location section;  // where "objects" is
+    std::size_t entry = 0;  // index in "objects" of the entry being parsed
 };
+
+std::size_t ObjectParser::SphereKeyHash::operator()(const SphereKey& key) const {
+    // +0.0f folds -0 into 0, which compare equal; FNV-1a over the four bit patterns.
+    std::uint64_t hash = 1469598103934665603ull;
+    for (float value : key) {
+        hash ^= std::bit_cast<std::uint32_t>(value + 0.0f);
+        hash *= 1099511628211ull;
+    }
+    return std::size_t(hash ^ (hash >> 32));
+}
+
+namespace {
+
+using ObjectContext = ObjectParser::Context;
 
 uint32_t readMaterialIndex(const ObjectReader& reader, const ObjectContext& context) {
     const std::string name = readString(reader.require("material"), reader.at("material"));
@@ -54,11 +66,11 @@ void parseSphere(const Json& entry, const Location& where, ObjectContext& contex
     requirePositive(reader, "radius", sphere.radius);
     sphere.material = readMaterialIndex(reader, context);
 
-    const std::array<float, 4> key{sphere.center.x, sphere.center.y, sphere.center.z, sphere.radius};
-    const auto [first, isNew] = context.firstSphereAt.try_emplace(key, displayPath(where.path()));
+    const ObjectParser::SphereKey key{sphere.center.x, sphere.center.y, sphere.center.z, sphere.radius};
+    const auto [first, isNew] = context.firstSphereAt.try_emplace(key, context.entry);
     if (!isNew) {
-        context.warnings.push_back(
-            where.describe("sphere has the same center and radius as " + first->second + "; both are kept"));
+        context.warnings.push_back(where.describe("sphere has the same center and radius as " +
+                                                  context.section.index(first->second).path() + "; both are kept"));
     }
     context.scene.spheres.push_back(sphere);
 }
@@ -155,15 +167,26 @@ constexpr ObjectKind kObjectKinds[] = {
 
 }  // namespace
 
+ObjectParser::ObjectParser(Scene& scene, std::vector<std::string>& warnings, const std::filesystem::path& baseDir,
+                           const Location& section)
+    : context_(new Context{scene, warnings, baseDir, {}, {}, section}) {
+    for (uint32_t i = 0; i < scene.materials.size(); ++i) context_->materialIndex.emplace(scene.materials[i].name, i);
+}
+
+ObjectParser::~ObjectParser() = default;
+
+void ObjectParser::parse(const Json& entry, std::size_t index) {
+    context_->entry = index;
+    const Location where = context_->section.index(index);
+    const ObjectKind& kind = readKind<ObjectKind>(kObjectKinds, entry, where, "object");
+    kind.parse(entry, where, *context_);
+}
+
 void parseObjects(const Json& section, const Location& where, const std::filesystem::path& baseDir, Scene& scene,
                   std::vector<std::string>& warnings) {
     requireArray(section, where);
-    ObjectContext context{scene, warnings, baseDir, {}, {}};
-    for (uint32_t i = 0; i < scene.materials.size(); ++i) context.materialIndex.emplace(scene.materials[i].name, i);
-    for (std::size_t i = 0; i < section.size(); ++i) {
-        const ObjectKind& kind = readKind<ObjectKind>(kObjectKinds, section[i], where.index(i), "object");
-        kind.parse(section[i], where.index(i), context);
-    }
+    ObjectParser parser(scene, warnings, baseDir, where);
+    for (std::size_t i = 0; i < section.size(); ++i) parser.parse(section[i], i);
 }
 
 }  // namespace rt

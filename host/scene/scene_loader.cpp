@@ -1,69 +1,67 @@
 #include "scene_loader.h"
 
-#include <cerrno>
 #include <climits>
-#include <cstring>
-#include <fstream>
-#include <iostream>
-#include <system_error>
+#include <exception>
+#include <optional>
 
+#include "input_file.h"
 #include "json_document.h"
 #include "json_reader.h"
 #include "scene_sections.h"
+#include "text_position.h"
 
 namespace rt {
 
 namespace {
 
 constexpr int kFormatVersion = 1;
+constexpr InputKind kSceneInput{"scene file", "a scene file (.json)"};
 
 // File-level failures have no JSON position, so they read "<file>: <message>".
 [[noreturn]] void failFile(const std::string& file, const std::string& message) {
     throw SceneError(file + ": " + message);
 }
 
-// istream::read, unlike `ostream << rdbuf()`, turns a failing read(2) (EIO)
-// into badbit on `in`, so the callers can tell a read error from an empty file.
-std::string readAll(std::istream& in) {
-    std::string text;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, size_t(in.gcount()));
-    return text;
-}
-
-std::string readSceneFile(const std::filesystem::path& path, const std::string& file) {
-    std::error_code error;
-    const auto status = std::filesystem::status(path, error);
-    if (status.type() == std::filesystem::file_type::not_found) failFile(file, "no such scene file");
-    if (error) failFile(file, "cannot open scene file: " + error.message());
-    if (std::filesystem::is_directory(status)) failFile(file, "is a directory; expected a scene file (.json)");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failFile(file, std::string("cannot open scene file: ") + std::strerror(errno));
-    std::string text = readAll(in);
-    if (in.bad()) failFile(file, std::string("cannot read scene file: ") + std::strerror(errno));
-    return text;
-}
-
-}  // namespace
-
-LoadedScene loadSceneFile(const std::filesystem::path& path) {
-    if (path == "-") {
-        std::string text = readAll(std::cin);
-        if (std::cin.bad()) failFile("<stdin>", std::string("cannot read standard input: ") + std::strerror(errno));
-        return parseScene(text, "<stdin>", std::filesystem::current_path());
-    }
-    const std::string file = path.string();
-    const std::string text = readSceneFile(path, file);
-    return parseScene(text, file, path.parent_path());
-}
-
 // Top level: version (1 if present), camera and objects (required), render,
 // methods, lights, materials (optional; empty or default when absent).
-// baseDir resolves the relative paths of mesh files.
-LoadedScene parseScene(std::string_view text, const std::string& displayName,
-                       const std::filesystem::path& baseDir) {
-    const Json document = parseJsonDocument(text, displayName);
+// baseDir resolves the relative paths of mesh files. `capacity` bytes may be
+// read from text.data() (see parseJsonDocument).
+LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const std::string& displayName,
+                           const std::filesystem::path& baseDir) {
+    LoadedScene loaded;
+    Scene& scene = loaded.scene;
     const Location top(displayName);
+
+    // When "materials" comes before "objects" and is valid, each object is
+    // parsed as soon as it is read and never kept as JSON. The first object
+    // error waits until the whole text is read and the sections before it are
+    // checked, so which error is reported does not depend on the streaming.
+    const Location objectsAt = top.key("objects");
+    std::optional<ObjectParser> streamed;
+    std::exception_ptr objectError;
+    const ArrayStream stream{
+        "objects",
+        [&](const Json& topLevelSoFar) {
+            const auto materials = topLevelSoFar.find("materials");
+            if (materials == topLevelSoFar.end()) return false;
+            try {
+                scene.materials = parseMaterials(*materials, top.key("materials"));
+            } catch (const SceneError&) {
+                return false;
+            }
+            streamed.emplace(scene, loaded.warnings, baseDir, objectsAt);
+            return true;
+        },
+        [&](Json entry, std::size_t index) {
+            if (objectError) return;
+            try {
+                streamed->parse(entry, index);
+            } catch (const SceneError&) {
+                objectError = std::current_exception();
+            }
+        }};
+    const Json document = parseJsonDocument(text, capacity, displayName, &stream);
+
     if (!document.is_object()) top.fail("expected a JSON object with the scene, found " + describeValue(document));
     const ObjectReader reader(document, top,
                               {"version", "camera", "render", "methods", "lights", "materials", "objects"});
@@ -75,17 +73,44 @@ LoadedScene parseScene(std::string_view text, const std::string& displayName,
                                   std::to_string(kFormatVersion));
     }
 
-    LoadedScene loaded;
-    Scene& scene = loaded.scene;
     scene.camera = parseCamera(reader.require("camera"), reader.at("camera"));
     if (const Json* render = reader.find("render")) scene.render = parseRender(*render, reader.at("render"));
     if (const Json* methods = reader.find("methods")) scene.methods = parseMethods(*methods, reader.at("methods"));
     if (const Json* lights = reader.find("lights")) scene.lights = parseLights(*lights, reader.at("lights"));
-    if (const Json* materials = reader.find("materials")) {
-        scene.materials = parseMaterials(*materials, reader.at("materials"));
+    const Json* materials = reader.find("materials");
+    if (materials && !streamed) scene.materials = parseMaterials(*materials, reader.at("materials"));
+    const Json& objects = reader.require("objects");
+    if (streamed) {
+        if (objectError) std::rethrow_exception(objectError);
+    } else {
+        parseObjects(objects, objectsAt, baseDir, scene, loaded.warnings);
     }
-    parseObjects(reader.require("objects"), reader.at("objects"), baseDir, scene, loaded.warnings);
     return loaded;
+}
+
+}  // namespace
+
+LoadedScene loadSceneFile(const std::filesystem::path& path) {
+    const bool isStdin = path == "-";
+    const std::string file = isStdin ? "<stdin>" : path.string();
+    TextInput input = readTextInput(path, kSceneInput, kJsonReadPadding);
+    if (!input.problem.empty()) failFile(file, input.problem);
+    if (input.nulByte) {
+        // The read stopped at the chunk with the NUL; report whichever problem comes first.
+        const std::string_view before = std::string_view(input.text).substr(0, *input.nulByte);
+        if (const auto bad = findInvalidUtf8(before)) {
+            failAt(file, toString(positionOfByte(input.text, *bad)), "not valid UTF-8; scene files must be UTF-8 text");
+        }
+        failAt(file, toString(positionOfByte(input.text, *input.nulByte)),
+               "NUL byte; scene files must be UTF-8 JSON text");
+    }
+    return parseSceneText(input.text, input.text.capacity(), file,
+                          isStdin ? std::filesystem::current_path() : path.parent_path());
+}
+
+LoadedScene parseScene(std::string_view text, const std::string& displayName,
+                       const std::filesystem::path& baseDir) {
+    return parseSceneText(text, text.size(), displayName, baseDir);
 }
 
 }  // namespace rt

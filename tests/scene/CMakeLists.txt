@@ -1,5 +1,6 @@
 add_executable(test_scene
   corpus_test.cpp
+  endless_input_test.cpp
   key_suggestion_test.cpp
   mesh_test.cpp
   methods_test.cpp
@@ -13,4 +14,5 @@ target_compile_definitions(test_scene PRIVATE RT_SCENE_CORPUS_DIR="${CMAKE_CURRE
                                               RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 include(GoogleTest)
-gtest_discover_tests(test_scene)
+# A reader that ignores the end-of-input checks hangs on the endless inputs: time out instead.
+gtest_discover_tests(test_scene PROPERTIES TIMEOUT 120)

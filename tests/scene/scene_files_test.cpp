@@ -1,8 +1,9 @@
 // loadSceneFile: reading from disk and stdin, and file-level failures.
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -61,27 +62,45 @@ TEST(SceneFiles, ErrorsInsideAFileStartWithItsPath) {
     EXPECT_EQ(errorLoading(path).rfind(path.string() + ": 1:1: ", 0), 0u);
 }
 
+// Points file descriptor 0 at `text` (smaller than a pipe's buffer) while alive;
+// the loader reads the descriptor, not std::cin.
+class StdinFromText {
+public:
+    explicit StdinFromText(const std::string& text) {
+        int fds[2];
+        EXPECT_EQ(::pipe(fds), 0);
+        EXPECT_EQ(::write(fds[1], text.data(), text.size()), ssize_t(text.size()));
+        ::close(fds[1]);
+        saved_ = ::dup(STDIN_FILENO);
+        ::dup2(fds[0], STDIN_FILENO);
+        ::close(fds[0]);
+    }
+    ~StdinFromText() {
+        ::dup2(saved_, STDIN_FILENO);
+        ::close(saved_);
+    }
+
+private:
+    int saved_ = -1;
+};
+
 TEST(SceneFiles, DashReadsStandardInput) {
     std::ifstream file(kGoodDir / "minimal.json");
     std::stringstream text;
     text << file.rdbuf();
-    std::istringstream input(text.str());
-    std::streambuf* const saved = std::cin.rdbuf(input.rdbuf());
+    const StdinFromText input(text.str());
     const LoadedScene loaded = loadSceneFile("-");
-    std::cin.rdbuf(saved);
     EXPECT_EQ(loaded.scene.spheres.size(), 1u);
 }
 
 TEST(SceneFiles, StandardInputErrorsAreNamedStdin) {
-    std::istringstream input(R"({"camera": {}})");
-    std::streambuf* const saved = std::cin.rdbuf(input.rdbuf());
+    const StdinFromText input(R"({"camera": {}})");
     std::string error;
     try {
         loadSceneFile("-");
     } catch (const SceneError& e) {
         error = e.what();
     }
-    std::cin.rdbuf(saved);
     EXPECT_EQ(error, R"(<stdin>: camera: missing required key "eye")");
 }
 
