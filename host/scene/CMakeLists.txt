@@ -1,5 +1,6 @@
 # JSON scene file -> validated rt::Scene. No Vulkan here; tests/scene covers it.
 add_library(rt_scene STATIC
+  duplicate_spheres.cpp
   input_file.cpp
   json_document.cpp
   json_reader.cpp

@@ -74,6 +74,8 @@ std::string_view trimTrailingSpace(std::string_view token) {
     return token;
 }
 
+constexpr std::size_t kReservedMembers = 4;
+
 // Walks the On-Demand document depth-first, in file order, building the tree.
 class TreeBuilder {
 public:
@@ -135,7 +137,10 @@ private:
     }
 
     Json object(od::object& object, bool topLevel) {
+        // Reserved so that a scene object's few keys cost one allocation, not three.
         Json result = Json::object();
+        Json::object_t& members = result.get_ref<Json::object_t&>();
+        members.reserve(kReservedMembers);
         path_.push_back({});
         for (auto member : object) {
             od::field field;
@@ -151,9 +156,9 @@ private:
             path_.back().key = key;
             od::value child = field.value();
             if (topLevel && stream_ && key == stream_->key && streamArray(child, result)) {
-                result[name] = Json::array();
+                members.emplace_back(std::move(name), Json::array());
             } else {
-                result[name] = value(child);
+                members.emplace_back(std::move(name), value(child));
             }
         }
         path_.pop_back();
@@ -162,6 +167,7 @@ private:
 
     Json array(od::array& array) {
         Json result = Json::array();
+        result.get_ref<Json::array_t&>().reserve(kReservedMembers);
         path_.push_back({{}, 0, true});
         for (auto element : array) {
             od::value child;

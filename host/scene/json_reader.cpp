@@ -114,15 +114,19 @@ void requireArray(const Json& value, const Location& where) {
 }
 
 ObjectReader::ObjectReader(const Json& object, Location where, std::initializer_list<std::string_view> allowedKeys)
-    : object_(object), where_(std::move(where)), allowedKeys_(allowedKeys) {
+    : object_(object), where_(std::move(where)) {
+    if (allowedKeys.size() > kMaxKeys) throw std::logic_error("ObjectReader: raise kMaxKeys");
+    std::copy(allowedKeys.begin(), allowedKeys.end(), allowedKeyStore_.begin());
+    allowedKeyCount_ = allowedKeys.size();
+    const auto allowed = allowedKeyList();
     requireObject(object_, where_);
     for (const auto& [key, value] : object_.items()) {
-        if (std::find(allowedKeys_.begin(), allowedKeys_.end(), key) != allowedKeys_.end()) continue;
+        if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
         std::string message = "unknown key " + Json(key).dump();
-        if (const auto suggestion = closestMatch(key, allowedKeys_)) {
+        if (const auto suggestion = closestMatch(key, allowed)) {
             message += "; did you mean " + Json(std::string(*suggestion)).dump() + "?";
         } else {
-            message += "; expected one of " + quotedList({allowedKeys_.begin(), allowedKeys_.end()});
+            message += "; expected one of " + quotedList({allowed.begin(), allowed.end()});
         }
         where_.fail(message);
     }
@@ -131,7 +135,7 @@ ObjectReader::ObjectReader(const Json& object, Location where, std::initializer_
 const Json* ObjectReader::find(std::string_view key) const {
     // Reading a key that is not declared allowed would make it unreachable
     // (construction rejects it), so this is a parser bug, caught by any test.
-    if (std::find(allowedKeys_.begin(), allowedKeys_.end(), key) == allowedKeys_.end()) {
+    if (std::ranges::find(allowedKeyList(), key) == allowedKeyList().end()) {
         throw std::logic_error("scene parser reads undeclared key \"" + std::string(key) + "\" at " +
                                displayPath(where_.path()));
     }

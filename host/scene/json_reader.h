@@ -2,6 +2,7 @@
 // says what was expected and what was found.
 #pragma once
 
+#include <array>
 #include <initializer_list>
 #include <span>
 #include <string>
@@ -58,7 +59,11 @@ public:
 private:
     const Json& object_;
     Location where_;
-    std::vector<std::string_view> allowedKeys_;
+    // A fixed array, not a vector: one reader per scene object, a million times.
+    static constexpr std::size_t kMaxKeys = 12;
+    std::array<std::string_view, kMaxKeys> allowedKeyStore_;
+    std::size_t allowedKeyCount_ = 0;
+    std::span<const std::string_view> allowedKeyList() const { return {allowedKeyStore_.data(), allowedKeyCount_}; }
 };
 
 // For sections whose entries are a small dispatch on "type" (objects, lights):

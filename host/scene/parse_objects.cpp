@@ -1,9 +1,10 @@
 // objects: the geometry. Each entry is dispatched on its "type" to one parser
 // below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
-#include <bit>
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <unordered_map>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -11,29 +12,22 @@
 #include "json_reader.h"
 #include "mesh_loader.h"
 #include "scene_sections.h"
+#include "duplicate_spheres.h"
 
 namespace rt {
 
 struct ObjectParser::Context {
     Scene& scene;
-    std::vector<std::string>& warnings;
     const std::filesystem::path& baseDir;  // mesh files are relative to the scene file
     std::unordered_map<std::string, uint32_t> materialIndex;
-    // Exact center and radius of each sphere seen so far -> its index in "objects".
-    std::unordered_map<SphereKey, std::size_t, SphereKeyHash> firstSphereAt;
-    Location section;  // where "objects" is
-    std::size_t entry = 0;  // index in "objects" of the entry being parsed
-};
+    Location section;                      // where "objects" is
+    std::size_t entry = 0;                 // index in "objects" of the entry being parsed
+    std::vector<uint32_t> sphereEntries;   // "objects" index of each sphere, for the duplicate check
+    // Warnings so far, by entry; finish() merges the duplicate-sphere warnings in.
+    std::vector<std::pair<std::size_t, std::string>> warnings;
 
-std::size_t ObjectParser::SphereKeyHash::operator()(const SphereKey& key) const {
-    // +0.0f folds -0 into 0, which compare equal; FNV-1a over the four bit patterns.
-    std::uint64_t hash = 1469598103934665603ull;
-    for (float value : key) {
-        hash ^= std::bit_cast<std::uint32_t>(value + 0.0f);
-        hash *= 1099511628211ull;
-    }
-    return std::size_t(hash ^ (hash >> 32));
-}
+    void warn(const Location& where, std::string_view message) { warnings.emplace_back(entry, where.describe(message)); }
+};
 
 namespace {
 
@@ -66,13 +60,8 @@ void parseSphere(const Json& entry, const Location& where, ObjectContext& contex
     requirePositive(reader, "radius", sphere.radius);
     sphere.material = readMaterialIndex(reader, context);
 
-    const ObjectParser::SphereKey key{sphere.center.x, sphere.center.y, sphere.center.z, sphere.radius};
-    const auto [first, isNew] = context.firstSphereAt.try_emplace(key, context.entry);
-    if (!isNew) {
-        context.warnings.push_back(where.describe("sphere has the same center and radius as " +
-                                                  context.section.index(first->second).path() + "; both are kept"));
-    }
     context.scene.spheres.push_back(sphere);
+    context.sphereEntries.push_back(uint32_t(context.entry));
 }
 
 // type "triangle": vertices [v0, v1, v2] (each [x, y, z]), material.
@@ -93,8 +82,7 @@ void parseTriangle(const Json& entry, const Location& where, ObjectContext& cont
     // (numerically) collinear vertices, not because a tiny area underflowed.
     const glm::dvec3 v0(triangle.v0);
     if (glm::cross(glm::dvec3(triangle.v1) - v0, glm::dvec3(triangle.v2) - v0) == glm::dvec3(0.0)) {
-        context.warnings.push_back(
-            where.describe("triangle has zero area (its vertices are collinear or repeated); it is kept"));
+        context.warn(where, "triangle has zero area (its vertices are collinear or repeated); it is kept");
     }
     context.scene.triangles.push_back(triangle);
 }
@@ -112,7 +100,7 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
     cylinder.material = readMaterialIndex(reader, context);
 
     if (cylinder.base == cylinder.top) {
-        context.warnings.push_back(where.describe("cylinder has zero length (base equals top); it is kept"));
+        context.warn(where, "cylinder has zero length (base equals top); it is kept");
     }
     context.scene.cylinders.push_back(cylinder);
 }
@@ -150,8 +138,7 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
         degenerate += glm::cross(glm::dvec3(t.v1) - v0, glm::dvec3(t.v2) - v0) == glm::dvec3(0.0);
     }
     if (degenerate)
-        context.warnings.push_back(where.describe(std::to_string(degenerate) +
-                                                  " zero-area triangle(s) in " + file + "; they are kept"));
+        context.warn(where, std::to_string(degenerate) + " zero-area triangle(s) in " + file + "; they are kept");
 }
 
 struct ObjectKind {
@@ -167,9 +154,8 @@ constexpr ObjectKind kObjectKinds[] = {
 
 }  // namespace
 
-ObjectParser::ObjectParser(Scene& scene, std::vector<std::string>& warnings, const std::filesystem::path& baseDir,
-                           const Location& section)
-    : context_(new Context{scene, warnings, baseDir, {}, {}, section}) {
+ObjectParser::ObjectParser(Scene& scene, const std::filesystem::path& baseDir, const Location& section)
+    : context_(new Context{scene, baseDir, {}, section, 0, {}, {}}) {
     for (uint32_t i = 0; i < scene.materials.size(); ++i) context_->materialIndex.emplace(scene.materials[i].name, i);
 }
 
@@ -182,11 +168,27 @@ void ObjectParser::parse(const Json& entry, std::size_t index) {
     kind.parse(entry, where, *context_);
 }
 
+void ObjectParser::finish(std::vector<std::string>& warnings) {
+    Context& c = *context_;
+    const std::vector<DuplicateSphere> duplicates = findDuplicateSpheres(c.scene.spheres, c.sphereEntries);
+    auto pending = c.warnings.begin();
+    for (const DuplicateSphere& duplicate : duplicates) {
+        for (; pending != c.warnings.end() && pending->first <= duplicate.entry; ++pending)
+            warnings.push_back(std::move(pending->second));
+        warnings.push_back(c.section.index(duplicate.entry)
+                               .describe("sphere has the same center and radius as " +
+                                         c.section.index(duplicate.firstEntry).path() + "; both are kept"));
+    }
+    for (; pending != c.warnings.end(); ++pending) warnings.push_back(std::move(pending->second));
+    c.warnings.clear();
+}
+
 void parseObjects(const Json& section, const Location& where, const std::filesystem::path& baseDir, Scene& scene,
                   std::vector<std::string>& warnings) {
     requireArray(section, where);
-    ObjectParser parser(scene, warnings, baseDir, where);
+    ObjectParser parser(scene, baseDir, where);
     for (std::size_t i = 0; i < section.size(); ++i) parser.parse(section[i], i);
+    parser.finish(warnings);
 }
 
 }  // namespace rt

@@ -49,7 +49,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
             } catch (const SceneError&) {
                 return false;
             }
-            streamed.emplace(scene, loaded.warnings, baseDir, objectsAt);
+            streamed.emplace(scene, baseDir, objectsAt);
             return true;
         },
         [&](Json entry, std::size_t index) {
@@ -82,6 +82,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
     const Json& objects = reader.require("objects");
     if (streamed) {
         if (objectError) std::rethrow_exception(objectError);
+        streamed->finish(loaded.warnings);
     } else {
         parseObjects(objects, objectsAt, baseDir, scene, loaded.warnings);
     }

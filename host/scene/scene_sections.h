@@ -2,12 +2,10 @@
 // the default-constructed struct of scene.h, so defaults are written only there.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "json_document.h"
@@ -25,22 +23,19 @@ std::vector<Material> parseMaterials(const Json& section, const Location& where)
 // Parses the entries of "objects" one at a time, so the loader can hand each
 // over as soon as it is read. Material names resolve against scene.materials,
 // which must already be parsed, and mesh files against baseDir; `section` is
-// where "objects" is. Degenerate geometry is kept and reported in warnings.
+// where "objects" is. Degenerate geometry is kept and reported by finish().
 class ObjectParser {
 public:
-    ObjectParser(Scene& scene, std::vector<std::string>& warnings, const std::filesystem::path& baseDir,
-                 const Location& section);
+    ObjectParser(Scene& scene, const std::filesystem::path& baseDir, const Location& section);
     ~ObjectParser();
     ObjectParser(const ObjectParser&) = delete;
     ObjectParser& operator=(const ObjectParser&) = delete;
 
     // Appends entry `index` of "objects" to the scene's geometry arrays.
     void parse(const Json& entry, std::size_t index);
+    // After the last entry: appends the warnings, in entry order.
+    void finish(std::vector<std::string>& warnings);
 
-    using SphereKey = std::array<float, 4>;  // center, radius
-    struct SphereKeyHash {
-        std::size_t operator()(const SphereKey& key) const;
-    };
     struct Context;
 
 private:
