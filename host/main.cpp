@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -344,8 +345,12 @@ int main(int argc, char** argv) {
                                         "\"; expected render, validate, info or devices (see raytrace --help)");
         return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
     }
-    if (render->parsed()) return runRender(r);
-    if (validate->parsed()) return runSceneCommand(sceneFile, false);
-    if (info->parsed()) return runSceneCommand(sceneFile, true);
-    return runDevices();
+    try {  // running out of memory anywhere is a failure with a message, not an abort
+        if (render->parsed()) return runRender(r);
+        if (validate->parsed()) return runSceneCommand(sceneFile, false);
+        if (info->parsed()) return runSceneCommand(sceneFile, true);
+        return runDevices();
+    } catch (const std::bad_alloc&) {
+        return fail(kExitRuntime, "out of memory");
+    }
 }

@@ -1,7 +1,13 @@
 #include "bvh.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -32,49 +38,37 @@ struct BuildPrim {
     uint32_t ref;
 };
 
-struct Builder {
+// Part of the flattened tree: nodes and primitives whose indices start at 0.
+struct Fragment {
+    std::vector<gpu::GpuBvhNode> nodes;
+    std::vector<uint32_t> primitives;
+    uint32_t depth = 0;
+};
+
+constexpr uint32_t kMaxBins = 64;
+
+// The split decision at one node and the partition it makes; a pure function
+// of prims[first, first + count) and the depth, so the tree is the same
+// whichever thread builds which subtree.
+struct Splitter {
     const BvhOptions& options;
     std::vector<BuildPrim>& prims;
-    Bvh& bvh;
 
-    // Builds the subtree over prims[first, first + count) at node index `node`
-    // (already allocated) and returns nothing; children are appended
-    // depth-first, the first child directly after its parent.
-    void build(uint32_t node, uint32_t first, uint32_t count, uint32_t depth) {
-        bvh.depth = std::max(bvh.depth, depth);
+    struct Node {
+        Aabb box;
+        uint32_t split;  // size of the left part; 0 = leaf
+    };
+
+    Node split(uint32_t first, uint32_t count, uint32_t depth) {
         Aabb box, centroids;
         for (uint32_t i = first; i < first + count; ++i) {
             box.grow(prims[i].box);
             centroids.grow(prims[i].centroid);
         }
-        setBounds(node, box);
-
         uint32_t split = count <= options.maxLeafSize ? 0
                          : depth >= kSahDepthLimit ? medianSplit(first, count, centroids)
                                                    : findSplit(first, count, box, centroids);
-        if (split == 0) {
-            makeLeaf(node, first, count);
-            return;
-        }
-        uint32_t left = uint32_t(bvh.nodes.size());
-        bvh.nodes.emplace_back();
-        build(left, first, split, depth + 1);
-        uint32_t right = uint32_t(bvh.nodes.size());
-        bvh.nodes.emplace_back();
-        build(right, first + split, count - split, depth + 1);
-        bvh.nodes[node].childOrFirst = right;
-        bvh.nodes[node].count = 0;
-    }
-
-    void setBounds(uint32_t node, const Aabb& box) {
-        bvh.nodes[node].boundsMin = {box.lo.x, box.lo.y, box.lo.z, 0.0f};
-        bvh.nodes[node].boundsMax = {box.hi.x, box.hi.y, box.hi.z, 0.0f};
-    }
-
-    void makeLeaf(uint32_t node, uint32_t first, uint32_t count) {
-        bvh.nodes[node].childOrFirst = uint32_t(bvh.primitives.size());
-        bvh.nodes[node].count = count;
-        for (uint32_t i = first; i < first + count; ++i) bvh.primitives.push_back(prims[i].ref);
+        return {box, split};
     }
 
     // Past kSahDepthLimit, object-median splits bound the remaining depth by
@@ -95,14 +89,14 @@ struct Builder {
         float bestCost = INFINITY;
         int bestAxis = -1;
         uint32_t bestBin = 0;
-        std::vector<Aabb> binBox(bins);
-        std::vector<uint32_t> binCount(bins);
-        std::vector<float> rightArea(bins);
+        std::array<Aabb, kMaxBins> binBox;
+        std::array<uint32_t, kMaxBins> binCount;
+        std::array<float, kMaxBins> rightArea;
         for (int axis = 0; axis < 3; ++axis) {
             float lo = centroids.lo[axis], extent = centroids.hi[axis] - lo;
             if (!(extent > 0.0f)) continue;
-            std::fill(binBox.begin(), binBox.end(), Aabb{});
-            std::fill(binCount.begin(), binCount.end(), 0u);
+            std::fill_n(binBox.begin(), bins, Aabb{});
+            std::fill_n(binCount.begin(), bins, 0u);
             float scale = float(bins) / extent;
             for (uint32_t i = first; i < first + count; ++i) {
                 uint32_t b = std::min(bins - 1, uint32_t((prims[i].centroid[axis] - lo) * scale));
@@ -148,6 +142,99 @@ struct Builder {
         return uint32_t(middle - (prims.begin() + first));
     }
 };
+
+void setBounds(gpu::GpuBvhNode& node, const Aabb& box) {
+    node.boundsMin = {box.lo.x, box.lo.y, box.lo.z, 0.0f};
+    node.boundsMax = {box.hi.x, box.hi.y, box.hi.z, 0.0f};
+}
+
+// Builds the subtree over prims[first, first + count) at node index `node`
+// (already allocated); children are appended depth-first, the first child
+// directly after its parent, which stores the index of the second.
+void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t first, uint32_t count, uint32_t depth) {
+    out.depth = std::max(out.depth, depth);
+    const Splitter::Node decided = splitter.split(first, count, depth);
+    setBounds(out.nodes[node], decided.box);
+    if (decided.split == 0) {
+        out.nodes[node].childOrFirst = uint32_t(out.primitives.size());
+        out.nodes[node].count = count;
+        for (uint32_t i = first; i < first + count; ++i) out.primitives.push_back(splitter.prims[i].ref);
+        return;
+    }
+    uint32_t left = uint32_t(out.nodes.size());
+    out.nodes.emplace_back();
+    buildSubtree(splitter, out, left, first, decided.split, depth + 1);
+    uint32_t right = uint32_t(out.nodes.size());
+    out.nodes.emplace_back();
+    buildSubtree(splitter, out, right, first + decided.split, count - decided.split, depth + 1);
+    out.nodes[node].childOrFirst = right;
+    out.nodes[node].count = 0;
+}
+
+// The top of the tree, split on one thread down to kParallelLevels; its
+// leaves are the subtrees the threads build, each into its own Fragment.
+struct TopNode {
+    Aabb box;
+    int left = -1, right = -1;  // indices into the top nodes; -1 for a subtree
+    int subtree = -1;           // index into the subtrees
+};
+struct Subtree {
+    uint32_t first, count, depth;
+    Fragment fragment;
+};
+
+// Enough subtrees that two threads (or more) finish close together.
+constexpr uint32_t kParallelLevels = 5;
+// Below this many primitives a subtree is not worth a task of its own.
+constexpr uint32_t kMinParallelPrims = 4096;
+
+int splitTop(Splitter& splitter, std::vector<TopNode>& top, std::vector<Subtree>& subtrees, uint32_t first,
+             uint32_t count, uint32_t depth) {
+    const int index = int(top.size());
+    top.emplace_back();
+    if (depth > kParallelLevels || count < kMinParallelPrims) {
+        top[index].subtree = int(subtrees.size());
+        subtrees.push_back({first, count, depth, {}});
+        return index;
+    }
+    const Splitter::Node decided = splitter.split(first, count, depth);
+    top[index].box = decided.box;
+    if (decided.split == 0) {
+        top[index].subtree = int(subtrees.size());
+        subtrees.push_back({first, count, depth, {}});
+        return index;
+    }
+    const int left = splitTop(splitter, top, subtrees, first, decided.split, depth + 1);
+    const int right = splitTop(splitter, top, subtrees, first + decided.split, count - decided.split, depth + 1);
+    top[index].left = left;
+    top[index].right = right;
+    return index;
+}
+
+// Lays the top nodes and the subtrees' fragments out depth-first, exactly as
+// one recursive build would have, shifting each fragment's indices.
+void flatten(const std::vector<TopNode>& top, const std::vector<Subtree>& subtrees, int index, Bvh& bvh) {
+    const TopNode& node = top[size_t(index)];
+    if (node.subtree >= 0) {
+        const Fragment& fragment = subtrees[size_t(node.subtree)].fragment;
+        const uint32_t nodeBase = uint32_t(bvh.nodes.size());
+        const uint32_t primitiveBase = uint32_t(bvh.primitives.size());
+        for (gpu::GpuBvhNode n : fragment.nodes) {
+            n.childOrFirst += n.count == 0 ? nodeBase : primitiveBase;
+            bvh.nodes.push_back(n);
+        }
+        bvh.primitives.insert(bvh.primitives.end(), fragment.primitives.begin(), fragment.primitives.end());
+        bvh.depth = std::max(bvh.depth, fragment.depth);
+        return;
+    }
+    const uint32_t self = uint32_t(bvh.nodes.size());
+    bvh.nodes.emplace_back();
+    setBounds(bvh.nodes[self], node.box);
+    flatten(top, subtrees, node.left, bvh);
+    bvh.nodes[self].childOrFirst = uint32_t(bvh.nodes.size());
+    bvh.nodes[self].count = 0;
+    flatten(top, subtrees, node.right, bvh);
+}
 
 }  // namespace
 
@@ -196,11 +283,46 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
 
     Bvh bvh;
     if (prims.empty()) return bvh;
+    if (options.bins < 2 || options.bins > kMaxBins) throw std::invalid_argument("BVH bins must be in [2, 64]");
+    Splitter splitter{options, prims};
+    std::vector<TopNode> top;
+    std::vector<Subtree> subtrees;
+    splitTop(splitter, top, subtrees, 0, uint32_t(prims.size()), 1);
+
+    // Subtrees own disjoint ranges of prims, so threads need no locks; the
+    // largest go first so the last to finish is a small one.
+    std::vector<size_t> order(subtrees.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return subtrees[a].count > subtrees[b].count; });
+    std::atomic<size_t> next{0};
+    std::mutex failureLock;
+    std::exception_ptr failure;  // e.g. bad_alloc in a helper thread, rethrown on this one
+    auto work = [&] {
+        try {
+            Splitter local{options, prims};
+            for (size_t k; (k = next.fetch_add(1)) < order.size();) {
+                Subtree& subtree = subtrees[order[k]];
+                subtree.fragment.nodes.reserve(2 * subtree.count / options.maxLeafSize + 1);
+                subtree.fragment.nodes.emplace_back();
+                buildSubtree(local, subtree.fragment, 0, subtree.first, subtree.count, subtree.depth);
+            }
+        } catch (...) {
+            next = order.size();
+            const std::lock_guard<std::mutex> hold(failureLock);
+            if (!failure) failure = std::current_exception();
+        }
+    };
+    const unsigned threads = options.threads != 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> helpers;
+    for (unsigned t = 1; t < std::min<size_t>(threads, subtrees.size()); ++t) helpers.emplace_back(work);
+    work();
+    for (std::thread& helper : helpers) helper.join();
+    if (failure) std::rethrow_exception(failure);
+
     bvh.nodes.reserve(2 * prims.size() / options.maxLeafSize + 1);
     bvh.primitives.reserve(prims.size());
-    bvh.nodes.emplace_back();
-    Builder builder{options, prims, bvh};
-    builder.build(0, 0, uint32_t(prims.size()), 1);
+    flatten(top, subtrees, 0, bvh);
     return bvh;
 }
 

@@ -35,11 +35,14 @@ struct Bvh {
 
 struct BvhOptions {
     uint32_t maxLeafSize = 4;
-    uint32_t bins = 16;
+    uint32_t bins = 16;    // 2 to 64
+    unsigned threads = 0;  // 0 = one per hardware thread; the tree is the same for any count
 };
 
 // Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies"
-// (IEEE RT 2007): binned SAH over primitive centroids.
+// (IEEE RT 2007): binned SAH over primitive centroids. The top levels are
+// split on one thread, the subtrees below them built in parallel, and the
+// result laid out as one depth-first recursion would have.
 Bvh buildBvh(const Scene& scene, const BvhOptions& options = {});
 
 }  // namespace rt

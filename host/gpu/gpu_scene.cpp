@@ -76,6 +76,10 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     out.frame.offsetParams = {scene.methods.epsilon, 0.0f, 0.0f, 0.0f};
     out.frame.imageSize = {out.width, out.height, 0u, 0u};
 
+    out.spheres.reserve(scene.spheres.size());
+    out.triangles.reserve(scene.triangles.size());
+    out.normals.reserve(scene.vertexNormals.size());
+    out.cylinders.reserve(scene.cylinders.size());
     for (const Sphere& s : scene.spheres)
         out.spheres.push_back({point4(s.center, s.radius), s.material, 0, 0, 0});
     for (const Triangle& t : scene.triangles)

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -32,24 +31,40 @@ std::string readMeshFile(const std::filesystem::path& path, const std::string& n
     return std::move(input.text);
 }
 
+bool isObjSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
 // tinyobjloader reads "nan" and "inf" as 0 without a word, so every number of
-// the v and vn lines is checked here first, with its line number.
-void requireFiniteCoordinates(const std::string& text, const std::string& name, const Location& where) {
-    std::istringstream lines(text);
-    std::string line;
-    for (size_t lineNo = 1; std::getline(lines, line); ++lineNo) {
-        std::istringstream tokens(line);
-        std::string tag;
-        tokens >> tag;
+// the v and vn lines is checked here first, with its line number. A pointer
+// scan, not a stream per line: at a million vertices the streams' locale
+// lookups cost more than tinyobjloader's whole parse.
+void requireFiniteCoordinates(std::string_view text, const std::string& name, const Location& where) {
+    std::size_t lineNo = 1;
+    for (std::size_t start = 0; start < text.size(); ++lineNo) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view line = text.substr(start, end - start);
+        start = end + 1;
+        auto nextToken = [&line] {
+            std::size_t first = 0;
+            while (first < line.size() && isObjSpace(line[first])) ++first;
+            std::size_t last = first;
+            while (last < line.size() && !isObjSpace(line[last])) ++last;
+            std::string_view token = line.substr(first, last - first);
+            line.remove_prefix(last);
+            return token;
+        };
+        const std::string_view tag = nextToken();
         if (tag != "v" && tag != "vn") continue;
-        std::string token;
-        while (tokens >> token) {
-            char* end = nullptr;
-            double value = std::strtod(token.c_str(), &end);
-            if (end == token.c_str() || *end != '\0' || !std::isfinite(value) ||
+        for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
+            const std::string number(token);  // strtod needs the terminating NUL
+            char* parsedEnd = nullptr;
+            const double value = std::strtod(number.c_str(), &parsedEnd);
+            if (parsedEnd != number.c_str() + number.size() || !std::isfinite(value) ||
                 std::abs(value) > double(std::numeric_limits<float>::max())) {
                 where.fail(name + ":" + std::to_string(lineNo) + ": " + (tag == "v" ? "vertex" : "normal") +
-                           " coordinate \"" + token + "\" is not a finite number");
+                           " coordinate \"" + number + "\" is not a finite number");
             }
         }
     }

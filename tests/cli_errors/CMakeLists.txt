@@ -1,10 +1,14 @@
 # The real CLI on bad input: the library corpus, command-line and file-system
-# mistakes, and --help/--version.
+# mistakes, inputs that never end, and --help/--version.
 set(script "${CMAKE_CURRENT_SOURCE_DIR}/test_cli_errors.py")
 add_test(NAME cli_errors.bad_scene_corpus
   COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> corpus "${PROJECT_SOURCE_DIR}/tests/scene/corpus/bad")
 add_test(NAME cli_errors.command_line_mistakes
   COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> cases "${CMAKE_CURRENT_SOURCE_DIR}/cases.json"
           "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good/minimal.json")
+add_test(NAME cli_errors.endless_inputs
+  COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> endless
+          "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good/minimal.json")
+set_tests_properties(cli_errors.endless_inputs PROPERTIES TIMEOUT 300)
 add_test(NAME cli_errors.help_and_version COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> help)
 set_tests_properties(cli_errors.bad_scene_corpus cli_errors.command_line_mistakes PROPERTIES TIMEOUT 600)

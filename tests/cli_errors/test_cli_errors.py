@@ -2,7 +2,7 @@
 sees: the exit code, one `error: <file>: <where>: <what>` line on stderr, and
 that no image appears and an existing image is left byte-identical.
 
-Usage: test_cli_errors.py RAYTRACE {corpus BAD_DIR | cases CASES_JSON GOOD_SCENE | help}
+Usage: test_cli_errors.py RAYTRACE {corpus BAD_DIR | cases CASES_JSON GOOD_SCENE | endless GOOD_SCENE | help}
 """
 
 import json
@@ -97,6 +97,117 @@ class CommandLineMistakes(unittest.TestCase):
                         render.close()
 
 
+class EndlessInputs(unittest.TestCase):
+    """Inputs that never end (issue 12): refused before reading, or stopped at
+    the first NUL byte or at $RAYTRACE_MAX_INPUT_BYTES; running out of memory
+    is exit 1 with a message. Without those checks each case here hangs until
+    its timeout or aborts."""
+
+    TIMEOUT = 60
+
+    def render(self, args, stdin=None, env=None, preexec_fn=None, expected_exit=2):
+        """Runs `raytrace ARGS -o existing.png`; args(d) makes its inputs in the scratch directory d."""
+        render = FailedRender(self, "existing.png")
+        inputs = tempfile.TemporaryDirectory()
+        try:
+            done = subprocess.run([RAYTRACE, *args(inputs.name), "-o", render.output], stdin=stdin,
+                                  capture_output=True, text=True, timeout=self.TIMEOUT,
+                                  env=dict(os.environ, **(env or {})), preexec_fn=preexec_fn)
+            line = error_line(self, done, expected_exit)
+            render.check_untouched()
+            return line, inputs.name
+        finally:
+            render.close()
+            inputs.cleanup()
+
+    def endless_writer(self, chunk):
+        """A process that writes `chunk` to its stdout until the reader goes away."""
+        code = f"import sys\nc = bytes({list(chunk)!r}) * 65536\ntry:\n    while True: sys.stdout.buffer.write(c)\nexcept (BrokenPipeError, OSError):\n    pass"
+        return subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+
+    def scene_with_mesh(self, directory, mesh_file):
+        path = os.path.join(directory, "scene.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+                       "objects": [{"type": "mesh", "file": mesh_file, "material": "m"}]}, f)
+        return path
+
+    def test_character_device_scene(self):
+        line, _ = self.render(lambda d: ["render", "/dev/zero"])
+        self.assertEqual(line, "error: /dev/zero: is a character device; expected a scene file (.json)")
+
+    def test_character_device_mesh(self):
+        line, _ = self.render(lambda d: ["render", self.scene_with_mesh(d, "/dev/zero")])
+        self.assertIn(": objects[0].file: /dev/zero: is a character device; expected an .obj file", line)
+
+    def test_directory_mesh(self):
+        def args(d):
+            os.mkdir(os.path.join(d, "mesh.obj"))
+            return ["render", self.scene_with_mesh(d, "mesh.obj")]
+        line, _ = self.render(args)
+        self.assertIn(": objects[0].file: mesh.obj: is a directory; expected an .obj file", line)
+
+    def test_endless_zeros_on_standard_input(self):
+        zeros = subprocess.Popen(["cat", "/dev/zero"], stdout=subprocess.PIPE)
+        try:
+            line, _ = self.render(lambda d: ["render", "-"], stdin=zeros.stdout)
+        finally:
+            zeros.kill()
+            zeros.wait()
+        self.assertEqual(line, "error: <stdin>: 1:1: NUL byte; scene files must be UTF-8 JSON text")
+
+    def test_endless_zeros_from_a_fifo(self):
+        for name, scene in (("scene", lambda fifo, d: fifo), ("mesh", self.scene_with_mesh)):
+            with self.subTest(fifo_holds=name):
+                writer = None
+
+                def args(d):
+                    nonlocal writer
+                    fifo = os.path.join(d, "zeros")
+                    os.mkfifo(fifo)
+                    writer = subprocess.Popen(f"cat /dev/zero > {fifo}", shell=True, stderr=subprocess.DEVNULL)
+                    return ["render", scene(fifo, d) if name == "scene" else self.scene_with_mesh(d, fifo)]
+                try:
+                    line, _ = self.render(args)
+                finally:
+                    writer.kill()
+                    writer.wait()
+                self.assertIn("NUL byte", line)
+
+    def test_size_limit_from_the_environment(self):
+        limit = {"RAYTRACE_MAX_INPUT_BYTES": "100"}
+        line, _ = self.render(lambda d: ["render", ARGS[0]], env=limit)
+        self.assertRegex(line, r"^error: .*: is \d+ bytes, larger than the input limit of 100 bytes "
+                               r"\(set \$RAYTRACE_MAX_INPUT_BYTES to change it\)$")
+        spaces = self.endless_writer(b" ")
+        try:
+            line, _ = self.render(lambda d: ["render", "-"], stdin=spaces.stdout, env=limit)
+        finally:
+            spaces.kill()
+            spaces.wait()
+        self.assertEqual(line, "error: <stdin>: is larger than the input limit of 100 bytes "
+                               "(set $RAYTRACE_MAX_INPUT_BYTES to change it)")
+        line, _ = self.render(lambda d: ["render", ARGS[0]], env={"RAYTRACE_MAX_INPUT_BYTES": "lots"})
+        self.assertIn("$RAYTRACE_MAX_INPUT_BYTES is \"lots\"; expected a positive whole number of bytes", line)
+
+    def test_out_of_memory_is_an_error_not_an_abort(self):
+        import resource
+
+        # An endless string: the text buffer grows until the address-space cap refuses it.
+        def cap():
+            resource.setrlimit(resource.RLIMIT_AS, (1536 << 20, 1536 << 20))
+        stream = subprocess.Popen([sys.executable, "-c", "import sys\nsys.stdout.buffer.write(b'{\"a\": \"')\n"
+                                   "c = b'a' * (1 << 20)\ntry:\n    while True: sys.stdout.buffer.write(c)\n"
+                                   "except (BrokenPipeError, OSError):\n    pass"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        try:
+            line, _ = self.render(lambda d: ["render", "-"], stdin=stream.stdout, preexec_fn=cap, expected_exit=1)
+        finally:
+            stream.kill()
+            stream.wait()
+        self.assertEqual(line, "error: out of memory")
+
+
 class HelpAndVersion(unittest.TestCase):
     def test_help_exits_zero(self):
         for args in (["--help"], ["render", "--help"], ["-h"]):
@@ -113,6 +224,7 @@ class HelpAndVersion(unittest.TestCase):
 
 if __name__ == "__main__":
     RAYTRACE, suite, ARGS = sys.argv[1], sys.argv[2], sys.argv[3:]
-    selected = {"corpus": BadSceneCorpus, "cases": CommandLineMistakes, "help": HelpAndVersion}[suite]
+    selected = {"corpus": BadSceneCorpus, "cases": CommandLineMistakes, "endless": EndlessInputs,
+                "help": HelpAndVersion}[suite]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(selected))
     sys.exit(0 if result.wasSuccessful() else 1)

@@ -95,6 +95,29 @@ TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
     }
 }
 
+// The build splits its top levels on one thread and hands the subtrees below
+// to as many threads as asked for: the flattened tree must not depend on how
+// many there are or which finished first.
+TEST(BvhStructure, ParallelBuildIsTheSameTreeForAnyThreadCount) {
+    Scene s = randomScene(11, 40000, 40000, 2000);
+    BvhOptions serial;
+    serial.threads = 1;
+    const Bvh expected = buildBvh(s, serial);
+    ASSERT_GT(expected.nodes.size(), 1000u);
+    for (unsigned threads : {2u, 3u, 8u}) {
+        BvhOptions parallel;
+        parallel.threads = threads;
+        for (int run = 0; run < 3; ++run) {
+            const Bvh bvh = buildBvh(s, parallel);
+            ASSERT_EQ(bvh.nodes.size(), expected.nodes.size()) << threads << " threads";
+            EXPECT_EQ(std::memcmp(bvh.nodes.data(), expected.nodes.data(), bvh.nodes.size() * sizeof(bvh.nodes[0])), 0)
+                << threads << " threads";
+            EXPECT_EQ(bvh.primitives, expected.primitives) << threads << " threads";
+            EXPECT_EQ(bvh.depth, expected.depth) << threads << " threads";
+        }
+    }
+}
+
 TEST(BvhStructure, IdenticalPrimitivesStillGiveSmallLeavesAndBoundedDepth) {
     Scene s;
     for (int i = 0; i < 5000; ++i) s.spheres.push_back({{1, 2, 3}, 0.5f, 0});
