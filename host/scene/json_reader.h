@@ -71,16 +71,18 @@ private:
 template <class Kind>
 const Kind& readKind(std::span<const Kind> kinds, const Json& entry, const Location& where, std::string_view what) {
     requireObject(entry, where);
-    std::vector<std::string> names;
-    for (const Kind& kind : kinds) names.emplace_back(kind.type);
+    auto names = [&kinds] {  // only for messages: built once per entry, it cost an allocation per object
+        std::vector<std::string> list;
+        for (const Kind& kind : kinds) list.emplace_back(kind.type);
+        return quotedList(list);
+    };
     const auto type = entry.find("type");
-    if (type == entry.end()) where.fail("missing required key \"type\"; expected one of " + quotedList(names));
+    if (type == entry.end()) where.fail("missing required key \"type\"; expected one of " + names());
     const std::string name = readString(*type, where.key("type"));
     for (const Kind& kind : kinds) {
         if (kind.type == name) return kind;
     }
-    where.key("type").fail("unknown " + std::string(what) + " type " + type->dump() + "; expected one of " +
-                           quotedList(names));
+    where.key("type").fail("unknown " + std::string(what) + " type " + type->dump() + "; expected one of " + names());
 }
 
 }  // namespace rt
