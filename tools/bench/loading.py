@@ -71,13 +71,13 @@ def run(argv):
     return wall, usage.ru_utime, usage.ru_maxrss / 1024.0
 
 
-def measure(binary, scene, work):
+def measure(binary, scene, work, validate=True):
     stats = os.path.join(work, "stats.json")
     _, user, rss = run([binary, "render", scene, "-o", os.path.join(work, "out.png"), "--width", "64",
                         "--height", "36", "-q", "--stats-json", stats])
     with open(stats, encoding="utf-8") as f:
         times = json.load(f)["time_s"]
-    validate_wall, _, validate_rss = run([binary, "validate", scene])
+    validate_wall, validate_rss = run([binary, "validate", scene])[::2] if validate else (float("nan"),) * 2
     return {"load": times["load"], "pack": times["pack"], "bvh_build": times.get("bvh_build", 0.0),
             "load+pack": times["load"] + times["pack"], "user_cpu": user, "max_rss_mb": rss,
             "validate": validate_wall, "validate_rss_mb": validate_rss}
@@ -136,11 +136,15 @@ def main():
     parser.add_argument("--label", action="append", default=[],
                         help="NAME=BINARY to compare (default: this checkout's build/raytrace)")
     parser.add_argument("--profile", action="store_true", help="perf profiles of validate instead of timings")
+    parser.add_argument("--scenes", help="comma-separated subset of spheres_1m,spheres_1m_indented,heightfield_1m")
+    parser.add_argument("--no-validate", action="store_true", help="time only render, not also validate")
     args = parser.parse_args()
     binaries = dict(item.split("=", 1) for item in args.label) or {"build": DEFAULT_BINARY}
     work = args.work or tempfile.mkdtemp(prefix="raytrace_loading_")
     os.makedirs(work, exist_ok=True)
     scenes = make_scenes(work)
+    if args.scenes:
+        scenes = {name: scenes[name] for name in args.scenes.split(",")}
     if args.profile:
         print_profiles(binaries, scenes, work)
         return
@@ -149,7 +153,7 @@ def main():
     for round_index in range(args.rounds):
         for name, (path, _) in scenes.items():
             for label, binary in binaries.items():
-                samples[(label, name)].append(measure(binary, path, work))
+                samples[(label, name)].append(measure(binary, path, work, not args.no_validate))
         print(f"round {round_index + 1}/{args.rounds} done", file=sys.stderr)
 
     keys = ["load", "pack", "bvh_build", "load+pack", "validate", "user_cpu", "max_rss_mb"]
