@@ -2,6 +2,7 @@
 // says what was expected and what was found.
 #pragma once
 
+#include <array>
 #include <initializer_list>
 #include <span>
 #include <string>
@@ -58,7 +59,11 @@ public:
 private:
     const Json& object_;
     Location where_;
-    std::vector<std::string_view> allowedKeys_;
+    // A fixed array, not a vector: one reader per scene object, a million times.
+    static constexpr std::size_t kMaxKeys = 12;
+    std::array<std::string_view, kMaxKeys> allowedKeyStore_;
+    std::size_t allowedKeyCount_ = 0;
+    std::span<const std::string_view> allowedKeyList() const { return {allowedKeyStore_.data(), allowedKeyCount_}; }
 };
 
 // For sections whose entries are a small dispatch on "type" (objects, lights):
@@ -66,16 +71,18 @@ private:
 template <class Kind>
 const Kind& readKind(std::span<const Kind> kinds, const Json& entry, const Location& where, std::string_view what) {
     requireObject(entry, where);
-    std::vector<std::string> names;
-    for (const Kind& kind : kinds) names.emplace_back(kind.type);
+    auto names = [&kinds] {  // only for messages: built once per entry, it cost an allocation per object
+        std::vector<std::string> list;
+        for (const Kind& kind : kinds) list.emplace_back(kind.type);
+        return quotedList(list);
+    };
     const auto type = entry.find("type");
-    if (type == entry.end()) where.fail("missing required key \"type\"; expected one of " + quotedList(names));
+    if (type == entry.end()) where.fail("missing required key \"type\"; expected one of " + names());
     const std::string name = readString(*type, where.key("type"));
     for (const Kind& kind : kinds) {
         if (kind.type == name) return kind;
     }
-    where.key("type").fail("unknown " + std::string(what) + " type " + type->dump() + "; expected one of " +
-                           quotedList(names));
+    where.key("type").fail("unknown " + std::string(what) + " type " + type->dump() + "; expected one of " + names());
 }
 
 }  // namespace rt
