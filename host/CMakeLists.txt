@@ -1,6 +1,6 @@
 add_subdirectory(scene)
 
-add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp)
+add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/buffer_plan.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 

@@ -171,7 +171,10 @@ int runRender(const RenderArgs& a) {
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
     report.times.bvhBuild = gpuScene.bvhBuildSeconds;
-    rt::MemoryEstimate memory = rt::estimateRenderMemory(gpuScene, a.tilePixels, rt::isFloatFormat(a.output));
+    // Host memory before any device exists: no device's limits can make the plan bigger.
+    rt::BufferPlan unlimited =
+        rt::planBuffers(gpuScene, window->width(), window->height(), a.tilePixels, rt::kUnlimitedDevice);
+    rt::MemoryEstimate memory = rt::estimateRenderMemory(unlimited, rt::isFloatFormat(a.output), aovs.any());
     if (auto problem = rt::checkHostMemory(memory, rt::availableHostMemory())) return fail(kExitUsage, *problem);
 
     // 3. Device, render, write.
@@ -182,16 +185,17 @@ int runRender(const RenderArgs& a) {
         ctx = rt::vk::createContext({preference, validationRequested()});
         report.times.device = secondsSince(phase);
         report.device = &ctx.info;
-        if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
-            rt::vk::destroyContext(ctx);
-            return fail(kExitUsage, *problem);
-        }
 
         rt::vk::RenderOptions options;
         options.region = *window;
         options.cancel = &gCancel;
         options.maxTilePixels = a.tilePixels;
         options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
+        // Every buffer within this device's limits, or refused before rendering.
+        if (auto problem = rt::vk::planRender(ctx, gpuScene, options).problem) {
+            rt::vk::destroyContext(ctx);
+            return fail(kExitUsage, *problem);
+        }
         rt::AovImages aovImages;
         rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
         rt::finishProgress(progress);
@@ -301,7 +305,8 @@ int main(int argc, char** argv) {
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
     render->add_option("--tile-pixels", r.tilePixels,
-                       "Most pixels per dispatch (whole rows; default 524288); smaller tiles react to Ctrl-C sooner")
+                       "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
+                           "); smaller tiles react to Ctrl-C sooner")
         ->check(CLI::Range(1u, 1u << 28));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +

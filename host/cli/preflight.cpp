@@ -7,12 +7,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "renderer.h"
 
 namespace rt {
 namespace {
 
 constexpr uint64_t kMiB = 1ull << 20;
+// Float32 AOV channels the writer can add: depth Z, normal X Y Z, albedo R G B.
+constexpr uint64_t kAovChannels = 7;
 
 std::string gib(uint64_t bytes) {
     char text[32];
@@ -52,22 +53,15 @@ std::optional<uint64_t> cgroupHeadroom() {
 
 }  // namespace
 
-MemoryEstimate estimateRenderMemory(const GpuScene& scene, uint32_t tilePixels, bool floatOutput) {
+MemoryEstimate estimateRenderMemory(const BufferPlan& plan, bool floatOutput, bool aovs) {
     MemoryEstimate e;
-    e.width = scene.width;
-    e.height = scene.height;
-    const uint64_t pixels = uint64_t(scene.width) * scene.height;
-    e.imageBytes = pixels * sizeof(float[4]);
-    e.encodeBytes = pixels * (floatOutput ? sizeof(float[3]) : 3);
-    // The renderer's tiles are whole rows, at least one (see render()).
-    const uint32_t budget = tilePixels ? tilePixels : vk::kDefaultTilePixels;
-    const uint64_t rows = std::clamp<uint64_t>(budget / std::max(1u, scene.width), 1, std::max(1u, scene.height));
-    e.tileBytes = 2 * rows * scene.width * sizeof(float[4]);
-    e.sceneBytes = sizeof(scene.frame) + scene.spheres.size() * sizeof(scene.spheres[0]) +
-                   scene.triangles.size() * sizeof(scene.triangles[0]) +
-                   scene.cylinders.size() * sizeof(scene.cylinders[0]) +
-                   scene.materials.size() * sizeof(scene.materials[0]) +
-                   scene.lights.size() * sizeof(scene.lights[0]);
+    e.width = plan.regionWidth;
+    e.height = plan.regionHeight;
+    const uint64_t pixels = uint64_t(plan.regionWidth) * plan.regionHeight;
+    // Colour RGBA, plus the normal+depth and albedo RGBA images with AOVs.
+    e.imageBytes = pixels * sizeof(float[4]) * (aovs ? 3 : 1);
+    e.encodeBytes = pixels * (floatOutput ? sizeof(float[3]) : 3) + (aovs ? pixels * sizeof(float) * kAovChannels : 0);
+    e.bufferBytes = plan.deviceBytes();
     return e;
 }
 
@@ -100,21 +94,8 @@ std::optional<std::string> checkHostMemory(const MemoryEstimate& e, const std::o
     if (!available || e.hostBytes() <= available->bytes) return std::nullopt;
     return "image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
            gib(e.hostBytes()) + " of host memory (" + gib(e.imageBytes) + " image, " + gib(e.encodeBytes) +
-           " to encode, " + gib(e.tileBytes + e.sceneBytes) + " tiles and scene) but " + gib(available->bytes) +
+           " to encode, " + gib(e.bufferBytes) + " buffers) but " + gib(available->bytes) +
            " is available (" + available->source + "); render a smaller image";
-}
-
-std::optional<std::string> checkDeviceMemory(const MemoryEstimate& e, const VkPhysicalDeviceMemoryProperties& memory) {
-    // The renderer's buffers are all host-visible; the largest heap holding
-    // such a memory type bounds what they can occupy.
-    uint64_t largest = 0;
-    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t)
-        if (memory.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
-            largest = std::max<uint64_t>(largest, memory.memoryHeaps[memory.memoryTypes[t].heapIndex].size);
-    if (e.deviceBytes() <= largest) return std::nullopt;
-    return "image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
-           gib(e.deviceBytes()) + " of device memory for tiles and scene but the largest host-visible heap has " +
-           gib(largest) + "; render a smaller image or pass a smaller --tile-pixels";
 }
 
 }  // namespace rt

@@ -1,6 +1,7 @@
-// Memory a render will need, estimated before anything large is allocated, so
-// that an image the machine cannot hold is refused up front (exit 2, with the
-// estimate) instead of failing or swapping halfway through.
+// Host memory a render will need, estimated from the buffer plan before
+// anything large is allocated, so that an image the machine cannot hold is
+// refused up front (exit 2, with the estimate) instead of failing or swapping
+// halfway through. The device's own limits are the plan's check (buffer_plan.h).
 #pragma once
 
 #include <cstdint>
@@ -8,24 +9,21 @@
 #include <string>
 #include <string_view>
 
-#include <vulkan/vulkan.h>
-
-#include "gpu_scene.h"
+#include "buffer_plan.h"
 
 namespace rt {
 
 struct MemoryEstimate {
-    uint32_t width = 0, height = 0;
-    uint64_t imageBytes = 0;   // the RGBA float image the tiles are read back into
-    uint64_t encodeBytes = 0;  // the RGB copy writeImage converts to (float or 8-bit)
-    uint64_t tileBytes = 0;    // both in-flight tile output buffers (host-visible)
-    uint64_t sceneBytes = 0;   // the scene's storage buffers (host-visible)
-    uint64_t hostBytes() const { return imageBytes + encodeBytes + tileBytes + sceneBytes; }
-    uint64_t deviceBytes() const { return tileBytes + sceneBytes; }
+    uint32_t width = 0, height = 0;  // of the rendered window
+    uint64_t imageBytes = 0;   // the RGBA float images the tiles are read back into (colour, AOVs)
+    uint64_t encodeBytes = 0;  // the copies the image writer converts them to (float or 8-bit)
+    uint64_t bufferBytes = 0;  // every buffer of the plan (host-visible, so host memory on lavapipe)
+    uint64_t hostBytes() const { return imageBytes + encodeBytes + bufferBytes; }
 };
 
-// tilePixels as RenderOptions::maxTilePixels (0 = the renderer's default).
-MemoryEstimate estimateRenderMemory(const GpuScene& scene, uint32_t tilePixels, bool floatOutput);
+// floatOutput: the colour is written as float (EXR, HDR); aovs: the AOV images
+// are read back and written too (float32, at most seven channels).
+MemoryEstimate estimateRenderMemory(const BufferPlan& plan, bool floatOutput, bool aovs);
 
 struct AvailableMemory {
     uint64_t bytes = 0;
@@ -42,7 +40,5 @@ std::optional<AvailableMemory> availableHostMemory();
 
 // The reason to refuse, or nullopt when the estimate fits.
 std::optional<std::string> checkHostMemory(const MemoryEstimate& estimate, const std::optional<AvailableMemory>& available);
-std::optional<std::string> checkDeviceMemory(const MemoryEstimate& estimate,
-                                             const VkPhysicalDeviceMemoryProperties& memory);
 
 }  // namespace rt

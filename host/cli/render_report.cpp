@@ -61,7 +61,9 @@ std::string statsText(const RenderReport& r) {
        << (s.gpuTimeFromTimestamps ? " (GPU timestamps)" : " (wall clock)") << ", readback "
        << format("%.4f", s.readbackSeconds) << ", write " << format("%.4f", r.times.write) << ", total "
        << format("%.4f", r.times.total) << "\n"
-       << "tiles          " << s.tiles << "\n"
+       << "tiles          " << s.tiles << " of " << s.tileRows << " rows\n"
+       << "buffers        " << format("%.2f", double(s.sceneBufferBytes) / double(1 << 20)) << " MiB scene, "
+       << format("%.2f", double(s.tileBufferBytes) / double(1 << 20)) << " MiB tiles in flight\n"
        << "throughput     " << format("%.2f", mraysPerSecond(s)) << " Mrays/s\n";
     return os.str();
 }
@@ -87,6 +89,8 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
                    {"write", r.times.write},       {"total", r.times.total}};
     j["render_time_source"] = s.gpuTimeFromTimestamps ? "timestamps" : "wall_clock";
     j["tiles"] = s.tiles;
+    j["tile_rows"] = s.tileRows;
+    j["buffer_bytes"] = {{"scene", s.sceneBufferBytes}, {"tiles", s.tileBufferBytes}};
     j["mrays_per_s"] = mraysPerSecond(s);
     std::ofstream out(path);
     out << j.dump(2) << "\n";

@@ -1,5 +1,6 @@
 #include "buffer.h"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,7 @@ Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags us
         b.coherent = ctx.memoryProperties.memoryTypes[*type].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
         VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
         alloc.allocationSize = req.size;
+        b.allocationSize = req.size;
         alloc.memoryTypeIndex = *type;
         RT_VK_CHECK(vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory));
         RT_VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
@@ -65,6 +67,25 @@ void invalidateForHost(const Context& ctx, const Buffer& b) {
     range.memory = b.memory;
     range.size = VK_WHOLE_SIZE;
     RT_VK_CHECK(vkInvalidateMappedMemoryRanges(ctx.device, 1, &range));
+}
+
+MappedRange atomAlignedRange(VkDeviceSize offset, VkDeviceSize size, VkDeviceSize atom, VkDeviceSize allocationSize) {
+    atom = std::max<VkDeviceSize>(1, atom);
+    MappedRange r;
+    r.offset = offset / atom * atom;
+    VkDeviceSize end = (offset + size + atom - 1) / atom * atom;
+    r.size = end >= allocationSize ? VK_WHOLE_SIZE : end - r.offset;
+    return r;
+}
+
+void flushForDevice(const Context& ctx, const Buffer& b, VkDeviceSize offset, VkDeviceSize size) {
+    if (b.coherent) return;
+    MappedRange aligned = atomAlignedRange(offset, size, ctx.properties.limits.nonCoherentAtomSize, b.allocationSize);
+    VkMappedMemoryRange range{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE};
+    range.memory = b.memory;
+    range.offset = aligned.offset;
+    range.size = aligned.size;
+    RT_VK_CHECK(vkFlushMappedMemoryRanges(ctx.device, 1, &range));
 }
 
 }  // namespace rt::vk

@@ -19,26 +19,16 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-constexpr uint32_t kSlots = 2;  // tiles in flight: one rendering while one is read back
-
-template <typename T>
-Buffer uploadArray(const Context& ctx, const std::vector<T>& items) {
-    // Vulkan has no zero-sized buffers; an empty array still gets one element.
-    VkDeviceSize size = std::max<VkDeviceSize>(sizeof(T), items.size() * sizeof(T));
-    Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Upload);
-    std::memset(b.mapped, 0, size);
-    if (!items.empty()) std::memcpy(b.mapped, items.data(), items.size() * sizeof(T));
-    return b;
-}
-
+// A tile in flight: its own output, counter and AOV buffers, in plan order.
 struct Slot {
-    Buffer output;
-    Buffer counters;
-    Buffer aovs;
+    std::vector<Buffer> buffers;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     bool pending = false;
     gpu::TileParams tile{};
+    const Buffer* output = nullptr;
+    const Buffer* counters = nullptr;
+    const Buffer* aovs = nullptr;
 };
 
 // Everything render() creates, destroyed in one place on every exit path.
@@ -48,7 +38,7 @@ struct Resources {
     Kernel kernel;
     VkCommandPool pool = VK_NULL_HANDLE;
     VkQueryPool queries = VK_NULL_HANDLE;
-    Slot slots[kSlots];
+    Slot slots[kTilesInFlight];
 
     explicit Resources(const Context& c) : ctx(c) {}
     ~Resources() {
@@ -57,9 +47,7 @@ struct Resources {
             if (s.pending) vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, UINT64_MAX);
         for (Slot& s : slots) {
             if (s.fence) vkDestroyFence(ctx.device, s.fence, nullptr);
-            destroyBuffer(ctx, s.output);
-            destroyBuffer(ctx, s.counters);
-            destroyBuffer(ctx, s.aovs);
+            for (Buffer& b : s.buffers) destroyBuffer(ctx, b);
         }
         if (queries) vkDestroyQueryPool(ctx.device, queries, nullptr);
         if (pool) vkDestroyCommandPool(ctx.device, pool, nullptr);
@@ -67,6 +55,10 @@ struct Resources {
         for (Buffer& b : buffers) destroyBuffer(ctx, b);
     }
 };
+
+Region wholeImageOr(const Region& region, const GpuScene& scene) {
+    return region.x1 == 0 ? Region{0, 0, scene.width, scene.height} : region;
+}
 
 }  // namespace
 
@@ -79,32 +71,60 @@ std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precis
     return ctx.float64Enabled ? spirv::raytrace_f32_fp64() : spirv::raytrace_f32();
 }
 
+DeviceLimits deviceLimits(const Context& ctx) {
+    VkPhysicalDeviceMaintenance3Properties maintenance3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &maintenance3;
+    vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props);
+    DeviceLimits limits;
+    limits.maxStorageBufferRange = ctx.properties.limits.maxStorageBufferRange;
+    limits.maxUniformBufferRange = ctx.properties.limits.maxUniformBufferRange;
+    limits.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
+    limits.hostVisibleHeapBytes = largestHostVisibleHeap(ctx.memoryProperties);
+    return limits;
+}
+
+uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) {
+    uint64_t largest = 0;
+    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t)
+        if (memory.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
+            largest = std::max<uint64_t>(largest, memory.memoryHeaps[memory.memoryTypes[t].heapIndex].size);
+    return largest;
+}
+
+BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
+    Region region = wholeImageOr(options.region, scene);
+    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx));
+}
+
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
              AovImages* aovs) {
-    Region region = options.region;
-    if (region.x1 == 0) region = {0, 0, scene.width, scene.height};
+    const Region region = wholeImageOr(options.region, scene);
     if (region.x0 >= region.x1 || region.y0 >= region.y1 || region.x1 > scene.width || region.y1 > scene.height)
         throw std::invalid_argument("render region outside the image");
+    const BufferPlan plan = planRender(ctx, scene, options);
+    if (plan.problem) throw std::runtime_error(*plan.problem);
+    stats.tileRows = plan.tileRows;
+    stats.sceneBufferBytes = plan.sceneBytes;
+    stats.tileBufferBytes = plan.tileBytes;
 
     Resources res(ctx);
     auto start = Clock::now();
-    gpu::FrameParams frame = scene.frame;
-    Buffer frameBuffer = createBuffer(ctx, sizeof(frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, BufferUse::Upload);
-    res.buffers.push_back(frameBuffer);
-    std::memcpy(frameBuffer.mapped, &frame, sizeof(frame));
-    res.buffers.push_back(uploadArray(ctx, scene.spheres));
-    res.buffers.push_back(uploadArray(ctx, scene.triangles));
-    res.buffers.push_back(uploadArray(ctx, scene.cylinders));
-    res.buffers.push_back(uploadArray(ctx, scene.materials));
-    res.buffers.push_back(uploadArray(ctx, scene.lights));
-    res.buffers.push_back(uploadArray(ctx, scene.bvhNodes));
-    res.buffers.push_back(uploadArray(ctx, scene.bvhPrimitives));
-    res.buffers.push_back(uploadArray(ctx, scene.normals));
+    std::vector<const PlannedBuffer*> perTile;
+    for (const PlannedBuffer& planned : plan.buffers) {
+        if (planned.perTile) {
+            perTile.push_back(&planned);
+            continue;
+        }
+        VkBufferUsageFlags usage = planned.kind == BufferKind::Uniform ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT
+                                                                        : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        res.buffers.push_back(createBuffer(ctx, planned.bytes, usage, BufferUse::Upload));
+        Buffer& b = res.buffers.back();
+        std::memset(b.mapped, 0, planned.bytes);
+        if (!planned.contents.empty()) std::memcpy(b.mapped, planned.contents.data(), planned.contents.size());
+        flushForDevice(ctx, b, 0, planned.bytes);
+    }
     stats.uploadSeconds = secondsSince(start);
-    // res.buffers[i] belongs to the i-th of these bindings.
-    const uint32_t sceneBindings[] = {RT_BINDING_FRAME,     RT_BINDING_SPHERES,   RT_BINDING_TRIANGLES,
-                                      RT_BINDING_CYLINDERS, RT_BINDING_MATERIALS, RT_BINDING_LIGHTS,
-                                      RT_BINDING_BVH_NODES, RT_BINDING_BVH_PRIMS, RT_BINDING_NORMALS};
 
     start = Clock::now();
     KernelDesc desc;
@@ -113,19 +133,12 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     desc.bindings[RT_BINDING_FRAME] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     desc.pushConstantSize = sizeof(gpu::TileParams);
     desc.specialization = scene.specialization;
-    desc.setCount = kSlots;
+    desc.setCount = kTilesInFlight;
     res.kernel = createKernel(ctx, desc);
     stats.pipelineSeconds = secondsSince(start);
 
-    // Tiles are bands of whole region rows, as many as fit the pixel budget.
-    uint32_t maxPixels = options.maxTilePixels ? options.maxTilePixels : kDefaultTilePixels;
-    maxPixels = uint32_t(std::min<uint64_t>(maxPixels, ctx.properties.limits.maxStorageBufferRange / sizeof(float[4])));
-    uint32_t tileRows = std::clamp<uint32_t>(maxPixels / region.width(), 1, region.height());
-    uint32_t tileCount = (region.height() + tileRows - 1) / tileRows;
-    VkDeviceSize outputSize = VkDeviceSize(tileRows) * region.width() * sizeof(float[4]);
+    const uint32_t tileRows = plan.tileRows, tileCount = plan.tileCount;
     const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
-    // Without AOVs the binding still needs a buffer; one vec4 does.
-    VkDeviceSize aovSize = writeAovs ? outputSize * RT_AOV_VEC4S : sizeof(float[4]);
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -135,25 +148,28 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     if (timestamps) {
         VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
         q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-        q.queryCount = 2 * kSlots;
+        q.queryCount = 2 * kTilesInFlight;
         RT_VK_CHECK(vkCreateQueryPool(ctx.device, &q, nullptr, &res.queries));
     }
     for (Slot& s : res.slots) {
-        s.output = createBuffer(ctx, outputSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback);
-        s.counters = createBuffer(ctx, sizeof(gpu::RayCounters), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                  BufferUse::Readback);
-        s.aovs = createBuffer(ctx, aovSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback);
+        uint32_t set = uint32_t(&s - res.slots);
+        size_t sceneIndex = 0;
+        for (const PlannedBuffer& planned : plan.buffers)
+            if (!planned.perTile) bindBuffer(ctx, res.kernel, set, planned.binding, res.buffers[sceneIndex++]);
+        s.buffers.reserve(perTile.size());  // the pointers below stay valid
+        for (const PlannedBuffer* planned : perTile) {
+            s.buffers.push_back(
+                createBuffer(ctx, planned->bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback));
+            bindBuffer(ctx, res.kernel, set, planned->binding, s.buffers.back());
+            if (planned->binding == RT_BINDING_OUTPUT) s.output = &s.buffers.back();
+            if (planned->binding == RT_BINDING_COUNTERS) s.counters = &s.buffers.back();
+            if (planned->binding == RT_BINDING_AOVS) s.aovs = &s.buffers.back();
+        }
         VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
         alloc.commandPool = res.pool;
         alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
         alloc.commandBufferCount = 1;
         RT_VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &s.cmd));
-        uint32_t set = uint32_t(&s - res.slots);
-        for (uint32_t b = 0; b < std::size(sceneBindings); ++b)
-            bindBuffer(ctx, res.kernel, set, sceneBindings[b], res.buffers[b]);
-        bindBuffer(ctx, res.kernel, set, RT_BINDING_OUTPUT, s.output);
-        bindBuffer(ctx, res.kernel, set, RT_BINDING_COUNTERS, s.counters);
-        bindBuffer(ctx, res.kernel, set, RT_BINDING_AOVS, s.aovs);
         VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         RT_VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &s.fence));
     }
@@ -175,16 +191,16 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         RT_VK_CHECK(vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, UINT64_MAX));
         s.pending = false;
         auto copyStart = Clock::now();
-        invalidateForHost(ctx, s.output);
-        const float* src = static_cast<const float*>(s.output.mapped);
+        invalidateForHost(ctx, *s.output);
+        const float* src = static_cast<const float*>(s.output->mapped);
         for (uint32_t row = 0; row < s.tile.size.y; ++row) {
             uint32_t y = s.tile.origin.y - region.y0 + row;
             std::memcpy(image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
                         size_t(s.tile.size.x) * sizeof(float[4]));
         }
         if (aovs && writeAovs) {
-            invalidateForHost(ctx, s.aovs);
-            const float* aovSrc = static_cast<const float*>(s.aovs.mapped);
+            invalidateForHost(ctx, *s.aovs);
+            const float* aovSrc = static_cast<const float*>(s.aovs->mapped);
             for (uint32_t row = 0; row < s.tile.size.y; ++row) {
                 uint32_t y = s.tile.origin.y - region.y0 + row;
                 for (uint32_t x = 0; x < s.tile.size.x; ++x) {
@@ -194,8 +210,8 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
                 }
             }
         }
-        invalidateForHost(ctx, s.counters);
-        const auto* counters = static_cast<const gpu::RayCounters*>(s.counters.mapped);
+        invalidateForHost(ctx, *s.counters);
+        const auto* counters = static_cast<const gpu::RayCounters*>(s.counters->mapped);
         stats.primaryRays += counters->primary;
         stats.shadowRays += counters->shadow;
         stats.reflectionRays += counters->reflection;
@@ -211,16 +227,17 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     start = Clock::now();
     for (uint32_t t = 0; t < tileCount; ++t) {
         if (options.cancel && options.cancel->load()) throw RenderCancelled();
-        uint32_t slotIndex = t % kSlots;
+        uint32_t slotIndex = t % kTilesInFlight;
         Slot& s = res.slots[slotIndex];
         if (s.pending) {
             collect(slotIndex);
-            if (options.onProgress) options.onProgress(double(t + 1 - kSlots) / tileCount);
+            if (options.onProgress) options.onProgress(double(t + 1 - kTilesInFlight) / tileCount);
         }
         uint32_t rowStart = region.y0 + t * tileRows;
         s.tile.origin = {region.x0, rowStart};
         s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
-        std::memset(s.counters.mapped, 0, sizeof(gpu::RayCounters));
+        std::memset(s.counters->mapped, 0, sizeof(gpu::RayCounters));
+        flushForDevice(ctx, *s.counters, 0, sizeof(gpu::RayCounters));
 
         RT_VK_CHECK(vkResetFences(ctx.device, 1, &s.fence));
         RT_VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
@@ -243,8 +260,8 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         s.pending = true;
         ++stats.tiles;
     }
-    for (uint32_t t = tileCount; t < tileCount + kSlots; ++t) {
-        uint32_t slotIndex = t % kSlots;
+    for (uint32_t t = tileCount; t < tileCount + kTilesInFlight; ++t) {
+        uint32_t slotIndex = t % kTilesInFlight;
         if (res.slots[slotIndex].pending) collect(slotIndex);
     }
     if (options.onProgress) options.onProgress(1.0);

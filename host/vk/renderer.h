@@ -1,5 +1,6 @@
-// Renders a packed scene on a Vulkan context: scene buffers, the specialized
-// pipeline, tiled dispatch (two tiles in flight) and readback into an Image.
+// Renders a packed scene on a Vulkan context: the buffer plan's buffers, the
+// specialized pipeline, tiled dispatch (two tiles in flight) and readback into
+// an Image.
 #pragma once
 
 #include <atomic>
@@ -8,6 +9,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "buffer_plan.h"
 #include "context.h"
 #include "gpu_scene.h"
 #include "aov_files.h"
@@ -22,13 +24,9 @@ struct Region {
     uint32_t height() const { return y1 - y0; }
 };
 
-// Per-tile target: small enough that a submit stays far below any GPU
-// watchdog and progress updates often, big enough to amortize a submit.
-constexpr uint32_t kDefaultTilePixels = 1u << 19;
-
 struct RenderOptions {
     Region region;                 // empty (x1 == 0) = the whole image
-    uint32_t maxTilePixels = 0;    // 0 = choose from device limits
+    uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
     std::function<void(double)> onProgress;  // fraction done, called after each tile
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles
 };
@@ -42,6 +40,9 @@ struct RenderStats {
     double renderSeconds = 0;    // wall clock of the tile loop, readback included
     double readbackSeconds = 0;  // copying tiles into the image
     uint32_t tiles = 0;
+    uint32_t tileRows = 0;           // from the buffer plan
+    uint64_t sceneBufferBytes = 0;   // from the buffer plan
+    uint64_t tileBufferBytes = 0;    // all per-tile buffers of all tiles in flight
     uint64_t totalRays() const { return primaryRays + shadowRays + reflectionRays; }
 };
 
@@ -52,6 +53,14 @@ public:
 
 // The SPIR-V variant for a precision on this device; throws if unavailable.
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
+
+// What the plan is checked against, from the device's properties.
+DeviceLimits deviceLimits(const Context& ctx);
+uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory);
+
+// The buffer plan render() executes for these options; check its problem
+// before rendering to refuse a scene or image the device cannot hold.
+BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options);
 
 // Renders options.region (default: the whole image). When the scene was packed
 // with writeAovs, `aovs` (if given) receives the region's AOVs as well.

@@ -1,5 +1,6 @@
-// The memory preflight as pure functions: estimates follow from the buffer
-// layouts (16 B per RGBA float pixel), refusals from the given availability.
+// The host memory preflight as pure functions: estimates follow from the
+// buffer plan and the image layouts (16 B per RGBA float pixel), refusals from
+// the given availability.
 #include <gtest/gtest.h>
 
 #include "preflight.h"
@@ -17,34 +18,48 @@ GpuScene sceneOfSize(uint32_t width, uint32_t height) {
     return scene;
 }
 
+BufferPlan wholeImagePlan(const GpuScene& scene, uint32_t tilePixels) {
+    return planBuffers(scene, scene.width, scene.height, tilePixels, kUnlimitedDevice);
+}
+
 TEST(Preflight, ParsesMemAvailableInKibibytes) {
     const char* meminfo = "MemTotal:       24683584 kB\nMemFree:         1000 kB\nMemAvailable:   22853352 kB\n";
     EXPECT_EQ(parseMemAvailable(meminfo), 22853352ull * 1024);
     EXPECT_EQ(parseMemAvailable("MemTotal: 5 kB\n"), std::nullopt);
 }
 
-TEST(Preflight, EstimateCountsImageEncodeTilesAndScene) {
-    // 4096 px rows; a 65536-pixel tile budget is 16 rows per tile, two in flight.
-    MemoryEstimate e = estimateRenderMemory(sceneOfSize(4096, 2304), 65536, true);
+TEST(Preflight, EstimateCountsImageEncodeAndEveryPlannedBuffer) {
+    GpuScene scene = sceneOfSize(4096, 2304);
+    BufferPlan plan = wholeImagePlan(scene, 65536);
+    MemoryEstimate e = estimateRenderMemory(plan, true, false);
     EXPECT_EQ(e.imageBytes, 4096ull * 2304 * 16);
     EXPECT_EQ(e.encodeBytes, 4096ull * 2304 * 12);
-    EXPECT_EQ(e.tileBytes, 2ull * 16 * 4096 * 16);
-    EXPECT_EQ(e.sceneBytes, sizeof(gpu::FrameParams) + sizeof(gpu::GpuSphere) + sizeof(gpu::GpuMaterial));
-    EXPECT_EQ(e.hostBytes(), e.imageBytes + e.encodeBytes + e.tileBytes + e.sceneBytes);
+    // 16 rows of 4096 RGBA float pixels, two tiles in flight, plus each tile's
+    // counters and one-vec4 AOV stand-in; the scene arrays as packed.
+    EXPECT_EQ(plan.tileBytes, 2 * (16ull * 4096 * 16 + sizeof(gpu::RayCounters) + 16));
+    EXPECT_EQ(e.bufferBytes, plan.sceneBytes + plan.tileBytes);
+    EXPECT_EQ(e.hostBytes(), e.imageBytes + e.encodeBytes + e.bufferBytes);
 
-    MemoryEstimate png = estimateRenderMemory(sceneOfSize(4096, 2304), 65536, false);
-    EXPECT_EQ(png.encodeBytes, 4096ull * 2304 * 3);
+    EXPECT_EQ(estimateRenderMemory(plan, false, false).encodeBytes, 4096ull * 2304 * 3);
 }
 
-TEST(Preflight, TilesAreWholeRowsAndAtLeastOne) {
-    // A budget below one row still renders one row per tile; the default budget applies for 0.
-    EXPECT_EQ(estimateRenderMemory(sceneOfSize(16384, 4), 10, true).tileBytes, 2ull * 16384 * 16);
-    EXPECT_EQ(estimateRenderMemory(sceneOfSize(1024, 4096), 0, true).tileBytes,
-              2ull * (vk::kDefaultTilePixels / 1024) * 1024 * 16);
+TEST(Preflight, AovsAddTheirImagesAndFloatChannels) {
+    GpuScene scene = sceneOfSize(1000, 1000);
+    scene.specialization[RT_SPEC_WRITE_AOVS] = 1;
+    MemoryEstimate e = estimateRenderMemory(wholeImagePlan(scene, 0), false, true);
+    // Colour, normal+depth and albedo RGBA float; 8-bit RGB plus Z, N.XYZ, albedo.RGB as float32.
+    EXPECT_EQ(e.imageBytes, 1000ull * 1000 * 16 * 3);
+    EXPECT_EQ(e.encodeBytes, 1000ull * 1000 * (3 + 7 * 4));
+}
+
+TEST(Preflight, EstimateCoversTheRenderedWindowOnly) {
+    GpuScene scene = sceneOfSize(16384, 16384);
+    BufferPlan plan = planBuffers(scene, 100, 50, 0, kUnlimitedDevice);
+    EXPECT_EQ(estimateRenderMemory(plan, true, false).imageBytes, 100ull * 50 * 16);
 }
 
 TEST(Preflight, RefusesTheLargestImageOnASmallMachineWithTheEstimate) {
-    MemoryEstimate e = estimateRenderMemory(sceneOfSize(16384, 16384), 0, true);
+    MemoryEstimate e = estimateRenderMemory(wholeImagePlan(sceneOfSize(16384, 16384), 0), true, false);
     // 16384^2 * (16 + 12) B = 7 GiB plus tiles.
     EXPECT_GT(e.hostBytes(), 7ull << 30);
     auto problem = checkHostMemory(e, AvailableMemory{4ull << 30, "test"});
@@ -55,7 +70,7 @@ TEST(Preflight, RefusesTheLargestImageOnASmallMachineWithTheEstimate) {
     EXPECT_FALSE(checkHostMemory(e, std::nullopt)) << "unknown availability must not refuse";
 }
 
-TEST(Preflight, DeviceCheckUsesTheLargestHostVisibleHeap) {
+TEST(Preflight, DeviceLimitsUseTheLargestHostVisibleHeap) {
     VkPhysicalDeviceMemoryProperties memory{};
     memory.memoryHeapCount = 2;
     memory.memoryHeaps[0].size = 8ull << 30;  // device-local only
@@ -63,13 +78,9 @@ TEST(Preflight, DeviceCheckUsesTheLargestHostVisibleHeap) {
     memory.memoryTypeCount = 2;
     memory.memoryTypes[0] = {VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0};
     memory.memoryTypes[1] = {VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, 1};
-    MemoryEstimate e = estimateRenderMemory(sceneOfSize(1024, 1024), 65536, true);
-    ASSERT_GT(e.deviceBytes(), 1ull << 20);
-    auto problem = checkDeviceMemory(e, memory);
-    ASSERT_TRUE(problem);
-    EXPECT_NE(problem->find("largest host-visible heap has 0.00 GiB"), std::string::npos) << *problem;
-    memory.memoryHeaps[1].size = 1ull << 30;
-    EXPECT_FALSE(checkDeviceMemory(e, memory));
+    EXPECT_EQ(vk::largestHostVisibleHeap(memory), 1ull << 20);
+    memory.memoryTypes[0].propertyFlags |= VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
+    EXPECT_EQ(vk::largestHostVisibleHeap(memory), 8ull << 30);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 """Faults and limits, through the real CLI: a tiled image larger than one
-storage buffer, bit-identical output across runs, thread counts and tile
-splits, the memory preflight, a missing Vulkan driver, and Ctrl-C.
+storage buffer, AOV tiles within the device's buffer range, a scene array
+beyond it, bit-identical output across runs, thread counts and tile splits,
+the memory preflight, a missing Vulkan driver, Ctrl-C and the other stop
+signals.
 
 Usage: test_faults.py RAYTRACE SCENE_DIR REPO_SCENE_DIR TEST_NAME
 """
@@ -8,6 +10,7 @@ Usage: test_faults.py RAYTRACE SCENE_DIR REPO_SCENE_DIR TEST_NAME
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -55,6 +58,66 @@ class BigImageInTiles(unittest.TestCase):
             inside, outside = height // 2 + int(edge) - 3, height // 2 + int(edge) + 3
             self.assertNotAlmostEqual(exr_probe.pixel(image, width // 2, inside)[0], background[0], delta=1e-3)
             self.assertAlmostEqual(exr_probe.pixel(image, width // 2, outside)[0], background[0], delta=1e-7)
+
+
+def vulkaninfo_storage_ranges():
+    """maxStorageBufferRange of each device, in vulkaninfo's order (the loader's, as `raytrace devices`)."""
+    text = subprocess.run(["vulkaninfo"], capture_output=True, text=True, timeout=120).stdout
+    return [int(v) for v in re.findall(r"maxStorageBufferRange\s*=\s*(\d+)", text)]
+
+
+class AovTilesWithinRange(unittest.TestCase):
+    def test_largest_tile_budget_with_aovs_is_validation_clean(self):
+        # 4096 px rows of AOVs are 128 KiB; the whole 2304-row image would be
+        # 288 MiB in one AOV buffer, beyond lavapipe's 128 MiB range.
+        with tempfile.TemporaryDirectory() as out:
+            image, stats = os.path.join(out, "aov.exr"), os.path.join(out, "stats.json")
+            done = render([os.path.join(SCENES, "one_sphere_big.json"), "-o", image, "--tile-pixels", str(1 << 28),
+                           "--aov", "depth", "--stats-json", stats], env={"RAYTRACE_VALIDATION": "1"})
+            # Any validation message (VUID-VkWriteDescriptorSet-descriptorType-00333) makes this exit 1.
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertNotIn("Validation", done.stderr)
+            with open(stats, encoding="utf-8") as f:
+                facts = json.load(f)
+            rows = facts["tile_rows"]
+            self.assertEqual(facts["tiles"], math.ceil(2304 / rows))
+            range_bytes = vulkaninfo_storage_ranges()[0] if "llvmpipe" in facts["device"] else None
+            if range_bytes is not None:
+                self.assertLessEqual(rows * 4096 * 16 * 2, range_bytes)
+            # Depth of the sphere's nearest point: the eye is 5 from the centre, radius 1.
+            self.assertAlmostEqual(exr_probe.pixel(image, 2048, 1152)[3], 4.0, delta=1e-3)
+
+
+class SceneArrayBeyondRange(unittest.TestCase):
+    def test_refused_before_rendering_naming_array_size_and_limit(self):
+        ranges = vulkaninfo_storage_ranges()
+        self.assertTrue(ranges, "vulkaninfo lists no device")
+        device = min(range(len(ranges)), key=lambda i: ranges[i])
+        limit = ranges[device]
+        self.assertLessEqual(limit, 1 << 29, "no device with a storage range small enough to exceed here")
+        triangles = limit // 64 + 1  # 64 B per packed triangle
+        with tempfile.TemporaryDirectory() as out:
+            # A strip of quads: 2 triangles per pair of vertices.
+            quads = (triangles + 1) // 2
+            with open(os.path.join(out, "strip.obj"), "w", encoding="ascii") as f:
+                f.write("".join(f"v {i} 0 0\nv {i} 1 0\n" for i in range(quads + 1)))
+                f.write("".join(f"f {2*i+1} {2*i+3} {2*i+2}\nf {2*i+2} {2*i+3} {2*i+4}\n" for i in range(quads)))
+            scene = os.path.join(out, "strip.json")
+            with open(scene, "w", encoding="ascii") as f:
+                json.dump({"version": 1,
+                           "camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 30},
+                           "render": {"width": 8, "height": 8},
+                           "lights": [{"type": "point", "position": [0, 0, -5], "intensity": [1, 1, 1]}],
+                           "materials": {"m": {"kd": [1, 1, 1]}},
+                           "objects": [{"type": "mesh", "file": "strip.obj", "material": "m"}]}, f)
+            image = os.path.join(out, "x.png")
+            done = render([scene, "-o", image, "--accel", "none", "--device", str(device)])
+            self.assertEqual(done.returncode, 2, done.stderr)
+            packed = 2 * quads
+            self.assertIn(f"error: scene array triangles ({packed} x 64 B) needs", done.stderr)
+            self.assertIn(f"maxStorageBufferRange is {limit / (1 << 20):.2f} MiB ({limit} bytes)", done.stderr)
+            self.assertIn(f"room for {limit // 64} triangles", done.stderr)
+            self.assertFalse(os.path.exists(image))
 
 
 class Reproducible(unittest.TestCase):
@@ -123,10 +186,32 @@ class NoVulkanDriver(unittest.TestCase):
 SETTLE_SECONDS = 3.0
 
 
-def catches_sigint(pid):
+def catches(pid, signum=signal.SIGINT):
     with open(f"/proc/{pid}/status", encoding="ascii") as f:
         caught = next(line for line in f if line.startswith("SigCgt:"))
-    return int(caught.split()[1], 16) & (1 << (signal.SIGINT - 1)) != 0
+    return int(caught.split()[1], 16) & (1 << (signum - 1)) != 0
+
+
+def start_render(args, signum=signal.SIGINT):
+    """Starts a render and returns once its handler for `signum` is installed."""
+    process = subprocess.Popen([RAYTRACE, "render", *args], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not catches(process.pid, signum) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return process
+
+
+def finish(process, timeout):
+    try:
+        _, stderr = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        raise
+    return stderr
+
+
+# Long renders: 4096^2 pixels of the showcase at 64 bounces take minutes on lavapipe.
+LONG = ["--width", "4096", "--height", "4096", "--max-depth", "64"]
 
 
 class Interrupt(unittest.TestCase):
@@ -144,7 +229,7 @@ class Interrupt(unittest.TestCase):
             # follows cannot be interrupted: wait until the CLI catches SIGINT,
             # then long enough for tiles to be in flight.
             deadline = time.monotonic() + 30
-            while not catches_sigint(process.pid) and time.monotonic() < deadline:
+            while not catches(process.pid) and time.monotonic() < deadline:
                 time.sleep(0.01)
             time.sleep(SETTLE_SECONDS)
             self.assertIsNone(process.poll(), "the render finished before it could be interrupted")
@@ -166,6 +251,7 @@ class Interrupt(unittest.TestCase):
 if __name__ == "__main__":
     RAYTRACE, SCENES, REPO_SCENES, name = sys.argv[1:5]
     case = {"big_image": BigImageInTiles, "reproducible": Reproducible, "memory_preflight": MemoryPreflight,
-            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt}[name]
+            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt,
+            "aov_tiles_within_range": AovTilesWithinRange, "scene_array_beyond_range": SceneArrayBeyondRange}[name]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
     sys.exit(0 if result.wasSuccessful() else 1)

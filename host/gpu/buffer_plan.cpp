@@ -1,0 +1,137 @@
+#include "buffer_plan.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace rt {
+namespace {
+
+// "150.00 MiB (157286400 bytes)": readable, and exact for anyone comparing limits.
+std::string bytesText(uint64_t bytes) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.2f MiB (%llu bytes)", double(bytes) / double(1ull << 20),
+                  static_cast<unsigned long long>(bytes));
+    return text;
+}
+
+template <class T>
+PlannedBuffer sceneArray(const char* name, uint32_t binding, const std::vector<T>& items) {
+    PlannedBuffer b;
+    b.name = name;
+    b.binding = binding;
+    b.elementBytes = sizeof(T);
+    b.elements = items.size();
+    // Vulkan has no zero-sized buffers; an empty array still gets one (zeroed) element.
+    b.bytes = std::max<uint64_t>(1, items.size()) * sizeof(T);
+    b.contents = std::as_bytes(std::span(items));
+    return b;
+}
+
+PlannedBuffer perTileBuffer(const char* name, uint32_t binding, uint64_t bytes) {
+    PlannedBuffer b;
+    b.name = name;
+    b.binding = binding;
+    b.elementBytes = bytes;
+    b.elements = 1;
+    b.bytes = bytes;
+    b.perTile = true;
+    return b;
+}
+
+// The binding's limit as the message names it.
+struct Limit {
+    uint64_t bytes;
+    const char* name;
+};
+
+Limit bindingLimit(const PlannedBuffer& b, const DeviceLimits& limits) {
+    Limit range = b.kind == BufferKind::Uniform ? Limit{limits.maxUniformBufferRange, "maxUniformBufferRange"}
+                                                : Limit{limits.maxStorageBufferRange, "maxStorageBufferRange"};
+    if (limits.maxMemoryAllocationSize < range.bytes) return {limits.maxMemoryAllocationSize, "maxMemoryAllocationSize"};
+    return range;
+}
+
+std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const DeviceLimits& limits) {
+    Limit limit = bindingLimit(b, limits);
+    if (b.bytes <= limit.bytes) return std::nullopt;
+    return std::string("scene array ") + b.name + " (" + std::to_string(b.elements) + " x " +
+           std::to_string(b.elementBytes) + " B) needs " + bytesText(b.bytes) + " but the device's " + limit.name + " is " +
+           bytesText(limit.bytes) + ", room for " + std::to_string(limit.bytes / b.elementBytes) + " " + b.name +
+           "; render a smaller scene";
+}
+
+}  // namespace
+
+BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
+                       const DeviceLimits& limits) {
+    BufferPlan plan;
+    plan.regionWidth = regionWidth;
+    plan.regionHeight = regionHeight;
+
+    // Scene buffers, one line per array the kernel reads.
+    PlannedBuffer frame;
+    frame.name = "frame parameters";
+    frame.binding = RT_BINDING_FRAME;
+    frame.kind = BufferKind::Uniform;
+    frame.elementBytes = frame.bytes = sizeof(scene.frame);
+    frame.elements = 1;
+    frame.contents = std::as_bytes(std::span(&scene.frame, 1));
+    plan.buffers.push_back(frame);
+    plan.buffers.push_back(sceneArray("spheres", RT_BINDING_SPHERES, scene.spheres));
+    plan.buffers.push_back(sceneArray("triangles", RT_BINDING_TRIANGLES, scene.triangles));
+    plan.buffers.push_back(sceneArray("cylinders", RT_BINDING_CYLINDERS, scene.cylinders));
+    plan.buffers.push_back(sceneArray("materials", RT_BINDING_MATERIALS, scene.materials));
+    plan.buffers.push_back(sceneArray("lights", RT_BINDING_LIGHTS, scene.lights));
+    plan.buffers.push_back(sceneArray("BVH nodes", RT_BINDING_BVH_NODES, scene.bvhNodes));
+    plan.buffers.push_back(sceneArray("BVH primitive indices", RT_BINDING_BVH_PRIMS, scene.bvhPrimitives));
+    plan.buffers.push_back(sceneArray("vertex normals", RT_BINDING_NORMALS, scene.normals));
+    for (const PlannedBuffer& b : plan.buffers) {
+        plan.sceneBytes += b.bytes;
+        if (!plan.problem) plan.problem = sceneArrayProblem(b, limits);
+    }
+
+    // Per-tile buffers scale with the tile's pixels; tiles are bands of whole
+    // region rows, as many as the budget allows and every binding can hold.
+    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const uint64_t pixelBytes = sizeof(float[4]);
+    struct RowScaled {
+        const char* name;
+        uint32_t binding;
+        uint64_t rowBytes;
+    };
+    std::vector<RowScaled> rowScaled = {{"tile output", RT_BINDING_OUTPUT, uint64_t(regionWidth) * pixelBytes}};
+    if (writeAovs) rowScaled.push_back({"tile AOVs", RT_BINDING_AOVS, uint64_t(regionWidth) * pixelBytes * RT_AOV_VEC4S});
+
+    const uint32_t budget = maxTilePixels ? maxTilePixels : kDefaultTilePixels;
+    uint64_t rows = std::clamp<uint64_t>(budget / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
+    for (const RowScaled& r : rowScaled) {
+        PlannedBuffer probe = perTileBuffer(r.name, r.binding, r.rowBytes);
+        Limit limit = bindingLimit(probe, limits);
+        uint64_t fit = limit.bytes / std::max<uint64_t>(1, r.rowBytes);
+        if (fit == 0 && !plan.problem)
+            plan.problem = std::string("one row of ") + std::to_string(regionWidth) + " pixels needs " +
+                           bytesText(r.rowBytes) + " of " + r.name + " but the device's " + limit.name + " is " +
+                           bytesText(limit.bytes) + "; render a narrower image or region";
+        rows = std::max<uint64_t>(1, std::min(rows, fit));
+    }
+    plan.tileRows = uint32_t(rows);
+    plan.tileCount = regionHeight ? uint32_t((regionHeight + rows - 1) / rows) : 0;
+
+    for (const RowScaled& r : rowScaled) plan.buffers.push_back(perTileBuffer(r.name, r.binding, r.rowBytes * rows));
+    plan.buffers.push_back(perTileBuffer("ray counters", RT_BINDING_COUNTERS, sizeof(gpu::RayCounters)));
+    // Without AOVs the binding still needs a buffer; one vec4 does.
+    if (!writeAovs) plan.buffers.push_back(perTileBuffer("tile AOVs", RT_BINDING_AOVS, pixelBytes));
+    for (const PlannedBuffer& b : plan.buffers)
+        if (b.perTile) plan.tileBytes += kTilesInFlight * b.bytes;
+
+    // All buffers are host-visible: together they must fit the largest heap that offers such memory.
+    if (!plan.problem && plan.deviceBytes() > limits.hostVisibleHeapBytes)
+        plan.problem = "image " + std::to_string(regionWidth) + "x" + std::to_string(regionHeight) + " needs " +
+                       bytesText(plan.deviceBytes()) + " of device memory (" + bytesText(plan.sceneBytes) +
+                       " scene, " + bytesText(plan.tileBytes) + " tiles of " + std::to_string(plan.tileRows) +
+                       " rows) but the largest host-visible heap has " + bytesText(limits.hostVisibleHeapBytes) +
+                       "; render a smaller image or pass a smaller --tile-pixels";
+    return plan;
+}
+
+}  // namespace rt

@@ -1,0 +1,69 @@
+// Every buffer a render binds, with its size, and the tiling, decided in one
+// place from the packed scene, the render window, the tile budget and the
+// device's limits, before anything is allocated. The renderer allocates and
+// binds exactly this list; the memory preflight and --stats read its totals.
+// Pure: the limits are plain numbers (no Vulkan calls), so the checks are
+// tested with limits far smaller than any real device's.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gpu_scene.h"
+
+namespace rt {
+
+// Per-tile pixel budget: small enough that a submit stays far below any GPU
+// watchdog and progress updates often, big enough to amortize a submit.
+constexpr uint32_t kDefaultTilePixels = 1u << 19;
+// Tiles in flight: one rendering while the other is read back.
+constexpr uint32_t kTilesInFlight = 2;
+
+// The VkPhysicalDeviceLimits / memory properties the plan is checked against.
+struct DeviceLimits {
+    uint64_t maxStorageBufferRange = 0;
+    uint64_t maxUniformBufferRange = 0;
+    uint64_t maxMemoryAllocationSize = 0;
+    uint64_t hostVisibleHeapBytes = 0;  // the largest heap holding a host-visible memory type
+};
+
+// Before a device is chosen: no limit lowers the tiles, so the plan's totals
+// bound those of the plan for any device (the host memory preflight uses it).
+constexpr DeviceLimits kUnlimitedDevice{UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX};
+
+enum class BufferKind { Uniform, Storage };
+
+struct PlannedBuffer {
+    const char* name = "";  // as messages and docs name it: "triangles", "tile output"
+    uint32_t binding = 0;   // RT_BINDING_*
+    BufferKind kind = BufferKind::Storage;
+    uint64_t elementBytes = 0;
+    uint64_t elements = 0;  // what the data holds; an empty array still gets one element
+    uint64_t bytes = 0;     // the size to allocate and bind
+    std::span<const std::byte> contents;  // scene data to upload; empty for per-tile buffers
+    bool perTile = false;                 // one per tile in flight, written by the kernel
+};
+
+struct BufferPlan {
+    std::vector<PlannedBuffer> buffers;  // scene buffers, then the per-tile ones; one per binding
+    uint32_t regionWidth = 0, regionHeight = 0;
+    uint32_t tileRows = 0;  // rows of the region per dispatch
+    uint32_t tileCount = 0;
+    uint64_t sceneBytes = 0;  // all scene buffers
+    uint64_t tileBytes = 0;   // all per-tile buffers of all tiles in flight
+    uint64_t deviceBytes() const { return sceneBytes + tileBytes; }
+    // Why this device cannot run the plan (naming the buffer, its size and the
+    // limit); nullopt when every buffer fits.
+    std::optional<std::string> problem;
+};
+
+// writeAovs follows the scene's specialization (RT_SPEC_WRITE_AOVS); a budget
+// of 0 means kDefaultTilePixels.
+BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
+                       const DeviceLimits& limits);
+
+}  // namespace rt

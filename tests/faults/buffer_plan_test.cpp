@@ -1,0 +1,186 @@
+// The buffer plan with fake device limits, most far below any real device's:
+// every binding gets one buffer of the size its layout implies, tiles are whole
+// rows that every per-tile binding can hold, and whatever cannot fit is refused
+// with the buffer, its size and the limit named.
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "buffer_plan.h"
+
+namespace rt {
+namespace {
+
+constexpr uint64_t kMiB = 1ull << 20;
+
+DeviceLimits limitsOf(uint64_t storageRange, uint64_t allocation = UINT64_MAX, uint64_t heap = UINT64_MAX) {
+    return DeviceLimits{storageRange, 65536, allocation, heap};
+}
+
+// lavapipe on Debian 12 (Mesa 22.3): 128 MiB storage range, 64 KiB uniform range.
+const DeviceLimits kLavapipe = limitsOf(128 * kMiB, 1ull << 31, 16ull << 30);
+
+GpuScene sceneOfSize(uint32_t width, uint32_t height, bool aovs = false) {
+    GpuScene scene;
+    scene.width = width;
+    scene.height = height;
+    scene.spheres.resize(2);
+    scene.materials.resize(1);
+    scene.lights.resize(1);
+    scene.specialization[RT_SPEC_WRITE_AOVS] = aovs ? 1 : 0;
+    return scene;
+}
+
+BufferPlan wholeImage(const GpuScene& scene, uint32_t tilePixels, const DeviceLimits& limits) {
+    return planBuffers(scene, scene.width, scene.height, tilePixels, limits);
+}
+
+const PlannedBuffer& bufferAt(const BufferPlan& plan, uint32_t binding) {
+    for (const PlannedBuffer& b : plan.buffers)
+        if (b.binding == binding) return b;
+    throw std::out_of_range("no buffer for binding " + std::to_string(binding));
+}
+
+bool mentions(const std::optional<std::string>& problem, const std::string& text) {
+    return problem && problem->find(text) != std::string::npos;
+}
+
+TEST(BufferPlan, EveryBindingGetsExactlyOneBuffer) {
+    for (bool aovs : {false, true}) {
+        BufferPlan plan = wholeImage(sceneOfSize(64, 48, aovs), 0, kLavapipe);
+        std::multiset<uint32_t> bindings;
+        for (const PlannedBuffer& b : plan.buffers) bindings.insert(b.binding);
+        EXPECT_EQ(bindings.size(), size_t(RT_BINDING_COUNT));
+        for (uint32_t binding = 0; binding < RT_BINDING_COUNT; ++binding)
+            EXPECT_EQ(bindings.count(binding), 1u) << "binding " << binding << " aovs " << aovs;
+        EXPECT_FALSE(plan.problem) << *plan.problem;
+    }
+}
+
+TEST(BufferPlan, SceneArraysCarryTheirBytesAndEmptyOnesOneElement) {
+    GpuScene scene = sceneOfSize(64, 48);
+    scene.triangles.resize(3);
+    BufferPlan plan = wholeImage(scene, 0, kLavapipe);
+    const PlannedBuffer& triangles = bufferAt(plan, RT_BINDING_TRIANGLES);
+    EXPECT_STREQ(triangles.name, "triangles");
+    EXPECT_EQ(triangles.bytes, 3u * 64);
+    EXPECT_EQ(triangles.contents.data(), reinterpret_cast<const std::byte*>(scene.triangles.data()));
+    EXPECT_EQ(triangles.contents.size(), 3u * 64);
+    // No cylinders: Vulkan has no empty buffers, so one 48-byte element with nothing to copy.
+    const PlannedBuffer& cylinders = bufferAt(plan, RT_BINDING_CYLINDERS);
+    EXPECT_EQ(cylinders.bytes, 48u);
+    EXPECT_TRUE(cylinders.contents.empty());
+    const PlannedBuffer& frame = bufferAt(plan, RT_BINDING_FRAME);
+    EXPECT_EQ(frame.kind, BufferKind::Uniform);
+    EXPECT_EQ(frame.bytes, sizeof(gpu::FrameParams));
+    uint64_t sceneBytes = 0;
+    for (const PlannedBuffer& b : plan.buffers)
+        if (!b.perTile) sceneBytes += b.bytes;
+    EXPECT_EQ(plan.sceneBytes, sceneBytes);
+}
+
+TEST(BufferPlan, TilesAreWholeRowsWithinTheBudget) {
+    GpuScene scene = sceneOfSize(4096, 2304);
+    BufferPlan plan = wholeImage(scene, 65536, kLavapipe);
+    EXPECT_EQ(plan.tileRows, 16u);  // 65536 / 4096
+    EXPECT_EQ(plan.tileCount, 144u);
+    EXPECT_EQ(bufferAt(plan, RT_BINDING_OUTPUT).bytes, 16u * 4096 * 16);
+    // A budget below one row still renders a row; 0 is the default budget.
+    EXPECT_EQ(wholeImage(scene, 1, kLavapipe).tileRows, 1u);
+    EXPECT_EQ(wholeImage(scene, 0, kLavapipe).tileRows, kDefaultTilePixels / 4096);
+    // A budget beyond the image is one tile of the whole height.
+    EXPECT_EQ(wholeImage(sceneOfSize(100, 10), 1u << 28, kLavapipe).tileCount, 1u);
+    EXPECT_EQ(wholeImage(sceneOfSize(100, 10), 1u << 28, kLavapipe).tileRows, 10u);
+}
+
+TEST(BufferPlan, TilesFollowTheRenderedWindowNotTheImage) {
+    BufferPlan plan = planBuffers(sceneOfSize(4096, 2304), 1000, 50, 20000, kLavapipe);
+    EXPECT_EQ(plan.tileRows, 20u);
+    EXPECT_EQ(plan.tileCount, 3u);
+    EXPECT_EQ(bufferAt(plan, RT_BINDING_OUTPUT).bytes, 20u * 1000 * 16);
+}
+
+TEST(BufferPlan, EveryPerTileBindingFitsTheStorageRange) {
+    // 1024 px rows: 16 KiB of colour and 32 KiB of AOVs each; a 1 MiB range
+    // holds 64 colour rows but only 32 AOV rows.
+    const DeviceLimits tiny = limitsOf(kMiB);
+    EXPECT_EQ(wholeImage(sceneOfSize(1024, 1024), 1u << 28, tiny).tileRows, 64u);
+    BufferPlan aovs = wholeImage(sceneOfSize(1024, 1024, true), 1u << 28, tiny);
+    EXPECT_EQ(aovs.tileRows, 32u);
+    EXPECT_EQ(bufferAt(aovs, RT_BINDING_AOVS).bytes, kMiB);
+    for (const PlannedBuffer& b : aovs.buffers) EXPECT_LE(b.bytes, kMiB) << b.name;
+    EXPECT_FALSE(aovs.problem) << *aovs.problem;
+}
+
+TEST(BufferPlan, TheIssuesAovRenderFitsLavapipesRange) {
+    // --tile-pixels 268435456 --aov depth at 4096x2304 once bound a 256 MiB AOV
+    // buffer on a 128 MiB range: 4096 px * 32 B = 128 KiB per row, 1024 rows.
+    BufferPlan plan = wholeImage(sceneOfSize(4096, 2304, true), 1u << 28, kLavapipe);
+    EXPECT_EQ(plan.tileRows, 1024u);
+    EXPECT_EQ(plan.tileCount, 3u);
+    EXPECT_EQ(bufferAt(plan, RT_BINDING_AOVS).bytes, 128 * kMiB);
+    EXPECT_EQ(bufferAt(plan, RT_BINDING_OUTPUT).bytes, 64 * kMiB);
+}
+
+TEST(BufferPlan, TheAllocationLimitBoundsTilesToo) {
+    BufferPlan plan = wholeImage(sceneOfSize(1024, 1024, true), 1u << 28, limitsOf(1ull << 30, kMiB / 2));
+    EXPECT_EQ(plan.tileRows, 16u);  // 512 KiB / 32 KiB per AOV row
+}
+
+TEST(BufferPlan, ASceneArrayBeyondTheRangeIsRefusedNamingArraySizeAndLimit) {
+    GpuScene scene = sceneOfSize(64, 48);
+    scene.triangles.resize(16);  // 16 * 64 B = 1024 B: exactly the range
+    EXPECT_FALSE(wholeImage(scene, 0, limitsOf(1024)).problem);
+    scene.triangles.resize(17);
+    BufferPlan plan = wholeImage(scene, 0, limitsOf(1024));
+    ASSERT_TRUE(plan.problem);
+    EXPECT_TRUE(mentions(plan.problem, "scene array triangles (17 x 64 B) needs 0.00 MiB (1088 bytes)")) << *plan.problem;
+    EXPECT_TRUE(mentions(plan.problem, "maxStorageBufferRange is 0.00 MiB (1024 bytes), room for 16 triangles"))
+        << *plan.problem;
+}
+
+TEST(BufferPlan, TheAllocationLimitIsNamedWhenItIsTheSmallerOne) {
+    GpuScene scene = sceneOfSize(64, 48);
+    scene.bvhNodes.resize(100);  // 4800 B
+    BufferPlan plan = wholeImage(scene, 0, limitsOf(1ull << 20, 4096));
+    EXPECT_TRUE(mentions(plan.problem, "scene array BVH nodes (100 x 48 B) needs")) << plan.problem.value_or("no problem");
+    EXPECT_TRUE(mentions(plan.problem, "maxMemoryAllocationSize is 0.00 MiB (4096 bytes)")) << *plan.problem;
+}
+
+TEST(BufferPlan, TheFrameIsCheckedAgainstTheUniformRange) {
+    DeviceLimits limits = kLavapipe;
+    limits.maxUniformBufferRange = 64;
+    BufferPlan plan = wholeImage(sceneOfSize(64, 48), 0, limits);
+    EXPECT_TRUE(mentions(plan.problem, "scene array frame parameters (1 x 144 B) needs")) << plan.problem.value_or("no problem");
+    EXPECT_TRUE(mentions(plan.problem, "maxUniformBufferRange is")) << *plan.problem;
+}
+
+TEST(BufferPlan, ARowWiderThanTheRangeIsRefused) {
+    BufferPlan plan = wholeImage(sceneOfSize(100, 10), 0, limitsOf(1000));
+    EXPECT_TRUE(mentions(plan.problem, "one row of 100 pixels needs 0.00 MiB (1600 bytes) of tile output"))
+        << plan.problem.value_or("no problem");
+    BufferPlan aovs = wholeImage(sceneOfSize(50, 10, true), 0, limitsOf(1000));
+    EXPECT_TRUE(mentions(aovs.problem, "one row of 50 pixels needs 0.00 MiB (1600 bytes) of tile AOVs"))
+        << aovs.problem.value_or("no problem");
+}
+
+TEST(BufferPlan, AllBuffersMustFitTheHostVisibleHeap) {
+    // 64 rows of 1024 px: 1 MiB of colour per tile, two in flight.
+    GpuScene scene = sceneOfSize(1024, 1024);
+    BufferPlan plan = wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 2 * kMiB));
+    EXPECT_EQ(plan.tileBytes, 2 * (kMiB + sizeof(gpu::RayCounters) + 16));
+    EXPECT_TRUE(mentions(plan.problem, "largest host-visible heap has 2.00 MiB")) << plan.problem.value_or("no problem");
+    EXPECT_FALSE(wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 3 * kMiB)).problem);
+}
+
+TEST(BufferPlan, UnlimitedDeviceBoundsEveryDevicesPlan) {
+    GpuScene scene = sceneOfSize(4096, 2304, true);
+    BufferPlan unlimited = wholeImage(scene, 1u << 28, kUnlimitedDevice);
+    BufferPlan lavapipe = wholeImage(scene, 1u << 28, kLavapipe);
+    EXPECT_EQ(unlimited.tileRows, 2304u);
+    EXPECT_GE(unlimited.deviceBytes(), lavapipe.deviceBytes());
+    EXPECT_FALSE(unlimited.problem);
+}
+
+}  // namespace
+}  // namespace rt
