@@ -4,9 +4,14 @@ add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/buffer_plan.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
+# Temporary files a signal handler can unlink; the image writer registers its own.
+add_library(rt_temp_files STATIC cli/temp_files.cpp)
+target_include_directories(rt_temp_files PUBLIC cli)
+target_link_libraries(rt_temp_files PRIVATE rt_warnings)
+
 add_library(rt_image STATIC image/image.cpp image/aov_files.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PRIVATE PkgConfig::OIIO rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_temp_files PRIVATE PkgConfig::OIIO rt_warnings)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp)
 target_include_directories(rt_vk PUBLIC vk)

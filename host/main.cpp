@@ -1,6 +1,7 @@
 // raytrace: the command line. Exit codes: 0 success, 2 for every problem found
 // before rendering starts (usage, scene, output path), 1 for failures during
-// or after rendering (device, memory, write), 130 when interrupted.
+// or after rendering (device, memory, write), 128 + the signal when stopped by
+// SIGHUP (129), SIGINT (130) or SIGTERM (143).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -10,6 +11,8 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -26,21 +29,37 @@
 #include "renderer.h"
 #include "scene_info.h"
 #include "scene_loader.h"
+#include "temp_files.h"
 
 namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
-constexpr int kExitInterrupted = 130;
 constexpr const char* kVersion = "raytrace 0.1.0";
 
 std::atomic<bool> gCancel{false};
-// The first signal asks for a clean stop between tiles; restoring the default
-// action lets a second Ctrl-C end a process that is stuck inside a tile.
-extern "C" void onInterrupt(int signal) {
-    gCancel = true;
-    std::signal(signal, SIG_DFL);
+std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
+
+// The first stop signal asks for a clean stop between tiles; the render then
+// ends with exit 128 + that signal. A second one ends the process at once
+// (stuck in a tile, or writing), removing the temporary files it created, with
+// 128 + the second signal. Async-signal-safe calls only: unlink and _exit.
+extern "C" void onStopSignal(int signal) {
+    int none = 0;
+    if (gStopSignal.compare_exchange_strong(none, signal)) {
+        gCancel = true;
+        return;
+    }
+    rt::unlinkTempFiles();
+    _exit(128 + signal);
+}
+
+void installStopSignalHandlers() {
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    for (int signal : {SIGHUP, SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
 }
 
 using Clock = std::chrono::steady_clock;
@@ -124,10 +143,9 @@ int runRender(const RenderArgs& a) {
     rt::RenderReport report;
     report.sceneFile = sceneName(a.scene);
     report.outputFile = a.output;
-    // Installed first, so an interrupt during loading or device start-up also
-    // ends with exit 130 at the first tile instead of killing the process.
-    std::signal(SIGINT, onInterrupt);
-    std::signal(SIGTERM, onInterrupt);
+    // Installed first, so a signal during loading or device start-up also ends
+    // cleanly at the first tile instead of killing the process.
+    installStopSignalHandlers();
     const rt::AovSelection aovs = rt::aovSelection(a.aovs);
 
     // 1. Everything that can be checked before rendering: output path, scene, window, device name.
@@ -211,7 +229,7 @@ int runRender(const RenderArgs& a) {
     } catch (const rt::vk::RenderCancelled&) {
         rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);
-        return fail(kExitInterrupted, "interrupted; no image written");
+        return fail(128 + gStopSignal.load(), "interrupted; no image written");
     } catch (const std::exception& e) {
         rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);

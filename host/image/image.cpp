@@ -12,6 +12,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "temp_files.h"
+
 namespace rt {
 namespace {
 
@@ -200,6 +202,7 @@ std::string writeTemporary(const ImageFile& file, const std::filesystem::path& t
 void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options) {
     namespace fs = std::filesystem;
     std::vector<fs::path> temps;
+    std::vector<TempFileRegistration> registered;  // what a second Ctrl-C unlinks (temp_files.h)
     auto fail = [&](const fs::path& path, const std::string& why) {
         std::error_code ec;
         for (const fs::path& t : temps) fs::remove(t, ec);
@@ -208,6 +211,7 @@ void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& op
     for (const ImageFile& file : files) {
         if (!isSupportedOutputExtension(file.path)) fail(file.path, "unsupported output extension");
         temps.push_back(temporaryPath(file.path));
+        registered.emplace_back(temps.back().c_str());
         std::string error = writeTemporary(file, temps.back(), options);
         if (!error.empty()) fail(file.path, error);
     }

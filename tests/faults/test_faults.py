@@ -248,10 +248,62 @@ class Interrupt(unittest.TestCase):
             self.assertEqual(os.listdir(out), [], "an output or temporary file was left behind")
 
 
+class StopSignals(unittest.TestCase):
+    def test_each_signal_exits_128_plus_its_number_and_leaves_nothing(self):
+        showcase = os.path.join(REPO_SCENES, "showcase.json")
+        for signum, code in ((signal.SIGHUP, 129), (signal.SIGINT, 130), (signal.SIGTERM, 143)):
+            self.assertEqual(code, 128 + signum)
+            with self.subTest(signal=signum.name), tempfile.TemporaryDirectory() as out:
+                process = start_render([showcase, "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"],
+                                       signum)
+                self.assertIsNone(process.poll(), "the render finished before it could be stopped")
+                process.send_signal(signum)
+                stderr = finish(process, 60)
+                self.assertEqual(process.returncode, code, stderr)
+                self.assertIn("error: interrupted; no image written", stderr)
+                self.assertEqual(os.listdir(out), [])
+
+    def test_second_signal_ends_a_long_tile_at_once(self):
+        with tempfile.TemporaryDirectory() as out:
+            # One tile of 16 M pixels: the first signal waits for it, for minutes.
+            process = start_render([os.path.join(REPO_SCENES, "showcase.json"), "-o", os.path.join(out, "x.exr"),
+                                    *LONG, "--tile-pixels", str(1 << 28)])
+            time.sleep(SETTLE_SECONDS)
+            process.send_signal(signal.SIGINT)
+            time.sleep(1.0)
+            self.assertIsNone(process.poll(), "the first signal must let the tile finish, not kill the process")
+            sent = time.monotonic()
+            process.send_signal(signal.SIGTERM)
+            stderr = finish(process, 10)
+            latency = time.monotonic() - sent
+            # Exited (not killed by the signal: that would be -15) with 128 + SIGTERM.
+            self.assertEqual(process.returncode, 143, stderr)
+            self.assertLess(latency, 2.0, f"took {latency:.2f} s to stop")
+            self.assertEqual(os.listdir(out), [])
+
+    def test_second_signal_while_writing_removes_the_temporary_file(self):
+        with tempfile.TemporaryDirectory() as out:
+            image = os.path.join(out, "big.exr")
+            # 4096x2304 RGBA + depth float32, zip-compressed: seconds of writing.
+            process = start_render([os.path.join(SCENES, "one_sphere_big.json"), "-o", image, "--aov", "depth"])
+            temporary = []
+            deadline = time.monotonic() + 300
+            while not temporary and process.poll() is None and time.monotonic() < deadline:
+                temporary = [n for n in os.listdir(out) if n.startswith(".big.tmp")]
+                time.sleep(0.005)
+            self.assertTrue(temporary, "no temporary file appeared")
+            process.send_signal(signal.SIGINT)
+            time.sleep(0.05)
+            process.send_signal(signal.SIGINT)
+            stderr = finish(process, 10)
+            self.assertEqual(process.returncode, 130, stderr)
+            self.assertEqual(os.listdir(out), [], "the temporary file or a partial image was left behind")
+
+
 if __name__ == "__main__":
     RAYTRACE, SCENES, REPO_SCENES, name = sys.argv[1:5]
     case = {"big_image": BigImageInTiles, "reproducible": Reproducible, "memory_preflight": MemoryPreflight,
-            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt,
+            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt, "stop_signals": StopSignals,
             "aov_tiles_within_range": AovTilesWithinRange, "scene_array_beyond_range": SceneArrayBeyondRange}[name]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
     sys.exit(0 if result.wasSuccessful() else 1)

@@ -1,0 +1,63 @@
+#include "temp_files.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+
+namespace rt {
+namespace {
+
+// A slot is claimed (Free -> Writing) by one thread, filled, then published
+// (Ready); the handler reads only Ready slots, so it never sees half a path.
+enum SlotState : int { Free, Writing, Ready };
+
+struct Slot {
+    std::atomic<int> state{Free};
+    char path[kMaxTempPathBytes];
+};
+static_assert(std::atomic<int>::is_always_lock_free, "signal handlers may only touch lock-free atomics");
+
+Slot gSlots[kMaxTempFiles];
+
+int claimSlot(const char* path) {
+    size_t length = std::strlen(path);
+    if (length >= kMaxTempPathBytes) return -1;
+    for (size_t i = 0; i < kMaxTempFiles; ++i) {
+        int expected = Free;
+        if (!gSlots[i].state.compare_exchange_strong(expected, Writing)) continue;
+        std::memcpy(gSlots[i].path, path, length + 1);
+        gSlots[i].state.store(Ready);
+        return int(i);
+    }
+    return -1;
+}
+
+void releaseSlot(int slot) {
+    if (slot >= 0) gSlots[slot].state.store(Free);
+}
+
+}  // namespace
+
+bool registerTempFile(const char* path) { return claimSlot(path) >= 0; }
+
+void unregisterTempFile(const char* path) {
+    for (Slot& s : gSlots) {
+        int expected = Ready;
+        if (s.state.load() == Ready && std::strcmp(s.path, path) == 0 && s.state.compare_exchange_strong(expected, Free))
+            return;
+    }
+}
+
+void unlinkTempFiles() {
+    for (Slot& s : gSlots)
+        if (s.state.load() == Ready) ::unlink(s.path);
+}
+
+TempFileRegistration::TempFileRegistration(const char* path) : slot_(claimSlot(path)) {}
+TempFileRegistration::~TempFileRegistration() { releaseSlot(slot_); }
+TempFileRegistration::TempFileRegistration(TempFileRegistration&& other) noexcept : slot_(other.slot_) {
+    other.slot_ = -1;
+}
+
+}  // namespace rt

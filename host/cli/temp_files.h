@@ -1,0 +1,37 @@
+// Temporary files this process has created and not yet renamed or removed,
+// kept where a signal handler can reach them: a fixed-size static table of C
+// strings, so that a second Ctrl-C, which ends the process at once, can still
+// unlink them (unlink is async-signal-safe; new, std::string and locks are not).
+#pragma once
+
+#include <cstddef>
+
+namespace rt {
+
+constexpr size_t kMaxTempFiles = 16;      // files one render writes at once: colour + AOV sidecars, stats
+constexpr size_t kMaxTempPathBytes = 4096;  // PATH_MAX, terminating NUL included
+
+// Register a path before creating the file and unregister it after the file
+// was renamed into place or removed. False when the table is full or the path
+// too long: the file is then not removed by a signal.
+bool registerTempFile(const char* path);
+void unregisterTempFile(const char* path);
+
+// Unlinks every registered file. Async-signal-safe.
+void unlinkTempFiles();
+
+// Registered for its lifetime; a writer keeps one beside each temporary file.
+class TempFileRegistration {
+public:
+    explicit TempFileRegistration(const char* path);
+    ~TempFileRegistration();
+    TempFileRegistration(TempFileRegistration&& other) noexcept;
+    TempFileRegistration(const TempFileRegistration&) = delete;
+    TempFileRegistration& operator=(const TempFileRegistration&) = delete;
+    TempFileRegistration& operator=(TempFileRegistration&&) = delete;
+
+private:
+    int slot_ = -1;
+};
+
+}  // namespace rt
