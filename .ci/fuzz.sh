@@ -1,8 +1,9 @@
 #!/bin/sh
-# Bounded libFuzzer run over the scene loader (bytes -> parseScene ->
-# packScene). Fails on any crash, sanitizer report, leak or timeout.
+# Bounded libFuzzer runs over the scene loader (bytes -> parseScene ->
+# packScene) and the OBJ mesh loader (bytes -> appendObjMesh -> packScene).
+# Fails on any crash, sanitizer report, leak or timeout of this run.
 # Needs: apt-get install -y clang-14 libfuzzer-14-dev libclang-rt-14-dev
-# Env: FUZZ_SECONDS (default 60), BUILD_DIR (default build-fuzz).
+# Env: FUZZ_SECONDS per target (default 60), BUILD_DIR (default build-fuzz).
 set -eu
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-fuzz}
@@ -10,19 +11,47 @@ seconds=${FUZZ_SECONDS:-60}
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DRT_FUZZ=ON -DRT_BUILD_TESTS=ON
-ninja -C "$build" -j2 scene_fuzzer
+ninja -C "$build" -j2 scene_fuzzer obj_fuzzer
 
-# libFuzzer writes new inputs into the first corpus directory: keep the seeds
-# in the tree read-only by copying them into a scratch corpus.
-corpus="$build/fuzz-corpus"
-mkdir -p "$corpus"
-cp scenes/*.json tests/scene/corpus/good/*.json tests/scene/corpus/bad/*.json tests/robustness/scenes/*.json "$corpus/"
+# Small consistent pieces of a large OBJ: its first 300 vertices and normals
+# and the faces that use only those (libFuzzer would cut the whole file at
+# -max_len, before any face).
+obj_head() {
+  awk -v n=300 '
+    /^v /  { if (++v <= n) print; next }
+    /^vn / { if (++vn <= n) print; next }
+    /^f /  { ok = 1
+             for (i = 2; i <= NF; i++) { split($i, idx, "/"); if (idx[1] > n || idx[3] > n) ok = 0 }
+             if (ok) print; next }
+    { print }' "$1"
+}
 
-"$build/tests/fuzz/scene_fuzzer" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
-  -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/" 2>&1 | tee "$build/fuzz.log"
-# tee hides the fuzzer's exit status from `set -e`; a crash leaves an artifact.
-if ls "$build"/crash-* "$build"/leak-* "$build"/timeout-* "$build"/oom-* >/dev/null 2>&1; then
-  echo "fuzz.sh: the fuzzer found a failing input (see $build/)" >&2
-  exit 1
-fi
-grep -E "stat::number_of_executed_units" "$build/fuzz.log"
+# fuzz NAME SEED_FILES...: libFuzzer writes new inputs into the first corpus
+# directory, so the seeds in the tree stay read-only in a scratch copy.
+fuzz() {
+  name=$1
+  shift
+  corpus="$build/fuzz-corpus/$name"
+  artifacts="$build/fuzz-artifacts/$name"
+  mkdir -p "$corpus"
+  # Only this run's findings count: a crash kept from an earlier run would fail every later one.
+  rm -rf "$artifacts"
+  mkdir -p "$artifacts"
+  cp "$@" "$corpus/"
+  "$build/tests/fuzz/${name}_fuzzer" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" 2>&1 | tee "$build/fuzz-$name.log"
+  # tee hides the fuzzer's exit status from `set -e`; a failure leaves an artifact.
+  if ls "$artifacts"/crash-* "$artifacts"/leak-* "$artifacts"/timeout-* "$artifacts"/oom-* >/dev/null 2>&1; then
+    echo "fuzz.sh: the $name fuzzer found a failing input (see $artifacts/)" >&2
+    exit 1
+  fi
+  grep -E "stat::number_of_executed_units" "$build/fuzz-$name.log"
+}
+
+fuzz scene scenes/*.json tests/scene/corpus/good/*.json tests/scene/corpus/bad/*.json tests/robustness/scenes/*.json
+
+mkdir -p "$build/obj-seeds"
+for obj in scenes/models/*.obj scenes/stress/*.obj; do
+  obj_head "$obj" > "$build/obj-seeds/head-$(basename "$obj")"
+done
+fuzz obj scenes/models/*.obj scenes/stress/*.obj tests/fuzz/obj_corpus/*.obj "$build"/obj-seeds/*.obj

@@ -15,3 +15,7 @@ foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt 
 endforeach()
 # Timing-sensitive: it must not share the two cores with another render.
 set_tests_properties(faults.interrupt PROPERTIES RUN_SERIAL TRUE)
+
+# The CI scripts' package installs, as root and as a sudo user, with fake apt-get and sudo.
+add_test(NAME faults.install_packages
+  COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_install_packages.py" "${PROJECT_SOURCE_DIR}")

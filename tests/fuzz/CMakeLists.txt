@@ -1,8 +1,11 @@
-# The scene-loader fuzz target. With RT_FUZZ (clang) it links libFuzzer's
-# main for .ci/fuzz.sh; in every build it is also linked with a replay main
-# and run over the seed corpus as an ordinary test.
+# The fuzz targets: the scene loader (JSON) and the OBJ mesh loader. With
+# RT_FUZZ (clang) each links libFuzzer's main for .ci/fuzz.sh; in every build
+# each is also linked with a replay main and run over its seed corpus as an
+# ordinary test.
 add_library(rt_scene_fuzz_target STATIC scene_fuzz_target.cpp)
 target_link_libraries(rt_scene_fuzz_target PUBLIC rt_gpu rt_scene PRIVATE rt_warnings)
+add_library(rt_obj_fuzz_target STATIC obj_fuzz_target.cpp)
+target_link_libraries(rt_obj_fuzz_target PUBLIC rt_gpu rt_scene PRIVATE rt_warnings)
 
 add_executable(scene_fuzz_replay replay_main.cpp)
 target_link_libraries(scene_fuzz_replay PRIVATE rt_scene_fuzz_target rt_warnings)
@@ -10,8 +13,17 @@ add_test(NAME fuzz.seed_corpus_replay
   COMMAND scene_fuzz_replay "${PROJECT_SOURCE_DIR}/scenes" "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good"
           "${PROJECT_SOURCE_DIR}/tests/scene/corpus/bad" "${PROJECT_SOURCE_DIR}/tests/robustness/scenes")
 
+add_executable(obj_fuzz_replay replay_main.cpp)
+target_link_libraries(obj_fuzz_replay PRIVATE rt_obj_fuzz_target rt_warnings)
+add_test(NAME fuzz.obj_seed_corpus_replay
+  COMMAND obj_fuzz_replay "${PROJECT_SOURCE_DIR}/scenes/models/torus_knot.obj"
+          "${PROJECT_SOURCE_DIR}/scenes/stress/uv_sphere.obj" "${CMAKE_CURRENT_SOURCE_DIR}/obj_corpus")
+
 if(RT_FUZZ)
   add_executable(scene_fuzzer scene_fuzz_target.cpp)
   target_link_libraries(scene_fuzzer PRIVATE rt_gpu rt_scene rt_warnings)
   target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)
+  add_executable(obj_fuzzer obj_fuzz_target.cpp)
+  target_link_libraries(obj_fuzzer PRIVATE rt_gpu rt_scene rt_warnings)
+  target_link_options(obj_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()
