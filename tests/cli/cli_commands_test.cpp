@@ -1,5 +1,8 @@
 // The CLI's conveniences through the real binary: scenes on stdin, validate,
 // info, devices and device choice, progress output and --quiet.
+#include <algorithm>
+#include <cctype>
+
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
@@ -69,24 +72,33 @@ TEST(CliCommands, InfoCountsPrimitivesAndBoundsTheGeometry) {
         EXPECT_NE(r.out.find(line), std::string::npos) << "missing " << line << " in\n" << r.out;
 }
 
-TEST(CliCommands, DevicesListsLavapipeWithTypeDriverVersionAndUsability) {
+TEST(CliCommands, DevicesListsEachDeviceWithTypeDriverVersionAndUsability) {
     TempDir dir;
     CliResult r = runRaytrace({"devices"}, dir.path);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    for (const char* text : {"llvmpipe", "type:    CPU", "driver:", "vulkan:  1.", "usable:  yes"})
+    const ListedDevice& device = defaultDevice();
+    EXPECT_NE(r.out.find(device.index + ": " + device.name + "\n"), std::string::npos) << r.out;
+    const std::vector<std::string> types = {"CPU", "discrete GPU", "integrated GPU", "virtual GPU", "other"};
+    EXPECT_NE(std::find(types.begin(), types.end(), device.type), types.end()) << device.type;
+    for (const char* text : {"driver:", "vulkan:  1.", "usable:  yes"})
         EXPECT_NE(r.out.find(text), std::string::npos) << "missing " << text << " in\n" << r.out;
 }
 
 TEST(CliCommands, DeviceByIndexNameAndEnvironment) {
     TempDir dir;
     writeText(dir.path / "scene.json", kSmallScene);
-    for (const char* pref : {"0", "llvmpipe", "LLVMPIPE"}) {
+    const ListedDevice& device = defaultDevice();
+    std::string upper = device.name;
+    std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+    for (const std::string& pref : {device.index, device.name, upper}) {
         CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--device", pref}, dir.path);
         EXPECT_EQ(r.exitCode, 0) << pref << ": " << r.err;
-        EXPECT_NE(r.err.find("on llvmpipe"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("on " + device.name), std::string::npos) << r.err;
     }
-    CliResult env = runRaytrace({"render", "scene.json", "-o", "env.png"}, dir.path, "RAYTRACE_DEVICE=llvmpipe");
+    CliResult env = runRaytrace({"render", "scene.json", "-o", "env.png"}, dir.path,
+                                "RAYTRACE_DEVICE=" + shellQuote(device.name));
     EXPECT_EQ(env.exitCode, 0) << env.err;
+    EXPECT_NE(env.err.find("on " + device.name), std::string::npos) << env.err;
 }
 
 TEST(CliCommands, UnmatchedDeviceIsAUsageErrorNamingTheDevices) {
@@ -98,7 +110,7 @@ TEST(CliCommands, UnmatchedDeviceIsAUsageErrorNamingTheDevices) {
         CliResult r = runRaytrace(args, dir.path, prefix);
         EXPECT_EQ(r.exitCode, 2) << r.err;
         EXPECT_EQ(r.err.rfind("error: no device matches \"no-such-gpu\"", 0), 0u) << r.err;
-        EXPECT_NE(r.err.find("llvmpipe"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find(defaultDevice().name), std::string::npos) << r.err;
         EXPECT_FALSE(std::filesystem::exists(dir.path / "out.png"));
     }
     CliResult index = runRaytrace({"render", "scene.json", "-o", "out.png", "--device", "7"}, dir.path);
@@ -127,9 +139,13 @@ TEST(CliCommands, NotATerminalGetsNoProgressBarOnlyTheSummary) {
 TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
     TempDir dir;
     // script(1) gives the command a pseudo-terminal; its transcript is our stdout.
-    // Pinned to lavapipe, where this render takes well over the 0.5 s threshold.
-    std::string command = shellWords({raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
-                                      "-o", "out.png", "--device", "llvmpipe"});
+    // The render must take well over the 0.5 s threshold: the showcase at 1080p
+    // does on a CPU device; a GPU gets 4K at 64 bounces, one row per dispatch.
+    std::vector<std::string> words = {raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
+                                      "-o", "out.png", "--device", defaultDevice().index};
+    if (defaultDevice().type != "CPU")
+        words.insert(words.end(), {"--width", "3840", "--height", "2160", "--max-depth", "64", "--tile-pixels", "3840"});
+    std::string command = shellWords(words);
     CliResult r = runShell("script -qec " + shellQuote(command) + " /dev/null", dir.path);
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("\r["), std::string::npos) << r.out;

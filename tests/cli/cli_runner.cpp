@@ -1,5 +1,6 @@
 #include "cli_runner.h"
 
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -24,6 +25,25 @@ std::string readAll(const std::filesystem::path& path) {
 
 std::filesystem::path raytraceBinary() { return RT_CLI_BINARY; }
 std::filesystem::path scenesDir() { return RT_SCENES_DIR; }
+
+const ListedDevice& defaultDevice() {
+    static const ListedDevice chosen = [] {
+        CliResult r = runRaytrace({"devices"}, std::filesystem::temp_directory_path());
+        std::istringstream lines(r.out);
+        ListedDevice current;
+        for (std::string line; std::getline(lines, line);) {
+            size_t colon = line.find(": ");
+            if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && colon != std::string::npos)
+                current = {line.substr(0, colon), line.substr(colon + 2), ""};
+            else if (line.rfind("   type:", 0) == 0)
+                current.type = line.substr(line.find_first_not_of(' ', 8));
+            else if (line.rfind("   usable:", 0) == 0 && line.find("(default)") != std::string::npos)
+                return current;
+        }
+        throw std::runtime_error("`raytrace devices` marks no device as the default:\n" + r.out + r.err);
+    }();
+    return chosen;
+}
 
 std::string shellQuote(const std::string& arg) {
     std::string quoted = "'";

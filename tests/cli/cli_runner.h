@@ -27,6 +27,13 @@ CliResult runShell(const std::string& command, const std::filesystem::path& dir)
 CliResult runRaytrace(const std::vector<std::string>& args, const std::filesystem::path& dir,
                       const std::string& prefix = "", const std::filesystem::path& stdinFile = {});
 
+// The device `raytrace render` picks on this machine: the one `raytrace
+// devices` marks "(default)", so tests need not assume lavapipe.
+struct ListedDevice {
+    std::string index, name, type;  // as listed: "0", "llvmpipe (LLVM 15.0.6, 256 bits)", "CPU"
+};
+const ListedDevice& defaultDevice();
+
 std::filesystem::path raytraceBinary();
 std::filesystem::path scenesDir();
 

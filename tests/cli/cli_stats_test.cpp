@@ -94,7 +94,8 @@ TEST(CliStats, TextReportNamesSizeDeviceSpecializationRaysAndPhases) {
     CliResult r = runRaytrace({"render", "scene.json", "-o", "out.png", "--quiet", "--stats"}, dir.path);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("40x30"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("llvmpipe"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("device         " + defaultDevice().name + " (" + defaultDevice().type + ", "), std::string::npos)
+        << r.out;
     EXPECT_NE(r.out.find("spheres=1"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("primary 1200, shadow 1200, reflection 0, total 2400"), std::string::npos) << r.out;
     for (const char* phase : {"load", "pipeline", "render", "readback", "write"})
