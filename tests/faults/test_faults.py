@@ -61,9 +61,11 @@ class BigImageInTiles(unittest.TestCase):
 
 
 def vulkaninfo_storage_ranges():
-    """maxStorageBufferRange of each device, in vulkaninfo's order (the loader's, as `raytrace devices`)."""
+    """(deviceName, maxStorageBufferRange) of each device, in the loader's order (as `raytrace devices`)."""
     text = subprocess.run(["vulkaninfo"], capture_output=True, text=True, timeout=120).stdout
-    return [int(v) for v in re.findall(r"maxStorageBufferRange\s*=\s*(\d+)", text)]
+    names = re.findall(r"deviceName\s*=\s*(.*)", text)
+    ranges = [int(v) for v in re.findall(r"maxStorageBufferRange\s*=\s*(\d+)", text)]
+    return list(zip(names, ranges))
 
 
 class AovTilesWithinRange(unittest.TestCase):
@@ -81,17 +83,17 @@ class AovTilesWithinRange(unittest.TestCase):
                 facts = json.load(f)
             rows = facts["tile_rows"]
             self.assertEqual(facts["tiles"], math.ceil(2304 / rows))
-            range_bytes = vulkaninfo_storage_ranges()[0] if "llvmpipe" in facts["device"] else None
-            if range_bytes is not None:
-                self.assertLessEqual(rows * 4096 * 16 * 2, range_bytes)
+            range_bytes = dict(vulkaninfo_storage_ranges())[facts["device"]]
+            self.assertLessEqual(rows * 4096 * 16 * 2, range_bytes, "the AOV tile (2 vec4 per pixel) exceeds the range")
             # Depth of the sphere's nearest point: the eye is 5 from the centre, radius 1.
             self.assertAlmostEqual(exr_probe.pixel(image, 2048, 1152)[3], 4.0, delta=1e-3)
 
 
 class SceneArrayBeyondRange(unittest.TestCase):
     def test_refused_before_rendering_naming_array_size_and_limit(self):
-        ranges = vulkaninfo_storage_ranges()
+        ranges = [r for _, r in vulkaninfo_storage_ranges()]
         self.assertTrue(ranges, "vulkaninfo lists no device")
+        # The device with the smallest range needs the smallest scene (lavapipe: 2 M triangles).
         device = min(range(len(ranges)), key=lambda i: ranges[i])
         limit = ranges[device]
         self.assertLessEqual(limit, 1 << 29, "no device with a storage range small enough to exceed here")

@@ -24,6 +24,6 @@ target_link_libraries(test_stability PRIVATE rt_gpu_test_env rt_stability_shader
 target_compile_definitions(test_stability PRIVATE
   RT_STABILITY_DEFAULT_CSV="${CMAKE_CURRENT_BINARY_DIR}/stability.csv")
 add_test(NAME stability_ci_sweep COMMAND test_stability)
-# Run alone: it failed twice in ~10 parallel full-suite runs (never in 12 runs
-# alone or beside one other GPU test); cause not found, see the closing note.
+# Run alone: it failed twice in ~10 parallel full-suite runs and not in 60
+# runs beside other GPU test binaries; cause not found (docs/testing.md).
 set_tests_properties(stability_ci_sweep PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
