@@ -64,6 +64,8 @@ BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOpt
 
 // Renders options.region (default: the whole image). When the scene was packed
 // with writeAovs, `aovs` (if given) receives the region's AOVs as well.
+// Throws std::runtime_error with the plan's problem when the device cannot
+// hold its buffers (callers that refuse earlier check planRender first).
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
              AovImages* aovs = nullptr);
 
