@@ -1,15 +1,20 @@
 add_subdirectory(scene)
 
-add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp)
+add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
+
+# Temporary files a signal handler can unlink; the image writer registers its own.
+add_library(rt_temp_files STATIC cli/temp_files.cpp)
+target_include_directories(rt_temp_files PUBLIC cli)
+target_link_libraries(rt_temp_files PRIVATE rt_warnings)
 
 # Image files without OpenImageIO: channels, sRGB, PNG through libpng, the
 # checked all-or-none writer and the loader of the encoder module below.
 add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/encode_png.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_temp_files PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
 
 # The encoder for every other format, the only code linked to OpenImageIO: a
 # module loaded with dlopen when a render writes such a file, so that nothing

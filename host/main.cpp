@@ -1,6 +1,7 @@
 // raytrace: the command line. Exit codes: 0 success, 2 for every problem found
 // before rendering starts (usage, scene, output path), 1 for failures during
-// or after rendering (device, memory, write), 130 when interrupted.
+// or after rendering (device, memory, write), 128 + the signal when stopped by
+// SIGHUP (129), SIGINT (130) or SIGTERM (143).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,6 +12,8 @@
 #include <iostream>
 #include <new>
 #include <string>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -28,21 +31,37 @@
 #include "renderer.h"
 #include "scene_info.h"
 #include "scene_loader.h"
+#include "temp_files.h"
 
 namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
-constexpr int kExitInterrupted = 130;
 constexpr const char* kVersion = "raytrace 0.1.0";
 
 std::atomic<bool> gCancel{false};
-// The first signal asks for a clean stop between tiles; restoring the default
-// action lets a second Ctrl-C end a process that is stuck inside a tile.
-extern "C" void onInterrupt(int signal) {
-    gCancel = true;
-    std::signal(signal, SIG_DFL);
+std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
+
+// The first stop signal asks for a clean stop between tiles; the render then
+// ends with exit 128 + that signal. A second one ends the process at once
+// (stuck in a tile, or writing), removing the temporary files it created, with
+// 128 + the second signal. Async-signal-safe calls only: unlink and _exit.
+extern "C" void onStopSignal(int signal) {
+    int none = 0;
+    if (gStopSignal.compare_exchange_strong(none, signal)) {
+        gCancel = true;
+        return;
+    }
+    rt::unlinkTempFiles();
+    _exit(128 + signal);
+}
+
+void installStopSignalHandlers() {
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    for (int signal : {SIGHUP, SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
 }
 
 using Clock = std::chrono::steady_clock;
@@ -126,10 +145,9 @@ int runRender(const RenderArgs& a) {
     rt::RenderReport report;
     report.sceneFile = sceneName(a.scene);
     report.outputFile = a.output;
-    // Installed first, so an interrupt during loading or device start-up also
-    // ends with exit 130 at the first tile instead of killing the process.
-    std::signal(SIGINT, onInterrupt);
-    std::signal(SIGTERM, onInterrupt);
+    // Installed first, so a signal during loading or device start-up also ends
+    // cleanly at the first tile instead of killing the process.
+    installStopSignalHandlers();
     const rt::AovSelection aovs = rt::aovSelection(a.aovs);
 
     // 1. Everything that can be checked before rendering: output path, scene, window, device name.
@@ -175,7 +193,10 @@ int runRender(const RenderArgs& a) {
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
     report.times.bvhBuild = gpuScene.bvhBuildSeconds;
-    rt::MemoryEstimate memory = rt::estimateRenderMemory(gpuScene, a.tilePixels, rt::isFloatFormat(a.output));
+    // Host memory before any device exists: no device's limits can make the plan bigger.
+    rt::BufferPlan unlimited =
+        rt::planBuffers(gpuScene, window->width(), window->height(), a.tilePixels, rt::kUnlimitedDevice);
+    rt::MemoryEstimate memory = rt::estimateRenderMemory(unlimited, rt::isFloatFormat(a.output), aovs.any());
     if (auto problem = rt::checkHostMemory(memory, rt::availableHostMemory())) return fail(kExitUsage, *problem);
 
     // 3. Device, render, write.
@@ -192,16 +213,17 @@ int runRender(const RenderArgs& a) {
         outputs.push_back(a.output);
         if (rt::needsImageModule(outputs)) imageModule = rt::loadImageModuleAsync();
         report.device = &ctx.info;
-        if (auto problem = rt::checkDeviceMemory(memory, ctx.memoryProperties)) {
-            rt::vk::destroyContext(ctx);
-            return fail(kExitUsage, *problem);
-        }
 
         rt::vk::RenderOptions options;
         options.region = *window;
         options.cancel = &gCancel;
         options.maxTilePixels = a.tilePixels;
         options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
+        // Every buffer within this device's limits, or refused before rendering.
+        if (auto problem = rt::vk::planRender(ctx, gpuScene, options).problem) {
+            rt::vk::destroyContext(ctx);
+            return fail(kExitUsage, *problem);
+        }
         rt::AovImages aovImages;
         rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
         rt::finishProgress(progress);
@@ -220,7 +242,7 @@ int runRender(const RenderArgs& a) {
     } catch (const rt::vk::RenderCancelled&) {
         rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);
-        return fail(kExitInterrupted, "interrupted; no image written");
+        return fail(128 + gStopSignal.load(), "interrupted; no image written");
     } catch (const std::exception& e) {
         rt::finishProgress(progress);
         rt::vk::destroyContext(ctx);
@@ -314,7 +336,8 @@ int main(int argc, char** argv) {
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
     render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
     render->add_option("--tile-pixels", r.tilePixels,
-                       "Most pixels per dispatch (whole rows; default 524288); smaller tiles react to Ctrl-C sooner")
+                       "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
+                           "); smaller tiles react to Ctrl-C sooner")
         ->check(CLI::Range(1u, 1u << 28));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +

@@ -1,5 +1,7 @@
 #include "atomic_write.h"
 
+#include "temp_files.h"
+
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -9,6 +11,7 @@
 #include <unistd.h>
 
 #include "image.h"
+#include "temp_files.h"
 
 namespace rt {
 namespace {
@@ -71,6 +74,10 @@ std::filesystem::path stagingPath(const std::filesystem::path& path, const char*
 
 void writeFilesAtomically(const std::vector<FileBytes>& files) {
     std::vector<Staged> staged(files.size());
+    // What a second stop signal unlinks (temp_files.h). Backups are not
+    // listed: they hold the only copy of a target already replaced.
+    std::vector<TempFileRegistration> registered;
+    registered.reserve(files.size());
     auto undo = [&] {
         for (size_t i = 0; i < files.size(); ++i) {
             Staged& s = staged[i];
@@ -85,6 +92,7 @@ void writeFilesAtomically(const std::vector<FileBytes>& files) {
     };
     for (size_t i = 0; i < files.size(); ++i) {
         staged[i].temp = stagingPath(files[i].path, "tmp");
+        registered.emplace_back(staged[i].temp.c_str());
         if (int error = writeSynced(staged[i].temp, files[i].bytes)) {
             undo();
             throwErrno(files[i].path, error);

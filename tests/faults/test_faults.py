@@ -1,6 +1,8 @@
 """Faults and limits, through the real CLI: a tiled image larger than one
-storage buffer, bit-identical output across runs, thread counts and tile
-splits, the memory preflight, a missing Vulkan driver, and Ctrl-C.
+storage buffer, AOV tiles within the device's buffer range, a scene array
+beyond it, bit-identical output across runs, thread counts and tile splits,
+the memory preflight, a missing Vulkan driver, Ctrl-C and the other stop
+signals.
 
 Usage: test_faults.py RAYTRACE SCENE_DIR REPO_SCENE_DIR TEST_NAME
 """
@@ -8,6 +10,7 @@ Usage: test_faults.py RAYTRACE SCENE_DIR REPO_SCENE_DIR TEST_NAME
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -55,6 +58,75 @@ class BigImageInTiles(unittest.TestCase):
             inside, outside = height // 2 + int(edge) - 3, height // 2 + int(edge) + 3
             self.assertNotAlmostEqual(exr_probe.pixel(image, width // 2, inside)[0], background[0], delta=1e-3)
             self.assertAlmostEqual(exr_probe.pixel(image, width // 2, outside)[0], background[0], delta=1e-7)
+
+
+def vulkaninfo_storage_ranges():
+    """(deviceName, maxStorageBufferRange) of each device, in the loader's order (as `raytrace devices`)."""
+    text = subprocess.run(["vulkaninfo"], capture_output=True, text=True, timeout=120).stdout
+    names = re.findall(r"deviceName\s*=\s*(.*)", text)
+    ranges = [int(v) for v in re.findall(r"maxStorageBufferRange\s*=\s*(\d+)", text)]
+    return list(zip(names, ranges))
+
+
+class AovTilesWithinRange(unittest.TestCase):
+    def test_largest_tile_budget_with_aovs_is_validation_clean(self):
+        # 4096 px rows of AOVs are 128 KiB; the whole 2304-row image would be
+        # 288 MiB in one AOV buffer, beyond lavapipe's 128 MiB range.
+        with tempfile.TemporaryDirectory() as out:
+            image, stats = os.path.join(out, "aov.exr"), os.path.join(out, "stats.json")
+            done = render([os.path.join(SCENES, "one_sphere_big.json"), "-o", image, "--tile-pixels", str(1 << 28),
+                           "--aov", "depth", "--stats-json", stats], env={"RAYTRACE_VALIDATION": "1"})
+            # Any validation message (VUID-VkWriteDescriptorSet-descriptorType-00333) makes this exit 1.
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertNotIn("Validation", done.stderr)
+            with open(stats, encoding="utf-8") as f:
+                facts = json.load(f)
+            rows = facts["tile_rows"]
+            self.assertEqual(facts["tiles"], math.ceil(2304 / rows))
+            range_bytes = dict(vulkaninfo_storage_ranges())[facts["device"]]
+            self.assertLessEqual(rows * 4096 * 16 * 2, range_bytes, "the AOV tile (2 vec4 per pixel) exceeds the range")
+            # Depth of the sphere's nearest point: the eye is 5 from the centre, radius 1.
+            self.assertAlmostEqual(exr_probe.pixel(image, 2048, 1152)[3], 4.0, delta=1e-3)
+
+
+class SceneArrayBeyondRange(unittest.TestCase):
+    """The scene arrays are texel buffers (host_device.h), bounded by
+    maxTexelBufferElements (lavapipe: 128 M texels, 2 GiB), not by the storage
+    range: a triangle array past the 128 MiB storage range renders, validation
+    clean. The refusal beyond a device's limits is proven on fake limits in
+    BufferPlan.ASceneArrayBeyondTheRangeIsRefusedNamingArraySizeAndLimit."""
+
+    def test_triangles_beyond_the_storage_range_render_validation_clean(self):
+        ranges = [r for _, r in vulkaninfo_storage_ranges()]
+        self.assertTrue(ranges, "vulkaninfo lists no device")
+        device = min(range(len(ranges)), key=lambda i: ranges[i])
+        limit = ranges[device]
+        self.assertLessEqual(limit, 1 << 29, "no device with a storage range small enough to exceed here")
+        triangles = limit // 64 + 1  # 64 B per packed triangle: one more than a storage buffer holds
+        with tempfile.TemporaryDirectory() as out:
+            # A strip of quads: 2 triangles per pair of vertices.
+            quads = (triangles + 1) // 2
+            with open(os.path.join(out, "strip.obj"), "w", encoding="ascii") as f:
+                f.write("".join(f"v {i} 0 0\nv {i} 1 0\n" for i in range(quads + 1)))
+                f.write("".join(f"f {2*i+1} {2*i+3} {2*i+2}\nf {2*i+2} {2*i+3} {2*i+4}\n" for i in range(quads)))
+            scene = os.path.join(out, "strip.json")
+            with open(scene, "w", encoding="ascii") as f:
+                # The strip runs along +x from the origin; the camera looks at its start.
+                json.dump({"version": 1,
+                           "camera": {"eye": [2, 0.5, -5], "look_at": [2, 0.5, 0], "up": [0, 1, 0], "fov_y_deg": 30},
+                           "render": {"width": 8, "height": 8, "background": [0, 0, 0]},
+                           "lights": [{"type": "point", "position": [2, 0.5, -5], "intensity": [1, 1, 1]}],
+                           "materials": {"m": {"kd": [1, 1, 1]}},
+                           "objects": [{"type": "mesh", "file": "strip.obj", "material": "m"}]}, f)
+            image, stats = os.path.join(out, "x.exr"), os.path.join(out, "stats.json")
+            done = render([scene, "-o", image, "--device", str(device), "--stats-json", stats],
+                          env={"RAYTRACE_VALIDATION": "1"})
+            self.assertEqual(done.returncode, 0, done.stderr)
+            with open(stats, encoding="utf-8") as f:
+                facts = json.load(f)
+            self.assertGreater(facts["buffer_bytes"]["scene"], limit)
+            # The centre pixel sees the strip, lit head-on: kd * n.l = 1 (no ambient term lights it further).
+            self.assertGreater(exr_probe.pixel(image, 4, 4)[0], 0.5)
 
 
 class Reproducible(unittest.TestCase):
@@ -123,10 +195,32 @@ class NoVulkanDriver(unittest.TestCase):
 SETTLE_SECONDS = 3.0
 
 
-def catches_sigint(pid):
+def catches(pid, signum=signal.SIGINT):
     with open(f"/proc/{pid}/status", encoding="ascii") as f:
         caught = next(line for line in f if line.startswith("SigCgt:"))
-    return int(caught.split()[1], 16) & (1 << (signal.SIGINT - 1)) != 0
+    return int(caught.split()[1], 16) & (1 << (signum - 1)) != 0
+
+
+def start_render(args, signum=signal.SIGINT):
+    """Starts a render and returns once its handler for `signum` is installed."""
+    process = subprocess.Popen([RAYTRACE, "render", *args], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not catches(process.pid, signum) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return process
+
+
+def finish(process, timeout):
+    try:
+        _, stderr = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        raise
+    return stderr
+
+
+# Long renders: 4096^2 pixels of the showcase at 64 bounces take minutes on lavapipe.
+LONG = ["--width", "4096", "--height", "4096", "--max-depth", "64"]
 
 
 class Interrupt(unittest.TestCase):
@@ -144,7 +238,7 @@ class Interrupt(unittest.TestCase):
             # follows cannot be interrupted: wait until the CLI catches SIGINT,
             # then long enough for tiles to be in flight.
             deadline = time.monotonic() + 30
-            while not catches_sigint(process.pid) and time.monotonic() < deadline:
+            while not catches(process.pid) and time.monotonic() < deadline:
                 time.sleep(0.01)
             time.sleep(SETTLE_SECONDS)
             self.assertIsNone(process.poll(), "the render finished before it could be interrupted")
@@ -163,9 +257,69 @@ class Interrupt(unittest.TestCase):
             self.assertEqual(os.listdir(out), [], "an output or temporary file was left behind")
 
 
+class StopSignals(unittest.TestCase):
+    def test_each_signal_exits_128_plus_its_number_and_leaves_nothing(self):
+        showcase = os.path.join(REPO_SCENES, "showcase.json")
+        for signum, code in ((signal.SIGHUP, 129), (signal.SIGINT, 130), (signal.SIGTERM, 143)):
+            self.assertEqual(code, 128 + signum)
+            with self.subTest(signal=signum.name), tempfile.TemporaryDirectory() as out:
+                process = start_render([showcase, "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"],
+                                       signum)
+                self.assertIsNone(process.poll(), "the render finished before it could be stopped")
+                process.send_signal(signum)
+                stderr = finish(process, 60)
+                self.assertEqual(process.returncode, code, stderr)
+                self.assertIn("error: interrupted; no image written", stderr)
+                self.assertEqual(os.listdir(out), [])
+
+    def test_second_signal_ends_a_long_tile_at_once(self):
+        with tempfile.TemporaryDirectory() as out:
+            # One tile of 16 M pixels: the first signal waits for it, for minutes.
+            process = start_render([os.path.join(REPO_SCENES, "showcase.json"), "-o", os.path.join(out, "x.exr"),
+                                    *LONG, "--tile-pixels", str(1 << 28)])
+            time.sleep(SETTLE_SECONDS)
+            process.send_signal(signal.SIGINT)
+            time.sleep(1.0)
+            self.assertIsNone(process.poll(), "the first signal must let the tile finish, not kill the process")
+            sent = time.monotonic()
+            process.send_signal(signal.SIGTERM)
+            stderr = finish(process, 10)
+            latency = time.monotonic() - sent
+            # Exited (not killed by the signal: that would be -15) with 128 + SIGTERM.
+            self.assertEqual(process.returncode, 143, stderr)
+            self.assertLess(latency, 2.0, f"took {latency:.2f} s to stop")
+            self.assertEqual(os.listdir(out), [])
+
+    def test_second_signal_while_writing_removes_the_temporary_file(self):
+        with tempfile.TemporaryDirectory() as out:
+            image = os.path.join(out, "big.exr")
+            # 4096x2304 RGBA + depth float32: encoded in memory first, then written
+            # to the temporary and synced, which takes a while for ~100 MB.
+            process = start_render([os.path.join(SCENES, "one_sphere_big.json"), "-o", image, "--aov", "depth"])
+            temporary = []
+            deadline = time.monotonic() + 300
+            while not temporary and process.poll() is None and time.monotonic() < deadline:
+                temporary = [n for n in os.listdir(out) if n.startswith(".big.tmp")]
+                time.sleep(0.005)
+            self.assertTrue(temporary, "no temporary file appeared")
+            # Both while the temporary is being written and synced (~0.15 s here):
+            # the first lets the finished render be written, the second ends the
+            # write. Two different signals: while the writer sits in fsync a
+            # second SIGINT would merge with a first one still pending.
+            process.send_signal(signal.SIGINT)
+            time.sleep(0.01)
+            process.send_signal(signal.SIGTERM)
+            stderr = finish(process, 10)
+            # 128 + whichever signal was handled second: when both are pending
+            # at once (the writer was in fsync) the kernel runs SIGTERM's handler first.
+            self.assertIn(process.returncode, (130, 143), stderr)
+            self.assertEqual(os.listdir(out), [], "the temporary file or a partial image was left behind")
+
+
 if __name__ == "__main__":
     RAYTRACE, SCENES, REPO_SCENES, name = sys.argv[1:5]
     case = {"big_image": BigImageInTiles, "reproducible": Reproducible, "memory_preflight": MemoryPreflight,
-            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt}[name]
+            "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt, "stop_signals": StopSignals,
+            "aov_tiles_within_range": AovTilesWithinRange, "scene_array_beyond_range": SceneArrayBeyondRange}[name]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
     sys.exit(0 if result.wasSuccessful() else 1)
