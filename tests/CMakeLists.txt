@@ -46,6 +46,11 @@ add_test(NAME renderer_matches_povray
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/povray_oracle_check.py -v)
 set_tests_properties(renderer_matches_povray PROPERTIES ENVIRONMENT "RT_RAYTRACE_BINARY=$<TARGET_FILE:raytrace>")
 
+# The README and docs/: relative links resolve, the README's commands run.
+add_test(NAME docs_links_and_readme_commands
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:raytrace>)
+
 # Where each numerical method fails (the accuracy issue's stability suite).
 add_subdirectory(stability)
 

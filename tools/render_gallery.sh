@@ -25,7 +25,7 @@ n=0 row=""
 for scene in scenes/*.json; do
   name=$(basename "$scene" .json)
   "$raytrace" render "$scene" -o "$out/$name.png" --width $width --height $height --quiet
-  row="$row ![$name](docs/gallery/$name.png)<br>\`scenes/$name.json\` |"
+  row="$row ![$name]($name.png)<br>\`scenes/$name.json\` |"
   n=$((n + 1))
   if [ $((n % columns)) -eq 0 ]; then echo "|$row" >>"$section"; row=""; fi
 done

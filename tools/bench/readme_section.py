@@ -2,15 +2,13 @@
 """Assemble docs/bench/README_SECTION.md from the fragments the benchmark tools wrote.
 
 Each tool writes its own markdown next to its CSV (peer.md, scaling.md, ...)
-with links relative to docs/bench/; the README lives at the repository root,
-so relative links are rewritten to start with the fragments' folder.
+with links relative to docs/bench/, where the assembled section lives too.
 
 Usage: tools/bench/readme_section.py [--out-dir docs/bench]
 """
 
 import argparse
 import os
-import re
 
 from raytrace_cli import REPO
 
@@ -39,22 +37,17 @@ oiiotool (openimageio-tools), and a built `build/raytrace` (--binary to use anot
 """
 
 
-def rebase_links(text, folder):
-    """Prefix relative markdown link targets ( ](x) and ![..](x) ) with folder/."""
-    return re.sub(r"\]\((?!https?:|/|#)([^)]+)\)", lambda m: f"]({folder}/{m.group(1)})", text)
-
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
     args = parser.parse_args()
-    folder = os.path.relpath(os.path.abspath(args.out_dir), REPO)
     parts = [INTRO]
     for name in FRAGMENTS:
         path = os.path.join(args.out_dir, name)
         if os.path.exists(path):
             with open(path, encoding="utf-8") as f:
-                parts.append(rebase_links(f.read(), folder))
+                parts.append(f.read())
         else:
             parts.append(f"({name} not generated yet.)\n")
     output = os.path.join(args.out_dir, "README_SECTION.md")

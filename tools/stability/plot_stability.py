@@ -87,7 +87,7 @@ def main():
     hostile = [r for r in rows if r["case"].startswith("hostile/")]
     bad = [f"{r['method']} {r['case']}" for r in hostile if int(r["failures"]) > 0]
     lines += ["", f"Hostile inputs: {len(hostile)} method×case checks, failing: {', '.join(bad) or 'none'}.", ""]
-    lines += [f"![{c}](docs/stability/{c})" for c in charts]
+    lines += [f"![{c}]({c})" for c in charts]
     (out_dir / "README_SECTION.md").write_text("\n".join(lines) + "\n")
 
 
