@@ -123,7 +123,8 @@ def main():
                 f"{args.rounds} interleaved rounds after {args.warmup} warm-up; GPU time is `time_s.render` "
                 "(timestamp queries). Each row is a git revision of main (plus a patch from "
                 "`tools/bench/ablation/` for the rejected attempts); images compared as float EXR with the "
-                "baseline's.\n\n")
+                "baseline's. Attempts measured once and not scripted, and what limits: "
+                "[attempts.md](attempts.md).\n\n")
         f.write("| scene | variant | GPU ms median | GPU ms min | Mrays/s | image vs baseline | what |\n")
         f.write("|---|---|---:|---:|---:|---|---|\n")
         for r in rows:
