@@ -75,15 +75,26 @@ void destroyKernel(const Context& ctx, Kernel& k) {
     k = Kernel{};
 }
 
-void bindBuffer(const Context& ctx, const Kernel& k, uint32_t set, uint32_t binding, const Buffer& buffer) {
-    VkDescriptorBufferInfo info{buffer.buffer, 0, VK_WHOLE_SIZE};
+namespace {
+
+// One descriptor of the binding's type: a buffer range or a texel-buffer view.
+void writeDescriptor(const Context& ctx, const Kernel& k, uint32_t set, uint32_t binding,
+                     const VkDescriptorBufferInfo* buffer, const VkBufferView* view) {
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = k.sets.at(set);
     write.dstBinding = binding;
     write.descriptorCount = 1;
     write.descriptorType = k.bindings.at(binding);
-    write.pBufferInfo = &info;
+    write.pBufferInfo = buffer;
+    write.pTexelBufferView = view;
     vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+}
+
+}  // namespace
+
+void bindBuffer(const Context& ctx, const Kernel& k, uint32_t set, uint32_t binding, const Buffer& buffer) {
+    VkDescriptorBufferInfo info{buffer.buffer, 0, VK_WHOLE_SIZE};
+    writeDescriptor(ctx, k, set, binding, &info, nullptr);
 }
 
 void bindTexelBuffer(const Context& ctx, Kernel& k, uint32_t set, uint32_t binding, const Buffer& buffer,
@@ -95,13 +106,7 @@ void bindTexelBuffer(const Context& ctx, Kernel& k, uint32_t set, uint32_t bindi
     VkBufferView view = VK_NULL_HANDLE;
     RT_VK_CHECK(vkCreateBufferView(ctx.device, &viewInfo, nullptr, &view));
     k.views.push_back(view);
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = k.sets.at(set);
-    write.dstBinding = binding;
-    write.descriptorCount = 1;
-    write.descriptorType = k.bindings.at(binding);
-    write.pTexelBufferView = &view;
-    vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+    writeDescriptor(ctx, k, set, binding, nullptr, &view);
 }
 
 void recordDispatch(VkCommandBuffer cmd, const Kernel& k, uint32_t set, uint32_t groupsX, uint32_t groupsY,

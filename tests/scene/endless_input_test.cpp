@@ -18,23 +18,16 @@
 
 #include "input_file.h"
 #include "scene_loader.h"
+#include "scene_test_util.h"
 
 namespace rt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::errorLoading;
 
 const fs::path kMinimalScene = fs::path(RT_SCENE_CORPUS_DIR) / "good" / "minimal.json";
 
-std::string errorLoading(const fs::path& path) {
-    try {
-        loadSceneFile(path);
-    } catch (const SceneError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "expected a SceneError loading " << path;
-    return {};
-}
 
 // Writes `chunk` to fd again and again until the reader closes its end.
 void writeForever(int fd, std::string chunk) {

@@ -8,23 +8,16 @@
 #include <gtest/gtest.h>
 
 #include "scene_loader.h"
+#include "scene_test_util.h"
 
 namespace rt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::errorLoading;
 
 const fs::path kGoodDir = fs::path(RT_SCENE_CORPUS_DIR) / "good";
 
-std::string errorLoading(const fs::path& path) {
-    try {
-        loadSceneFile(path);
-    } catch (const SceneError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "expected a SceneError loading " << path;
-    return {};
-}
 
 TEST(SceneFiles, EveryGoodCorpusSceneLoads) {
     std::size_t count = 0;

@@ -1,6 +1,7 @@
 // Helpers shared by the scene tests.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -22,6 +23,17 @@ inline std::string errorFor(std::string_view text) {
         return error.what();
     }
     ADD_FAILURE() << "expected a SceneError for:\n" << text;
+    return {};
+}
+
+// The SceneError message for loading the file at path, or a test failure if it loads.
+inline std::string errorLoading(const std::filesystem::path& path) {
+    try {
+        loadSceneFile(path);
+    } catch (const SceneError& error) {
+        return error.what();
+    }
+    ADD_FAILURE() << "expected a SceneError loading " << path;
     return {};
 }
 
