@@ -17,6 +17,7 @@ if(RT_SANITIZE)
   # Every report is fatal, so a test that triggers one fails instead of logging.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(RT_SANITIZE=1)
 endif()
 if(RT_FUZZ)
   # Instrument all code for coverage feedback; only the fuzz target links libFuzzer's main.

@@ -10,8 +10,9 @@ build=${BUILD_DIR:-build-asan}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRT_SANITIZE=ON
 ninja -C "$build" -j2
 
-# LeakSanitizer runs at every exit. Lavapipe, LLVM, the Vulkan loader and
-# the validation layer reported no leaks (Debian 12), so no suppressions.
+# LeakSanitizer runs at every exit; leaks inside the Vulkan driver itself
+# (lavapipe and its LLVM) are suppressed, see .ci/lsan.supp.
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+export LSAN_OPTIONS="suppressions=$(pwd)/.ci/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir "$build" -j2 --output-on-failure

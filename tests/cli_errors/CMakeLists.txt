@@ -10,5 +10,8 @@ add_test(NAME cli_errors.endless_inputs
   COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> endless
           "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good/minimal.json")
 set_tests_properties(cli_errors.endless_inputs PROPERTIES TIMEOUT 300)
+if(RT_SANITIZE)
+  set_tests_properties(cli_errors.endless_inputs PROPERTIES ENVIRONMENT RT_SANITIZER_BUILD=1)
+endif()
 add_test(NAME cli_errors.help_and_version COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> help)
 set_tests_properties(cli_errors.bad_scene_corpus cli_errors.command_line_mistakes PROPERTIES TIMEOUT 600)

@@ -193,6 +193,12 @@ class EndlessInputs(unittest.TestCase):
     def test_out_of_memory_is_an_error_not_an_abort(self):
         import resource
 
+        if os.environ.get("RT_SANITIZER_BUILD") == "1":
+            # Not this build's behaviour to test: ASan reserves terabytes of
+            # shadow address space (no RLIMIT_AS cap leaves room for it) and its
+            # operator new aborts on out-of-memory instead of throwing bad_alloc.
+            self.skipTest("SKIPPED under AddressSanitizer: out of memory aborts by design; tested in the regular build")
+
         # An endless string: the text buffer grows until the address-space cap refuses it.
         def cap():
             resource.setrlimit(resource.RLIMIT_AS, (1536 << 20, 1536 << 20))

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <dlfcn.h>
+
 #include <gtest/gtest.h>
 
 #include "buffer.h"
@@ -17,6 +19,12 @@ namespace {
 struct SharedContext {
     vk::Context ctx;
     SharedContext() {
+#if RT_SANITIZE
+        // Keep lavapipe mapped after the loader unloads it, so LeakSanitizer
+        // can name it in the stacks of the driver's own leaks (.ci/lsan.supp);
+        // no-op where the library is absent.
+        dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+#endif
         const char* device = std::getenv("RAYTRACE_DEVICE");
         const char* validation = std::getenv("RAYTRACE_VALIDATION");
         ctx = vk::createContext({device ? device : "", validation && std::string(validation) == "1"});
