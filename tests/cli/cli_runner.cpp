@@ -28,7 +28,11 @@ std::filesystem::path scenesDir() { return RT_SCENES_DIR; }
 
 const ListedDevice& defaultDevice() {
     static const ListedDevice chosen = [] {
-        CliResult r = runRaytrace({"devices"}, std::filesystem::temp_directory_path());
+        // Its own directory: runShell's output files in a shared one (such as
+        // /tmp) were overwritten and removed by other test processes running
+        // at the same time, which failed a device test now and then under -j2.
+        TempDir dir;
+        CliResult r = runRaytrace({"devices"}, dir.path);
         std::istringstream lines(r.out);
         ListedDevice current;
         for (std::string line; std::getline(lines, line);) {
