@@ -41,7 +41,6 @@ using uint = uint32_t;
 #define RT_TEXELS_CYLINDER 3
 #define RT_TEXELS_MATERIAL 3
 #define RT_TEXELS_LIGHT 2
-#define RT_TEXELS_BVH_NODE 3
 #define RT_TEXELS_BVH4_NODE 7
 #define RT_TEXELS_VERTEX_NORMALS 3
 
@@ -145,7 +144,9 @@ struct GpuMaterial {
     vec4 ks;              // rgb ks, w unused
 };
 
-// Flattened depth-first: an interior node's first child is the next node.
+// The binary BVH as the builder makes it, flattened depth-first (an interior
+// node's first child is the next node); the kernel walks the GpuBvh4Node tree
+// collapsed from it (host/gpu/bvh_wide.h).
 struct GpuBvhNode {
     vec4 boundsMin;     // xyz; w unused
     vec4 boundsMax;     // xyz; w unused

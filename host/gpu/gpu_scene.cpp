@@ -26,7 +26,7 @@ static_assert(sizeof(gpu::GpuVertexNormals) == 48);
 static_assert(sizeof(gpu::GpuBvhNode) == 48 && offsetof(gpu::GpuBvhNode, childOrFirst) == 32);
 static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::GpuTriangle) == 16 * RT_TEXELS_TRIANGLE &&
               sizeof(gpu::GpuCylinder) == 16 * RT_TEXELS_CYLINDER && sizeof(gpu::GpuMaterial) == 16 * RT_TEXELS_MATERIAL &&
-              sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT && sizeof(gpu::GpuBvhNode) == 16 * RT_TEXELS_BVH_NODE &&
+              sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT &&
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
 static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::TileParams) == 32);

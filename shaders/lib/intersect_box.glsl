@@ -23,19 +23,8 @@ const real BOX_DISTANCE_MARGIN = real(1.0000003576);
 // 3. The exit is scaled by 1 + 2γ(3) (Ize, "Robust BVH Ray Traversal", JCGT
 //    2013) so rounding never culls a box the ray touches; equal distances count
 //    as overlapping, so a hit exactly at tMax is still found (nearest-hit ties).
-bool intersectAabb(rvec3 origin, rvec3 invDir, rvec3 lo, rvec3 hi, real tMin, real tMax, out real tEnter) {
-    rvec3 t0 = (lo - origin) * invDir;
-    rvec3 t1 = (hi - origin) * invDir;
-    rvec3 tNear = min(t0, t1);
-    rvec3 tFar = max(t0, t1);
-    tEnter = max(tMin, maxComponent(tNear));
-    real tExit = min(tMax, min(min(tFar.x, tFar.y), tFar.z)) * BOX_DISTANCE_MARGIN;
-    return tEnter <= tExit;
-}
-
-// intersectAabb against four boxes at once, box c in component c of the six
-// bound vectors: the same operations per box in the same order, so a box
-// passes here exactly when it passes intersectAabb.
+// Four boxes at once, box c in component c of the six bound vectors (a node of
+// the 4-wide BVH); tEnter receives each box's entry distance.
 bvec4 intersectAabb4(rvec3 origin, rvec3 invDir, rvec4 minX, rvec4 minY, rvec4 minZ, rvec4 maxX, rvec4 maxY,
                      rvec4 maxZ, real tMin, real tMax, out rvec4 tEnter) {
     rvec4 t0x = (minX - origin.x) * invDir.x, t1x = (maxX - origin.x) * invDir.x;
