@@ -139,12 +139,12 @@ TEST(CliCommands, NotATerminalGetsNoProgressBarOnlyTheSummary) {
 TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
     TempDir dir;
     // script(1) gives the command a pseudo-terminal; its transcript is our stdout.
-    // The render must take well over the 0.5 s threshold: the showcase at 1080p
-    // does on a CPU device; a GPU gets 4K at 64 bounces, one row per dispatch.
+    // The render must take well over the 0.5 s threshold on any device: 4K at
+    // 64 bounces, one row per dispatch (the showcase at 1080p now takes about
+    // 0.25 s of GPU time on lavapipe).
     std::vector<std::string> words = {raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
-                                      "-o", "out.png", "--device", defaultDevice().index};
-    if (defaultDevice().type != "CPU")
-        words.insert(words.end(), {"--width", "3840", "--height", "2160", "--max-depth", "64", "--tile-pixels", "3840"});
+                                      "-o", "out.png", "--device", defaultDevice().index,
+                                      "--width", "3840", "--height", "2160", "--max-depth", "64", "--tile-pixels", "3840"};
     std::string command = shellWords(words);
     CliResult r = runShell("script -qec " + shellQuote(command) + " /dev/null", dir.path);
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;

@@ -219,7 +219,13 @@ def finish(process, timeout):
     return stderr
 
 
-# Long renders: 4096^2 pixels of the showcase at 64 bounces take minutes on lavapipe.
+# A render long enough to be interrupted mid-way: the 100 k-triangle knot
+# through its BVH at 4096x4096 and 64 bounces, many seconds on lavapipe (the
+# showcase there now renders in about 3 s, too close to the settle time).
+def long_scene():
+    return os.path.join(REPO_SCENES, "mesh_knot.json")
+
+
 LONG = ["--width", "4096", "--height", "4096", "--max-depth", "64"]
 
 
@@ -230,8 +236,7 @@ class Interrupt(unittest.TestCase):
             # 64K-pixel tiles keep the two in-flight tiles the process must
             # wait for well under a second on a loaded 2-core lavapipe (the
             # default 512K tiles stopped in 0.5-0.7 s there: too little margin).
-            args = [RAYTRACE, "render", os.path.join(REPO_SCENES, "showcase.json"), "-o", image,
-                    "--width", "4096", "--height", "4096", "--max-depth", "64", "--tile-pixels", "65536"]
+            args = [RAYTRACE, "render", long_scene(), "-o", image, *LONG, "--tile-pixels", "65536"]
             process = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
             # Loading the shared libraries alone can take 0.5 s on a busy
             # machine, and the pipeline compile (LLVM, under validation) that
@@ -259,11 +264,11 @@ class Interrupt(unittest.TestCase):
 
 class StopSignals(unittest.TestCase):
     def test_each_signal_exits_128_plus_its_number_and_leaves_nothing(self):
-        showcase = os.path.join(REPO_SCENES, "showcase.json")
+        scene = long_scene()
         for signum, code in ((signal.SIGHUP, 129), (signal.SIGINT, 130), (signal.SIGTERM, 143)):
             self.assertEqual(code, 128 + signum)
             with self.subTest(signal=signum.name), tempfile.TemporaryDirectory() as out:
-                process = start_render([showcase, "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"],
+                process = start_render([scene, "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"],
                                        signum)
                 self.assertIsNone(process.poll(), "the render finished before it could be stopped")
                 process.send_signal(signum)
@@ -275,8 +280,7 @@ class StopSignals(unittest.TestCase):
     def test_second_signal_ends_a_long_tile_at_once(self):
         with tempfile.TemporaryDirectory() as out:
             # One tile of 16 M pixels: the first signal waits for it, for minutes.
-            process = start_render([os.path.join(REPO_SCENES, "showcase.json"), "-o", os.path.join(out, "x.exr"),
-                                    *LONG, "--tile-pixels", str(1 << 28)])
+            process = start_render([long_scene(), "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", str(1 << 28)])
             time.sleep(SETTLE_SECONDS)
             process.send_signal(signal.SIGINT)
             time.sleep(1.0)
