@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_loader.h"
+#include "scene_test_util.h"
 
 namespace rt::test {
 namespace {
@@ -29,13 +30,7 @@ protected:
     }
 
     std::string errorFor(const std::string& meshObject) {
-        try {
-            load(meshObject);
-        } catch (const SceneError& e) {
-            return e.what();
-        }
-        ADD_FAILURE() << "expected a SceneError for " << meshObject;
-        return {};
+        return sceneErrorOf([&] { load(meshObject); }, "for " + meshObject);
     }
 };
 

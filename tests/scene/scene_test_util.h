@@ -15,26 +15,26 @@ inline LoadedScene parseText(std::string_view text) {
     return parseScene(text, "test.json", ".");
 }
 
-// The SceneError message for text, or a test failure if it parses.
-inline std::string errorFor(std::string_view text) {
+// The SceneError message load() throws, or a test failure (naming `what`) if it throws none.
+template <class Load>
+std::string sceneErrorOf(Load&& load, const std::string& what) {
     try {
-        parseText(text);
+        load();
     } catch (const SceneError& error) {
         return error.what();
     }
-    ADD_FAILURE() << "expected a SceneError for:\n" << text;
+    ADD_FAILURE() << "expected a SceneError " << what;
     return {};
+}
+
+// The SceneError message for text, or a test failure if it parses.
+inline std::string errorFor(std::string_view text) {
+    return sceneErrorOf([&] { parseText(text); }, "for:\n" + std::string(text));
 }
 
 // The SceneError message for loading the file at path, or a test failure if it loads.
 inline std::string errorLoading(const std::filesystem::path& path) {
-    try {
-        loadSceneFile(path);
-    } catch (const SceneError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "expected a SceneError loading " << path;
-    return {};
+    return sceneErrorOf([&] { loadSceneFile(path); }, "loading " + path.string());
 }
 
 // A minimal valid scene with `extra` spliced in as further top-level members
