@@ -33,13 +33,14 @@ using uint = uint32_t;
 #define RT_BINDING_BVH_PRIMS 9  // R32_UINT texels: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
 #define RT_BINDING_NORMALS 10   // texels of GpuVertexNormals[] of smooth-shaded triangles
 #define RT_BINDING_AOVS 11      // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
-#define RT_BINDING_COUNT 12
+#define RT_BINDING_PIXEL_LIST 12  // readonly uint[]: y * width + x of each pixel a listed pass renders
+#define RT_BINDING_COUNT 13
 
 // Texels per element of each scene array (its size / 16 bytes).
 #define RT_TEXELS_SPHERE 2
 #define RT_TEXELS_TRIANGLE 4
 #define RT_TEXELS_CYLINDER 3
-#define RT_TEXELS_MATERIAL 3
+#define RT_TEXELS_MATERIAL 4
 #define RT_TEXELS_LIGHT 2
 #define RT_TEXELS_BVH4_NODE 7
 #define RT_TEXELS_VERTEX_NORMALS 3
@@ -59,8 +60,12 @@ using uint = uint32_t;
 #define RT_SPEC_USE_BVH 10         // 1: traverse the BVH, 0: loop over every primitive
 #define RT_SPEC_SPECIALIZED 11     // 0: the general kernel, counts and depth read from FrameParams
 #define RT_SPEC_WRITE_AOVS 12      // 1: write the primary hit's AOVs to RT_BINDING_AOVS
+#define RT_SPEC_TRANSPARENT 13     // 1: a material transmits: the ray tree is walked with a stack
+#define RT_SPEC_SAMPLES 14         // N: each pixel is the mean of N x N camera rays
+#define RT_SPEC_LISTED 15          // 1: invocation k renders pixel k of RT_BINDING_PIXEL_LIST
+#define RT_SPEC_PRUNE_BY_WEIGHT 16 // 1: render.min_weight > 0, children below it are not traced
 
-#define RT_SPEC_COUNT 13
+#define RT_SPEC_COUNT 17
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
 #define RT_TRIANGLE_CRAMER 0
@@ -81,10 +86,12 @@ using uint = uint32_t;
 #define RT_CYLINDER_PART_BASE_CAP 1
 #define RT_CYLINDER_PART_TOP_CAP 2
 
-// Primitive references in BVH leaves: kind in the top bits, index below.
+// Primitive kinds, in the order the flat loop tests them. BVH leaves hold
+// references with the kind in the top bits and the index below.
 #define RT_PRIM_SPHERE 0u
 #define RT_PRIM_TRIANGLE 1u
 #define RT_PRIM_CYLINDER 2u
+#define RT_PRIM_NONE 3u  // the kind of a miss
 #define RT_PRIM_KIND_SHIFT 30
 #define RT_PRIM_INDEX_MASK 0x3FFFFFFFu
 
@@ -93,6 +100,15 @@ using uint = uint32_t;
 // most half as deep and pushes at most 3 entries per level.
 #define RT_BVH_STACK_SIZE 64
 #define RT_BVH4_STACK_SIZE (3 * RT_BVH_STACK_SIZE / 2 + 3)
+
+// The deepest ray tree a scene may ask for (render.max_depth), and the pending
+// rays the kernel's ray-tree stack holds: a depth-first walk leaves at most one
+// sibling per level plus the two children of the deepest node.
+#define RT_MAX_DEPTH_LIMIT 64
+#define RT_RAY_STACK_SIZE (RT_MAX_DEPTH_LIMIT + 1)
+
+// Anti-aliasing: at most RT_MAX_SAMPLES x RT_MAX_SAMPLES camera rays per pixel.
+#define RT_MAX_SAMPLES 16
 
 // A child link of a GpuBvh4Node: an interior node's index, or a leaf, or nothing.
 #define RT_BVH4_LEAF 0x80000000u         // set: a leaf of count primitive entries from first
@@ -142,6 +158,7 @@ struct GpuMaterial {
     vec4 kaShininess;     // rgb ka, w shininess
     vec4 kdReflectivity;  // rgb kd, w reflectivity
     vec4 ks;              // rgb ks, w unused
+    vec4 transmission;    // x transparency kt, y index of refraction; zw unused
 };
 
 // The binary BVH as the builder makes it, flattened depth-first (an interior
@@ -183,8 +200,10 @@ struct FrameParams {
     vec4 upScaled;     // up' * tan(fov/2)
     vec4 background;   // rgb colour of rays that hit nothing
     vec4 ambient;      // rgb I_a
-    vec4 offsetParams; // x epsilon of the fixed/normal/scaled ray offsets
-    uvec4 imageSize;   // x width, y height of the full image, z max depth (general kernel)
+    vec4 offsetParams; // x epsilon of the fixed/normal/scaled ray offsets; yzw unused
+    vec4 treeParams;   // x min_weight: no child ray whose path weight is below it; yzw unused
+    uvec4 imageSize;   // x width, y height of the full image; zw unused
+    uvec4 treeDepth;   // x max depth of the ray tree (general kernel); yzw unused
     uvec4 sceneCounts; // spheres, triangles, cylinders, lights (general kernel)
 };
 
@@ -198,12 +217,17 @@ struct TileParams {
     uint pad2;
 };
 
-// Rays traced, by kind; only written when RT_SPEC_COUNT_RAYS is 1.
+// Rays traced, by kind; only written when RT_SPEC_COUNT_RAYS is 1. Each count
+// is 64-bit: the low word, and the high word the kernel carries into.
 struct RayCounters {
     uint primary;
     uint shadow;
     uint reflection;
-    uint pad0;
+    uint refraction;
+    uint primaryHigh;
+    uint shadowHigh;
+    uint reflectionHigh;
+    uint refractionHigh;
 };
 
 // Arbitrary output variables of the primary hit, RT_AOV_VEC4S vec4 per pixel:

@@ -1,7 +1,9 @@
 #version 460
-// The Whitted render kernel: one invocation per pixel of the current tile.
-// Primary ray, nearest hit over every primitive, Phong with shadow feelers,
-// and mirror reflection as an iterative loop carrying the reflection weight.
+// The Whitted render kernel: one invocation per pixel of the current tile (or
+// of a list of pixels). Camera rays (N x N per pixel when anti-aliasing),
+// nearest hits by the flat loop or the BVH (lib/trace.glsl), Phong with shadow
+// feelers, and the ray tree: a mirror chain as an iterative loop, or, when a
+// material transmits, reflected and refracted children on an explicit stack.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -10,12 +12,6 @@
 #include "lib/real.glsl"
 #include "lib/ray.glsl"
 #include "lib/camera.glsl"
-#include "lib/intersect_sphere.glsl"
-#include "lib/intersect_triangle.glsl"
-#include "lib/intersect_cylinder.glsl"
-#include "lib/intersect_box.glsl"
-#include "lib/surface.glsl"
-#include "lib/offset.glsl"
 #include "lib/shading.glsl"
 
 layout(local_size_x = RT_WORKGROUP_X, local_size_y = RT_WORKGROUP_Y, local_size_z = 1) in;
@@ -33,6 +29,10 @@ layout(constant_id = RT_SPEC_COUNT_RAYS) const uint COUNT_RAYS = 0;
 layout(constant_id = RT_SPEC_USE_BVH) const uint USE_BVH = 0;
 layout(constant_id = RT_SPEC_SPECIALIZED) const uint SPECIALIZED = 1;
 layout(constant_id = RT_SPEC_WRITE_AOVS) const uint WRITE_AOVS = 0;
+layout(constant_id = RT_SPEC_TRANSPARENT) const uint TRANSPARENT = 0;
+layout(constant_id = RT_SPEC_SAMPLES) const uint SAMPLES = 1;
+layout(constant_id = RT_SPEC_LISTED) const uint LISTED = 0;
+layout(constant_id = RT_SPEC_PRUNE_BY_WEIGHT) const uint PRUNE_BY_WEIGHT = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
 layout(binding = RT_BINDING_SPHERES) uniform samplerBuffer sphereTexels;
@@ -46,6 +46,7 @@ layout(binding = RT_BINDING_BVH_NODES) uniform samplerBuffer bvhNodeTexels;
 layout(binding = RT_BINDING_BVH_PRIMS) uniform usamplerBuffer bvhPrimitiveTexels;
 layout(binding = RT_BINDING_NORMALS) uniform samplerBuffer normalTexels;
 layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
+layout(std430, binding = RT_BINDING_PIXEL_LIST) readonly buffer PixelListBlock { uint pixelList[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
 
 // Texel k of element i of a scene array (host_device.h, RT_TEXELS_*).
@@ -71,24 +72,12 @@ GpuMaterial material(uint i) {
     m.kaShininess = texel(materialTexels, RT_TEXELS_MATERIAL, i, 0);
     m.kdReflectivity = texel(materialTexels, RT_TEXELS_MATERIAL, i, 1);
     m.ks = texel(materialTexels, RT_TEXELS_MATERIAL, i, 2);
+    m.transmission = TRANSPARENT != 0 ? texel(materialTexels, RT_TEXELS_MATERIAL, i, 3) : vec4(0.0);
     return m;
 }
 vec4 bvh4Bounds(uint i, uint k) { return texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, k); }  // minX..maxZ
 uvec4 bvh4Children(uint i) { return floatBitsToUint(texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, 6)); }
 uint bvhPrimitive(uint k) { return texelFetch(bvhPrimitiveTexels, int(k)).x; }
-
-const uint KIND_NONE = 0;
-const uint KIND_SPHERE = 1;
-const uint KIND_TRIANGLE = 2;
-const uint KIND_CYLINDER = 3;
-
-struct SceneHit {
-    real t;
-    uint kind;
-    uint index;
-    int cylinderPart;
-    rvec2 bary;  // triangles: weights of v1, v2
-};
 
 // The specialized kernel sees the scene's counts and depth as constants; the
 // general kernel (for measuring what specialization gains) reads them.
@@ -96,279 +85,11 @@ uint sphereCount() { return SPECIALIZED != 0 ? SPHERE_COUNT : frame.sceneCounts.
 uint triangleCount() { return SPECIALIZED != 0 ? TRIANGLE_COUNT : frame.sceneCounts.y; }
 uint cylinderCount() { return SPECIALIZED != 0 ? CYLINDER_COUNT : frame.sceneCounts.z; }
 uint lightCount() { return SPECIALIZED != 0 ? LIGHT_COUNT : frame.sceneCounts.w; }
-uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.imageSize.z; }
+uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.treeDepth.x; }
 
-// One primitive against (tMin, tMax); on a hit, fills hit with it.
-bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 cr = sphereCenterRadius(i);
-    real t;
-    bool found = SPHERE_METHOD == RT_SPHERE_NAIVE
-                     ? intersectSphereNaive(ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t)
-                     : intersectSphereStable(ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t);
-    if (found) {
-        hit.t = t;
-        hit.kind = KIND_SPHERE;
-        hit.index = i;
-    }
-    return found;
-}
-
-bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
-    rvec3 v0 = rvec3(triangleVertex(i, 0).xyz);
-    rvec3 v1 = rvec3(triangleVertex(i, 1).xyz);
-    rvec3 v2 = rvec3(triangleVertex(i, 2).xyz);
-    real t;
-    rvec2 bary;
-    bool found;
-    if (TRIANGLE_METHOD == RT_TRIANGLE_CRAMER)
-        found = intersectTriangleCramer(ray, v0, v1, v2, tMin, tMax, t, bary);
-    else if (TRIANGLE_METHOD == RT_TRIANGLE_MOLLER_TRUMBORE)
-        found = intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, tMax, t, bary);
-    else
-        found = intersectTriangleWatertight(ray, wr, v0, v1, v2, tMin, tMax, t, bary);
-    if (found) {
-        hit.t = t;
-        hit.kind = KIND_TRIANGLE;
-        hit.index = i;
-        hit.bary = bary;
-    }
-    return found;
-}
-
-bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 br = cylinderBaseRadius(i);
-    vec4 tc = cylinderTopCaps(i);
-    real t;
-    int part;
-    bool found = CYLINDER_METHOD == RT_CYLINDER_BASIC
-                     ? intersectCylinderBasic(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
-                                              tMax, t, part)
-                     : intersectCylinderRobust(ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
-                                               tMax, t, part);
-    if (found) {
-        hit.t = t;
-        hit.kind = KIND_CYLINDER;
-        hit.index = i;
-        hit.cylinderPart = part;
-    }
-    return found;
-}
-
-SceneHit noHit(real tMax) {
-    SceneHit hit;
-    hit.t = tMax;
-    hit.kind = KIND_NONE;
-    hit.index = 0;
-    hit.cylinderPart = CYLINDER_SIDE;
-    hit.bary = rvec2(0);
-    return hit;
-}
-
-// Every primitive in turn: spheres, triangles, cylinders, each by index. A
-// later primitive replaces the best hit only when strictly nearer, so equal
-// distances go to the earlier one — the order the BVH path reproduces.
-bool traceFlat(Ray ray, real tMin, real tMax, out SceneHit hit) {
-    hit = noHit(tMax);
-    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, hit.t, hit);
-    if (triangleCount() > 0) {
-        WatertightRay wr;
-        if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
-        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, hit.t, hit);
-    }
-    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, hit.t, hit);
-    return hit.kind != KIND_NONE;
-}
-
-// Whether anything lies in (tMin, tMax). Every primitive is tested: an early
-// exit saves nothing on a device that runs lanes in lockstep unless all of
-// them take it, and it keeps the loops from being unrolled.
-bool occludedFlat(Ray ray, real tMin, real tMax) {
-    SceneHit hit = noHit(tMax);
-    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, tMax, hit);
-    if (triangleCount() > 0) {
-        WatertightRay wr;
-        if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
-        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, tMax, hit);
-    }
-    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, tMax, hit);
-    return hit.kind != KIND_NONE;
-}
-
-// The position of a primitive in traceFlat's order.
-uint flatOrder(SceneHit h) { return (h.kind << RT_PRIM_KIND_SHIFT) | h.index; }
-
-// Orders two (entry distance, link) pairs nearer first.
-void orderPair(inout real dA, inout uint cA, inout real dB, inout uint cB) {
-    bool swap = dB < dA;
-    real d = dA;
-    uint c = cA;
-    dA = swap ? dB : dA;
-    cA = swap ? cB : cA;
-    dB = swap ? d : dB;
-    cB = swap ? c : cB;
-}
-
-// Walk of the 4-wide BVH with a fixed stack: at an interior node all four
-// child boxes are tested at once, the children hit are visited nearest first
-// (the others pushed, farthest first), and a subtree whose box starts beyond
-// the best hit is skipped. For nearest hits a candidate at exactly the best
-// distance wins when it comes earlier in traceFlat's order, so both paths pick
-// the same primitive whatever order the leaves come in; shadow feelers end at
-// the first hit.
-bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
-    hit = noHit(tMax);
-    rvec3 invDir = safeInverseDirection(ray.dir);
-    WatertightRay wr;
-    if (triangleCount() > 0 && TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
-
-    uint stackLink[RT_BVH4_STACK_SIZE];
-    real stackEnter[RT_BVH4_STACK_SIZE];
-    uint stackSize = 0;
-    uint link = 0;  // the root, an interior node
-    while (true) {
-        if ((link & RT_BVH4_LEAF) == 0) {
-            rvec4 tEnter;
-            bvec4 boxHit = intersectAabb4(ray.origin, invDir, rvec4(bvh4Bounds(link, 0)), rvec4(bvh4Bounds(link, 1)),
-                                          rvec4(bvh4Bounds(link, 2)), rvec4(bvh4Bounds(link, 3)),
-                                          rvec4(bvh4Bounds(link, 4)), rvec4(bvh4Bounds(link, 5)), tMin, hit.t, tEnter);
-            uvec4 child = bvh4Children(link);
-            bvec4 visit = bvec4(uvec4(boxHit) & uvec4(notEqual(child, uvec4(RT_BVH4_EMPTY))));
-            // Sorting network on the entry distances, children missed last.
-            real d0 = visit.x ? tEnter.x : REAL_MAX, d1 = visit.y ? tEnter.y : REAL_MAX;
-            real d2 = visit.z ? tEnter.z : REAL_MAX, d3 = visit.w ? tEnter.w : REAL_MAX;
-            uint c0 = child.x, c1 = child.y, c2 = child.z, c3 = child.w;
-            orderPair(d0, c0, d1, c1);
-            orderPair(d2, c2, d3, c3);
-            orderPair(d0, c0, d2, c2);
-            orderPair(d1, c1, d3, c3);
-            orderPair(d1, c1, d2, c2);
-            uint visits = uint(visit.x) + uint(visit.y) + uint(visit.z) + uint(visit.w);
-            if (visits > 3) {
-                stackLink[stackSize] = c3;
-                stackEnter[stackSize] = d3;
-                ++stackSize;
-            }
-            if (visits > 2) {
-                stackLink[stackSize] = c2;
-                stackEnter[stackSize] = d2;
-                ++stackSize;
-            }
-            if (visits > 1) {
-                stackLink[stackSize] = c1;
-                stackEnter[stackSize] = d1;
-                ++stackSize;
-            }
-            if (visits > 0) {
-                link = c0;
-                continue;
-            }
-        } else {
-            uint first = link & RT_BVH4_FIRST_MASK;
-            uint count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
-            real tLimit = nextUp(hit.t);
-            for (uint k = first; k < first + count; ++k) {
-                uint ref = bvhPrimitive(k);
-                uint kind = ref >> RT_PRIM_KIND_SHIFT;
-                uint index = ref & RT_PRIM_INDEX_MASK;
-                SceneHit candidate = noHit(tLimit);
-                bool found;
-                // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
-                if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
-                    found = testSphere(ray, index, tMin, tLimit, candidate);
-                else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
-                    found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
-                else if (cylinderCount() > 0)
-                    found = testCylinder(ray, index, tMin, tLimit, candidate);
-                else
-                    found = false;
-                if (!found) continue;
-                if (anyHit && candidate.t < tMax) {
-                    hit = candidate;
-                    return true;
-                }
-                if (candidate.t < hit.t ||
-                    (hit.kind != KIND_NONE && candidate.t == hit.t && flatOrder(candidate) < flatOrder(hit))) {
-                    hit = candidate;
-                    tLimit = nextUp(hit.t);
-                }
-            }
-        }
-        // Pop the next subtree that can still hold a hit no farther than the best.
-        bool resumed = false;
-        while (stackSize > 0 && !resumed) {
-            --stackSize;
-            if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
-                link = stackLink[stackSize];
-                resumed = true;
-            }
-        }
-        if (!resumed) break;
-    }
-    return hit.kind != KIND_NONE;
-}
-
-// Nearest hit in (tMin, tMax) over all primitives; occluded() only asks whether
-// there is one (shadow feelers), which ends a BVH walk at the first hit.
-bool traceScene(Ray ray, real tMin, real tMax, out SceneHit hit) {
-    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, false, hit);
-    return traceFlat(ray, tMin, tMax, hit);
-}
-
-bool occluded(Ray ray, real tMin, real tMax) {
-    SceneHit hit;
-    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, true, hit);
-    return occludedFlat(ray, tMin, tMax);
-}
-
-struct SurfacePoint {
-    SurfaceSample geometry;  // refined point, geometric normal, error bound
-    vec3 shadingN;           // unit interpolated normal of smooth triangles; 0 = use the geometric one
-    uint material;
-};
-
-// Point, normal and material of the nearest hit; computed once per hit, not per test.
-SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
-    SurfacePoint s;
-    s.shadingN = vec3(0.0);
-    if (hit.kind == KIND_SPHERE) {
-        vec4 cr = sphereCenterRadius(hit.index);
-        s.material = sphereMaterial(hit.index);
-        s.geometry = sphereSurface(ray, hit.t, rvec3(cr.xyz), real(cr.w));
-    } else if (hit.kind == KIND_TRIANGLE) {
-        uvec2 materialNormals = triangleMaterialNormals(hit.index);
-        s.material = materialNormals.x;
-        s.geometry = triangleSurface(ray, rvec3(triangleVertex(hit.index, 0).xyz), rvec3(triangleVertex(hit.index, 1).xyz),
-                                     rvec3(triangleVertex(hit.index, 2).xyz), hit.bary);
-        if (materialNormals.y != 0) {
-            uint normals = materialNormals.y - 1;
-            vec2 b = vec2(hit.bary);
-            s.shadingN = normalize(vertexNormal(normals, 0) * (1.0 - b.x - b.y) + vertexNormal(normals, 1) * b.x +
-                                   vertexNormal(normals, 2) * b.y);
-        }
-    } else {
-        vec4 br = cylinderBaseRadius(hit.index);
-        vec4 tc = cylinderTopCaps(hit.index);
-        s.material = cylinderMaterial(hit.index);
-        s.geometry = cylinderSurface(ray, hit.t, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), hit.cylinderPart);
-    }
-    return s;
-}
-
-// Where the feeler towards a light at lightPosition starts. `spawn` is the
-// origin itself for the offsets along the normal, which do not depend on the
-// direction, and the hit point for the fixed offset, which does.
-rvec3 feelerOrigin(rvec3 spawn, rvec3 lightPosition) {
-    if (OFFSET_METHOD == RT_OFFSET_FIXED)
-        return offsetRayFixed(spawn, normalize(lightPosition - spawn), real(frame.offsetParams.x));
-    return spawn;
-}
-
-Ray feelerRay(rvec3 origin, rvec3 lightPosition) {
-    Ray feeler;
-    feeler.origin = origin;
-    feeler.dir = lightPosition - origin;  // the light at t = 1
-    return feeler;
-}
+#include "lib/trace.glsl"
+#include "lib/spawn.glsl"
+#include "lib/ray_stack.glsl"
 
 // Diffuse and specular light from light li reaching p unblocked.
 vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
@@ -376,6 +97,163 @@ vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
     return phongDirectTerm(nf, normalize(toLight), v, m.kdReflectivity.rgb, m.ks.rgb, m.kaShininess.w,
                            lightIntensity(li));
 }
+
+// Rays traced by this invocation, by kind.
+uint primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
+
+const uint NO_AOV = 0xFFFFFFFFu;
+
+// What a ray sees at its nearest hit, before any child ray.
+struct Shaded {
+    SurfaceSample geometry;
+    rvec3 n;          // unit geometric normal facing the incoming ray
+    vec3 nf;          // unit shading normal on the same side
+    GpuMaterial m;
+    vec3 local;       // ambient plus the lights that reach the point
+};
+
+// Phong at the hit with one shadow feeler per light above the horizon; writes
+// the AOVs of pixel aovPixel unless it is NO_AOV.
+Shaded shadeHit(Ray ray, SceneHit hit, uint aovPixel) {
+    Shaded sh;
+    SurfacePoint surface = surfacePoint(ray, hit);
+    sh.geometry = surface.geometry;
+    rvec3 p = surface.geometry.p;
+    sh.n = normalize(surface.geometry.n);
+    sh.m = material(surface.material);
+    // Shading uses the smooth normal where there is one, on the viewer's side.
+    sh.nf = vec3(sh.n);
+    if (surface.shadingN != vec3(0.0))
+        sh.nf = dot(surface.shadingN, sh.nf) >= 0.0 ? surface.shadingN : -surface.shadingN;
+    vec3 v = -normalize(vec3(ray.dir));
+    if (WRITE_AOVS != 0 && aovPixel != NO_AOV) {
+        float eyeDistance = float(distance(p, rvec3(frame.eye.xyz)));
+        aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(vec3(sh.n), eyeDistance);
+        aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(sh.m.kdReflectivity.rgb, 0.0);
+    }
+
+    sh.local = ambientTerm(sh.m.kaShininess.rgb, frame.ambient.rgb);
+    real epsilon = real(frame.offsetParams.x);
+    rvec3 base = feelerBase(OFFSET_METHOD, sh.geometry, sh.n, epsilon);
+    for (uint li = 0; li < lightCount(); ++li) {
+        // A guarded body rather than `continue`, so the loop unrolls.
+        rvec3 light = rvec3(lightPosition(li));
+        if (dot(sh.n, light - p) > real(0)) {
+            ++shadowRays;
+            if (!occluded(feelerRay(OFFSET_METHOD, base, light, epsilon), real(0), real(1)))
+                sh.local += directLight(li, p, sh.nf, v, sh.m);
+        }
+    }
+    return sh;
+}
+
+// Whether a child of weight factor k is traced from a node of path weight w at
+// depth d: k > 0, d below the maximum depth, and the child's path weight at
+// least render.min_weight.
+bool traceChild(float k, float w, uint depth) {
+    return k > 0.0 && depth < maxDepth() && (PRUNE_BY_WEIGHT == 0 || w * k >= frame.treeParams.x);
+}
+
+// The colour a camera ray sees when no material transmits: a chain of mirror
+// reflections, as a loop carrying the path weight.
+vec3 mirrorChain(Ray ray, uint aovPixel) {
+    vec3 color = vec3(0.0);
+    float weight = 1.0;
+    for (uint depth = 0; depth <= maxDepth(); ++depth) {
+        SceneHit hit;
+        if (!traceScene(ray, real(0), REAL_MAX, hit)) {
+            color += weight * frame.background.rgb;
+            break;
+        }
+        Shaded sh = shadeHit(ray, hit, depth == 0 ? aovPixel : NO_AOV);
+        color += weight * sh.local;
+        float reflectivity = sh.m.kdReflectivity.w;
+        if (!traceChild(reflectivity, weight, depth)) break;
+        weight *= reflectivity;
+        ray = reflectedRay(OFFSET_METHOD, ray, sh.geometry, sh.n, rvec3(sh.nf), real(frame.offsetParams.x));
+        ++reflectionRays;
+    }
+    return color;
+}
+
+// The colour a camera ray sees through the whole ray tree:
+// colour(ray) = local + kr·colour(reflected) + kt·colour(refracted), each
+// child traced only when traceChild allows it, summed as the stack yields them.
+vec3 rayTree(Ray ray, uint aovPixel) {
+    vec3 color = vec3(0.0);
+    real epsilon = real(frame.offsetParams.x);
+    rayStackSize = 0;
+    pushRay(ray, 1.0, 0);
+    while (rayStackSize > 0) {
+        PendingRay pending = popRay();
+        SceneHit hit;
+        if (!traceScene(pending.ray, real(0), REAL_MAX, hit)) {
+            color += pending.weight * frame.background.rgb;
+            continue;
+        }
+        Shaded sh = shadeHit(pending.ray, hit, pending.depth == 0 ? aovPixel : NO_AOV);
+        color += pending.weight * sh.local;
+        float kr = sh.m.kdReflectivity.w;
+        float kt = sh.m.transmission.x;
+        if (traceChild(kt, pending.weight, pending.depth)) {
+            pushRay(refractedRay(OFFSET_METHOD, pending.ray, sh.geometry, sh.n, rvec3(sh.nf),
+                                 real(sh.m.transmission.y), epsilon),
+                    pending.weight * kt, pending.depth + 1);
+            ++refractionRays;
+        }
+        if (traceChild(kr, pending.weight, pending.depth)) {
+            pushRay(reflectedRay(OFFSET_METHOD, pending.ray, sh.geometry, sh.n, rvec3(sh.nf), epsilon),
+                    pending.weight * kr, pending.depth + 1);
+            ++reflectionRays;
+        }
+    }
+    return color;
+}
+
+vec3 radiance(Ray ray, uint aovPixel) {
+    if (TRANSPARENT != 0) return rayTree(ray, aovPixel);
+    return mirrorChain(ray, aovPixel);
+}
+
+// The camera ray through the centre of pixel `pixel` of an image of `size` pixels.
+Ray cameraRay(uvec2 pixel, uvec2 size) {
+    Ray ray;
+    ray.origin = rvec3(frame.eye.xyz);
+    ray.dir = rvec3(primaryRayDirection(pixel, size, frame.forward.xyz, frame.rightScaled.xyz, frame.upScaled.xyz));
+    ++primaryRays;
+    return ray;
+}
+
+// The colour of a pixel: its centre ray, or with SAMPLES = N the mean of the
+// camera rays of pixels (N·i + a, N·j + b) of the N-times larger image, rows
+// b outer and columns a inner. The AOVs always come from the centre ray.
+vec3 pixelColor(uvec2 pixel, uint aovPixel) {
+    if (SAMPLES == 1) return radiance(cameraRay(pixel, frame.imageSize.xy), aovPixel);
+    if (WRITE_AOVS != 0 && aovPixel != NO_AOV) {
+        SceneHit hit;
+        Ray centre = cameraRay(pixel, frame.imageSize.xy);
+        if (traceScene(centre, real(0), REAL_MAX, hit)) {
+            SurfacePoint surface = surfacePoint(centre, hit);
+            float eyeDistance = float(distance(surface.geometry.p, rvec3(frame.eye.xyz)));
+            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] =
+                vec4(vec3(normalize(surface.geometry.n)), eyeDistance);
+            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(material(surface.material).kdReflectivity.rgb, 0.0);
+        }
+    }
+    vec3 sum = vec3(0.0);
+    for (uint b = 0; b < SAMPLES; ++b)
+        for (uint a = 0; a < SAMPLES; ++a)
+            sum += radiance(cameraRay(pixel * SAMPLES + uvec2(a, b), frame.imageSize.xy * SAMPLES), NO_AOV);
+    return sum / float(SAMPLES * SAMPLES);
+}
+
+// Adds a count to a 64-bit counter of RayCounters: the low word, and one
+// carried into the high word when the addition wraps.
+#define ADD_COUNT(kind, count)                                  \
+    {                                                           \
+        uint before = atomicAdd(counters.kind, count);          \
+        if (before + (count) < before) atomicAdd(counters.kind##High, 1u); \
+    }
 
 // The pixel this invocation renders, in tile coordinates. llvmpipe gives each
 // of its threads one contiguous run of workgroup ids, so in id order a thread
@@ -389,81 +267,39 @@ uvec2 tilePixel() {
 }
 
 void main() {
-    uvec2 local = tilePixel();
-    bool inTile = local.x < tile.size.x && local.y < tile.size.y;
-    uint primaryRays = 0, shadowRays = 0, reflectionRays = 0;
+    uint outputIndex;
+    uvec2 pixel;
+    bool rendered;
+    if (LISTED != 0) {
+        // Invocation k renders listed pixel k, stored at output slot k.
+        outputIndex = gl_WorkGroupID.x * (RT_WORKGROUP_X * RT_WORKGROUP_Y) + gl_LocalInvocationIndex;
+        rendered = outputIndex < tile.size.x;
+        uint listed = rendered ? pixelList[outputIndex] : 0u;
+        pixel = uvec2(listed % frame.imageSize.x, listed / frame.imageSize.x);
+    } else {
+        uvec2 local = tilePixel();
+        rendered = local.x < tile.size.x && local.y < tile.size.y;
+        outputIndex = local.y * tile.size.x + local.x;
+        pixel = tile.origin + local;
+    }
 
-    if (inTile) {
-        uvec2 pixel = tile.origin + local;
-        Ray ray;
-        ray.origin = rvec3(frame.eye.xyz);
-        ray.dir = rvec3(primaryRayDirection(pixel, frame.imageSize.xy, frame.forward.xyz,
-                                            frame.rightScaled.xyz, frame.upScaled.xyz));
-        primaryRays = 1;
-        uint pixelIndex = local.y * tile.size.x + local.x;
-        if (WRITE_AOVS != 0) {
-            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
-            aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(0.0);
+    if (rendered) {
+        uint aovPixel = outputIndex;
+        if (WRITE_AOVS != 0 && LISTED == 0) {
+            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
+            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(0.0);
         }
-        vec3 color = vec3(0.0);
-        vec3 throughput = vec3(1.0);
-        for (uint depth = 0; depth <= maxDepth(); ++depth) {
-            SceneHit hit;
-            if (!traceScene(ray, real(0), REAL_MAX, hit)) {
-                color += throughput * frame.background.rgb;
-                break;
-            }
-            SurfacePoint surface = surfacePoint(ray, hit);
-            rvec3 p = surface.geometry.p;
-            rvec3 pError = surface.geometry.pError;
-            rvec3 n = normalize(surface.geometry.n);  // faces the incoming ray
-            GpuMaterial m = material(surface.material);
-            // Shading uses the smooth normal where there is one, on the viewer's side.
-            vec3 nf = vec3(n);
-            if (surface.shadingN != vec3(0.0))
-                nf = dot(surface.shadingN, nf) >= 0.0 ? surface.shadingN : -surface.shadingN;
-            vec3 v = -normalize(vec3(ray.dir));
-            if (WRITE_AOVS != 0 && depth == 0) {
-                float eyeDistance = float(distance(p, rvec3(frame.eye.xyz)));
-                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_NORMAL_DEPTH] = vec4(vec3(n), eyeDistance);
-                aovs[RT_AOV_VEC4S * pixelIndex + RT_AOV_ALBEDO] = vec4(m.kdReflectivity.rgb, 0.0);
-            }
-
-            vec3 localColor = ambientTerm(m.kaShininess.rgb, frame.ambient.rgb);
-            // Offsets along the normal do not depend on the feeler's direction:
-            // one origin serves every light. The fixed offset starts from p.
-            rvec3 spawn = OFFSET_METHOD == RT_OFFSET_FIXED
-                              ? p
-                              : offsetRay(OFFSET_METHOD, p, pError, n, n, real(frame.offsetParams.x));
-            for (uint li = 0; li < lightCount(); ++li) {
-                // A guarded body rather than `continue`, so the loop unrolls.
-                rvec3 light = rvec3(lightPosition(li));
-                if (dot(n, light - p) > real(0)) {
-                    ++shadowRays;
-                    if (!occluded(feelerRay(feelerOrigin(spawn, light), light), real(0), real(1)))
-                        localColor += directLight(li, p, nf, v, m);
-                }
-            }
-            color += throughput * localColor;
-
-            float reflectivity = m.kdReflectivity.w;
-            if (depth == maxDepth() || !(reflectivity > 0.0)) break;
-            throughput *= reflectivity;
-            rvec3 r = reflectedDirection(ray.dir, n, rvec3(nf));
-            ray.origin = offsetRay(OFFSET_METHOD, p, pError, n, r, real(frame.offsetParams.x));
-            ray.dir = r;
-            ++reflectionRays;
-        }
-        pixels[pixelIndex] = vec4(color, 1.0);
+        pixels[outputIndex] = vec4(pixelColor(pixel, LISTED != 0 ? NO_AOV : aovPixel), 1.0);
     }
 
     if (COUNT_RAYS != 0) {
         // One atomic per subgroup rather than per invocation.
-        uvec3 sums = subgroupAdd(uvec3(primaryRays, shadowRays, reflectionRays));
+        uvec4 sums = subgroupAdd(uvec4(primaryRays, shadowRays, reflectionRays, refractionRays));
         if (subgroupElect()) {
-            atomicAdd(counters.primary, sums.x);
-            atomicAdd(counters.shadow, sums.y);
-            atomicAdd(counters.reflection, sums.z);
+            ADD_COUNT(primary, sums.x)
+            ADD_COUNT(shadow, sums.y)
+            ADD_COUNT(reflection, sums.z)
+            ADD_COUNT(refraction, sums.w)
         }
     }
 }

@@ -53,7 +53,7 @@ std::string statsText(const RenderReport& r) {
        << r.device->driver << ")\n"
        << "specialized    " << r.specialization << "\n"
        << "rays           primary " << s.primaryRays << ", shadow " << s.shadowRays << ", reflection "
-       << s.reflectionRays << ", total " << s.totalRays() << "\n"
+       << s.reflectionRays << ", refraction " << s.refractionRays << ", total " << s.totalRays() << "\n"
        << "time (s)       load " << format("%.4f", r.times.load) << ", pack " << format("%.4f", r.times.pack)
        << " (bvh build " << format("%.4f", r.times.bvhBuild) << ")"
        << ", device " << format("%.4f", r.times.device) << ", pipeline " << format("%.4f", s.pipelineSeconds)
@@ -81,6 +81,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["rays"] = {{"primary", s.primaryRays},
                  {"shadow", s.shadowRays},
                  {"reflection", s.reflectionRays},
+                 {"refraction", s.refractionRays},
                  {"total", s.totalRays()}};
     j["time_s"] = {{"load", r.times.load},         {"pack", r.times.pack}, {"bvh_build", r.times.bvhBuild},
                    {"device", r.times.device},     {"pipeline", s.pipelineSeconds},

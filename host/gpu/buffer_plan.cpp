@@ -131,6 +131,7 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     plan.buffers.push_back(perTileBuffer("ray counters", RT_BINDING_COUNTERS, sizeof(gpu::RayCounters)));
     // Without AOVs the binding still needs a buffer; one vec4 does.
     if (!writeAovs) plan.buffers.push_back(perTileBuffer("tile AOVs", RT_BINDING_AOVS, pixelBytes));
+    plan.buffers.push_back(perTileBuffer("pixel list", RT_BINDING_PIXEL_LIST, sizeof(uint32_t)));
     for (const PlannedBuffer& b : plan.buffers)
         if (b.perTile) plan.tileBytes += kTilesInFlight * b.bytes;
 

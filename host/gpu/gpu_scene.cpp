@@ -19,9 +19,9 @@ namespace {
 static_assert(sizeof(gpu::GpuSphere) == 32 && offsetof(gpu::GpuSphere, material) == 16);
 static_assert(sizeof(gpu::GpuTriangle) == 64 && offsetof(gpu::GpuTriangle, material) == 48);
 static_assert(sizeof(gpu::GpuCylinder) == 48 && offsetof(gpu::GpuCylinder, material) == 32);
-static_assert(sizeof(gpu::GpuMaterial) == 48);
+static_assert(sizeof(gpu::GpuMaterial) == 64);
 static_assert(sizeof(gpu::GpuLight) == 32);
-static_assert(sizeof(gpu::FrameParams) == 144 && offsetof(gpu::FrameParams, sceneCounts) == 128);
+static_assert(sizeof(gpu::FrameParams) == 176 && offsetof(gpu::FrameParams, sceneCounts) == 160);
 static_assert(sizeof(gpu::GpuVertexNormals) == 48);
 static_assert(sizeof(gpu::GpuBvhNode) == 48 && offsetof(gpu::GpuBvhNode, childOrFirst) == 32);
 static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::GpuTriangle) == 16 * RT_TEXELS_TRIANGLE &&
@@ -30,7 +30,7 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
 static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::TileParams) == 32);
-static_assert(sizeof(gpu::RayCounters) == 16);
+static_assert(sizeof(gpu::RayCounters) == 32);
 
 static_assert(uint32_t(TriangleMethod::Cramer) == RT_TRIANGLE_CRAMER);
 static_assert(uint32_t(TriangleMethod::MollerTrumbore) == RT_TRIANGLE_MOLLER_TRUMBORE);
@@ -95,11 +95,12 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     for (const Cylinder& c : scene.cylinders)
         out.cylinders.push_back(
             {point4(c.base, c.radius), point4(c.top, c.caps ? 1.0f : 0.0f), c.material, 0, 0, 0});
-    bool anyReflective = false;
+    bool anyReflective = false, anyTransparent = false;
     for (const Material& m : scene.materials) {
-        out.materials.push_back(
-            {point4(m.ka, m.shininess), point4(m.kd, m.reflectivity), point4(m.ks)});
+        out.materials.push_back({point4(m.ka, m.shininess), point4(m.kd, m.reflectivity), point4(m.ks),
+                                 {m.transparency, m.ior, 0.0f, 0.0f}});
         anyReflective = anyReflective || m.reflectivity > 0.0f;
+        anyTransparent = anyTransparent || m.transparency > 0.0f;
     }
     for (const PointLight& l : scene.lights)
         out.lights.push_back({point4(l.position), point4(l.intensity)});
@@ -115,8 +116,9 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
         out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
     }
 
-    const uint32_t depth = anyReflective ? uint32_t(r.maxDepth) : 0u;
-    out.frame.imageSize.z = depth;
+    const uint32_t depth = anyReflective || anyTransparent ? uint32_t(r.maxDepth) : 0u;
+    out.frame.treeDepth = {depth, 0u, 0u, 0u};
+    out.frame.treeParams = {r.minWeight, 0.0f, 0.0f, 0.0f};
     out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
                              uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
 
@@ -125,7 +127,7 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     spec[RT_SPEC_TRIANGLE_COUNT] = uint32_t(out.triangles.size());
     spec[RT_SPEC_CYLINDER_COUNT] = uint32_t(out.cylinders.size());
     spec[RT_SPEC_LIGHT_COUNT] = uint32_t(out.lights.size());
-    // No reflective material: the bounce loop compiles away entirely.
+    // No reflective or transparent material: the bounce loop compiles away entirely.
     spec[RT_SPEC_MAX_DEPTH] = depth;
     spec[RT_SPEC_TRIANGLE_METHOD] = uint32_t(scene.methods.triangle);
     spec[RT_SPEC_SPHERE_METHOD] = uint32_t(scene.methods.sphere);
@@ -135,6 +137,12 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     spec[RT_SPEC_USE_BVH] = useBvh ? 1u : 0u;
     spec[RT_SPEC_SPECIALIZED] = options.specialize ? 1u : 0u;
     spec[RT_SPEC_WRITE_AOVS] = options.writeAovs ? 1u : 0u;
+    // No transparent material: the mirror chain's single loop, without the ray stack.
+    spec[RT_SPEC_TRANSPARENT] = anyTransparent ? 1u : 0u;
+    spec[RT_SPEC_SAMPLES] = 1u;
+    spec[RT_SPEC_LISTED] = 0u;
+    // min_weight 0 traces every child: the weight test compiles away (it cost 3 % on the showcase).
+    spec[RT_SPEC_PRUNE_BY_WEIGHT] = r.minWeight > 0.0f ? 1u : 0u;
     return out;
 }
 

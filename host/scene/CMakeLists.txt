@@ -18,5 +18,5 @@ target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
 target_link_libraries(rt_scene
   PUBLIC glm::glm
-  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_warnings
+  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_warnings rt_host_device
 )

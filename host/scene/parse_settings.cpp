@@ -1,10 +1,12 @@
 // camera, render and methods: the sections that configure the whole image.
+#include <cmath>
 #include <optional>
 #include <string_view>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "host_device.h"
 #include "json_reader.h"
 #include "methods.h"
 #include "scene_sections.h"
@@ -19,7 +21,8 @@ constexpr int kMaxImageSide = 16384;
 constexpr long long kMaxPixels = 1LL << 28;
 static_assert(static_cast<long long>(kMaxImageSide) * kMaxImageSide <= kMaxPixels,
               "the per-side limit already bounds the pixel count");
-constexpr int kMaxReflectionDepth = 64;
+constexpr int kMaxReflectionDepth = RT_MAX_DEPTH_LIMIT;
+constexpr int kMaxSamples = RT_MAX_SAMPLES;
 
 // Below this, up is treated as parallel to the view direction: the camera basis
 // built from cross(forward, up) would be noise.
@@ -53,13 +56,37 @@ Camera parseCamera(const Json& section, const Location& where) {
     return camera;
 }
 
-// render: width, height (pixels), max_depth (reflection bounces), background, ambient.
+// render: width, height (pixels), max_depth (depth of the ray tree below the
+// camera ray), min_weight (path weight below which no child ray is traced),
+// samples (N x N camera rays per pixel), aa_threshold (adaptive: only pixels
+// that differ from a neighbour by more get N x N), background, ambient.
 RenderSettings parseRender(const Json& section, const Location& where) {
-    const ObjectReader reader(section, where, {"width", "height", "max_depth", "background", "ambient"});
+    const ObjectReader reader(section, where,
+                              {"width", "height", "max_depth", "min_weight", "samples", "aa_threshold", "background",
+                               "ambient"});
     RenderSettings render;
     reader.readInt("width", render.width, 1, kMaxImageSide);
     reader.readInt("height", render.height, 1, kMaxImageSide);
     reader.readInt("max_depth", render.maxDepth, 0, kMaxReflectionDepth);
+    reader.read("min_weight", render.minWeight);
+    if (!(render.minWeight >= 0.0f && render.minWeight <= 1.0f)) {
+        reader.at("min_weight").fail("expected a path weight in [0, 1], found " + reader.require("min_weight").dump());
+    }
+    reader.readInt("samples", render.samples, 1, kMaxSamples);
+    if (reader.find("aa_threshold")) {
+        float threshold = 0.0f;
+        reader.read("aa_threshold", threshold);
+        if (!(threshold >= 0.0f && std::isfinite(threshold))) {
+            reader.at("aa_threshold")
+                .fail("expected a colour difference >= 0, found " + reader.require("aa_threshold").dump());
+        }
+        if (render.samples == 1) {
+            reader.at("aa_threshold")
+                .fail("an adaptive threshold needs samples > 1 (render.samples is 1): set render.samples to the N x N "
+                      "to use where pixels differ");
+        }
+        render.aaThreshold = threshold;
+    }
     reader.readColor("background", render.background);
     reader.readColor("ambient", render.ambient);
     return render;

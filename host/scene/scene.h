@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,10 @@ struct Camera {
 struct RenderSettings {
     int width = 640;
     int height = 480;
-    int maxDepth = 5;  // reflection bounces after the primary hit; 0 = none
+    int maxDepth = 5;  // depth of the ray tree (reflected and refracted rays) below the camera ray; 0 = none
+    float minWeight = 0.0f;  // no child ray whose path weight (product of kr, kt) is below it; 0 = trace all
+    int samples = 1;         // N: each pixel is the mean of N x N camera rays
+    std::optional<float> aaThreshold;  // adaptive: only pixels differing from a neighbour by more get N x N
     color background{0.0f, 0.0f, 0.0f};
     color ambient{1.0f, 1.0f, 1.0f};  // I_a
 };
@@ -40,7 +44,9 @@ struct Material {
     color kd{0.7f};
     color ks{0.0f};
     float shininess = 32.0f;
-    float reflectivity = 0.0f;  // in [0, 1]
+    float reflectivity = 0.0f;  // kr in [0, 1]
+    float transparency = 0.0f;  // kt in [0, 1]
+    float ior = 1.5f;           // index of refraction against air (> 0)
 };
 
 struct Sphere {

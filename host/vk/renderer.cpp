@@ -240,9 +240,11 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         }
         invalidateForHost(ctx, *s.counters);
         const auto* counters = static_cast<const gpu::RayCounters*>(s.counters->mapped);
-        stats.primaryRays += counters->primary;
-        stats.shadowRays += counters->shadow;
-        stats.reflectionRays += counters->reflection;
+        auto count = [](uint32_t low, uint32_t high) { return uint64_t(high) << 32 | low; };
+        stats.primaryRays += count(counters->primary, counters->primaryHigh);
+        stats.shadowRays += count(counters->shadow, counters->shadowHigh);
+        stats.reflectionRays += count(counters->reflection, counters->reflectionHigh);
+        stats.refractionRays += count(counters->refraction, counters->refractionHigh);
         stats.readbackSeconds += secondsSince(copyStart);
         if (timestamps) {
             uint64_t ticks[2];

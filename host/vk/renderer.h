@@ -32,7 +32,7 @@ struct RenderOptions {
 };
 
 struct RenderStats {
-    uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0;  // when counting was specialized in
+    uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;  // when counting was specialized in
     double pipelineSeconds = 0;  // shader module + pipeline creation
     double uploadSeconds = 0;    // scene buffers
     double gpuSeconds = 0;       // sum of dispatch times from timestamp queries (or wall clock)
@@ -43,7 +43,7 @@ struct RenderStats {
     uint32_t tileRows = 0;           // from the buffer plan
     uint64_t sceneBufferBytes = 0;   // from the buffer plan
     uint64_t tileBufferBytes = 0;    // all per-tile buffers of all tiles in flight
-    uint64_t totalRays() const { return primaryRays + shadowRays + reflectionRays; }
+    uint64_t totalRays() const { return primaryRays + shadowRays + reflectionRays + refractionRays; }
 };
 
 class RenderCancelled : public std::runtime_error {

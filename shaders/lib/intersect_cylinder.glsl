@@ -159,4 +159,11 @@ rvec3 cylinderNormal(rvec3 hitPoint, rvec3 base, rvec3 top, int part) {
     return p - ba * (dot(p, ba) / dot(ba, ba));
 }
 
+// The test a method value selects (RT_CYLINDER_*).
+bool intersectCylinder(uint method, Ray ray, rvec3 base, rvec3 top, real radius, bool caps, real tMin, real tMax,
+                       out real t, out int part) {
+    if (method == RT_CYLINDER_BASIC) return intersectCylinderBasic(ray, base, top, radius, caps, tMin, tMax, t, part);
+    return intersectCylinderRobust(ray, base, top, radius, caps, tMin, tMax, t, part);
+}
+
 #endif

@@ -1,6 +1,7 @@
 // Ray/sphere intersection. Each returns true and the nearest t in (tMin, tMax).
 #ifndef RT_INTERSECT_SPHERE_GLSL
 #define RT_INTERSECT_SPHERE_GLSL
+#include "../host_device.h"
 #include "ray.glsl"
 
 // Picks the nearest of two roots inside (tMin, tMax); NaN roots never pass.
@@ -72,6 +73,13 @@ bool sphereHitFromInside(Ray ray, rvec3 center, real radius) {
 
 rvec3 sphereNormal(rvec3 hitPoint, rvec3 center, real radius) {
     return (hitPoint - center) / radius;
+}
+
+// The test a method value selects (RT_SPHERE_*; a specialization constant in
+// the renderer, so one branch survives compilation).
+bool intersectSphere(uint method, Ray ray, rvec3 center, real radius, real tMin, real tMax, out real t) {
+    if (method == RT_SPHERE_NAIVE) return intersectSphereNaive(ray, center, radius, tMin, tMax, t);
+    return intersectSphereStable(ray, center, radius, tMin, tMax, t);
 }
 
 #endif

@@ -3,6 +3,7 @@
 // Degenerate (zero-area) triangles never report a hit.
 #ifndef RT_INTERSECT_TRIANGLE_GLSL
 #define RT_INTERSECT_TRIANGLE_GLSL
+#include "../host_device.h"
 #include "ray.glsl"
 
 // The assignment's method (Shirley, Fundamentals of Computer Graphics §4.4.2):
@@ -148,5 +149,14 @@ rvec3 triangleHitPoint(rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary) {
 
 // Unnormalized geometric normal; its orientation follows the vertex order.
 rvec3 triangleNormal(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0); }
+
+// The test a method value selects (RT_TRIANGLE_*); wr is used by the watertight test only.
+bool intersectTriangle(uint method, Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2, real tMin, real tMax,
+                       out real t, out rvec2 bary) {
+    if (method == RT_TRIANGLE_CRAMER) return intersectTriangleCramer(ray, v0, v1, v2, tMin, tMax, t, bary);
+    if (method == RT_TRIANGLE_MOLLER_TRUMBORE)
+        return intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, tMax, t, bary);
+    return intersectTriangleWatertight(ray, wr, v0, v1, v2, tMin, tMax, t, bary);
+}
 
 #endif

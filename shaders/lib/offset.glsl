@@ -8,11 +8,8 @@
 #include "../host_device.h"
 #include "real.glsl"
 
-// The normal on the side a direction points to (for callers that only know w).
-rvec3 outgoingNormal(rvec3 n, rvec3 w) { return dot(n, w) >= real(0) ? n : -n; }
-
 // The assignment's shadow feeler: ε along the new direction itself. Once
-// ε < ulp(|p|)/2 (|p| >= 1024 for ε = 1e-4 in float) p + εw rounds back to p.
+// ε < ulp(|p|)/2 (|p| >= 2048 for ε = 1e-4 in float) p + εw rounds back to p.
 rvec3 offsetRayFixed(rvec3 p, rvec3 w, real epsilon) { return p + epsilon * w; }
 
 // A fixed ε along the normal on the outgoing side: independent of grazing
@@ -51,15 +48,6 @@ rvec3 offsetRayWachterBinder(rvec3 p, rvec3 no) {
 #endif
 }
 
-// The next representable value above / below x (away from zero by sign).
-real nextRealUp(real x) {
-#if RT_REAL_DOUBLE
-    return x + max(abs(x) * real(2.220446049250313e-16), real(1e-300));
-#else
-    return x == 0.0 ? 1.4e-45 : uintBitsToFloat(floatBitsToUint(x) + (x > 0.0 ? 1u : 0xFFFFFFFFu));
-#endif
-}
-real nextRealDown(real x) { return -nextRealUp(-x); }
 
 // Pharr, Jakob, Humphreys, Physically Based Rendering 4th ed. §6.8.6
 // (OffsetRayOrigin):
@@ -71,9 +59,9 @@ real nextRealDown(real x) { return -nextRealUp(-x); }
 rvec3 offsetRayErrorBounds(rvec3 p, rvec3 pError, rvec3 n) {
     rvec3 offset = dot(abs(n), pError) * n;
     rvec3 po = p + offset;
-    return rvec3(offset.x > real(0) ? nextRealUp(po.x) : offset.x < real(0) ? nextRealDown(po.x) : po.x,
-                 offset.y > real(0) ? nextRealUp(po.y) : offset.y < real(0) ? nextRealDown(po.y) : po.y,
-                 offset.z > real(0) ? nextRealUp(po.z) : offset.z < real(0) ? nextRealDown(po.z) : po.z);
+    return rvec3(offset.x > real(0) ? nextUp(po.x) : offset.x < real(0) ? nextDown(po.x) : po.x,
+                 offset.y > real(0) ? nextUp(po.y) : offset.y < real(0) ? nextDown(po.y) : po.y,
+                 offset.z > real(0) ? nextUp(po.z) : offset.z < real(0) ? nextDown(po.z) : po.z);
 }
 
 // Dispatch on the RT_OFFSET_* method value (a specialization constant in the

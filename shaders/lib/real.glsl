@@ -35,14 +35,17 @@ real gammaBound(int n) {
     return real(n) * u / (real(1) - real(n) * u);
 }
 
-// A value above x by at least one ulp (x > 0): a range (tMin, nextUp(x)) then
-// admits t == x, which nearest-hit tie breaking needs.
+// The next representable value towards +infinity (float32), or a value above x
+// by at least one ulp (float64, where bit arithmetic would need int64). A range
+// (tMin, nextUp(x)) admits t == x, which nearest-hit tie breaking needs; the
+// error-bounds offset rounds its coordinates outwards with nextUp / nextDown.
 real nextUp(real x) {
 #if RT_REAL_DOUBLE
-    return x + x * real(4.440892098500626e-16);  // 2^-51
+    return x + max(abs(x) * real(2.220446049250313e-16), real(1e-300));
 #else
-    return uintBitsToFloat(floatBitsToUint(x) + 1u);
+    return x == 0.0 ? 1.4e-45 : uintBitsToFloat(floatBitsToUint(x) + (x > 0.0 ? 1u : 0xFFFFFFFFu));
 #endif
 }
+real nextDown(real x) { return -nextUp(-x); }
 
 #endif

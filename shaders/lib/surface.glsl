@@ -14,6 +14,7 @@ struct SurfaceSample {
     rvec3 p;        // the refined hit point
     rvec3 n;        // unnormalized geometric normal, facing the incoming ray
     rvec3 pError;   // |p_i - exact_i| <= pError_i
+    bool outside;   // n is the outward normal: the ray arrives from outside
 };
 
 // Reprojected radially (refineSphereHit): the radial vector carries about five
@@ -22,7 +23,8 @@ SurfaceSample sphereSurface(Ray ray, real t, rvec3 center, real radius) {
     SurfaceSample s;
     s.p = refineSphereHit(rayAt(ray, t), center, radius);
     s.n = sphereNormal(s.p, center, radius);
-    if (sphereHitFromInside(ray, center, radius)) s.n = -s.n;
+    s.outside = !sphereHitFromInside(ray, center, radius);
+    if (!s.outside) s.n = -s.n;
     s.pError = gammaBound(7) * (abs(center) + rvec3(radius));
     return s;
 }
@@ -37,12 +39,14 @@ SurfaceSample sphereSurface(Ray ray, real t, rvec3 center, real radius) {
 // instead rejects t below an error bound, which also drops real hits near
 // the origin, in concave corners or under a close occluder).
 // Triangles are two-sided; the side is the sign of d·n, which for a normal
-// computed from the vertices themselves is reliable.
+// computed from the vertices themselves is reliable. The outward side is the
+// one (v1 - v0) × (v2 - v0) points to: counter-clockwise seen from outside.
 SurfaceSample triangleSurface(Ray ray, rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary) {
     SurfaceSample s;
     s.p = triangleHitPoint(v0, v1, v2, bary);
     s.n = triangleNormal(v0, v1, v2);
-    if (dot(s.n, ray.dir) > real(0)) s.n = -s.n;
+    s.outside = !(dot(s.n, ray.dir) > real(0));
+    if (!s.outside) s.n = -s.n;
     real b0 = real(1) - bary.x - bary.y;
     rvec3 extent = max(max(abs(v1 - v0), abs(v2 - v0)), abs(v2 - v1));
     s.pError = gammaBound(7) * (abs(b0 * v0) + abs(bary.x * v1) + abs(bary.y * v2)) +
@@ -56,7 +60,8 @@ SurfaceSample cylinderSurface(Ray ray, real t, rvec3 base, rvec3 top, real radiu
     SurfaceSample s;
     s.p = refineCylinderHit(rayAt(ray, t), base, top, radius, part);
     s.n = cylinderNormal(s.p, base, top, part);
-    if (cylinderHitFromInside(ray, base, top, radius, part)) s.n = -s.n;
+    s.outside = !cylinderHitFromInside(ray, base, top, radius, part);
+    if (!s.outside) s.n = -s.n;
     s.pError = gammaBound(9) * (abs(base) + abs(top - base) + rvec3(radius) + abs(s.p));
     return s;
 }

@@ -97,7 +97,7 @@ TEST(CliStats, TextReportNamesSizeDeviceSpecializationRaysAndPhases) {
     EXPECT_NE(r.out.find("device         " + defaultDevice().name + " (" + defaultDevice().type + ", "), std::string::npos)
         << r.out;
     EXPECT_NE(r.out.find("spheres=1"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("primary 1200, shadow 1200, reflection 0, total 2400"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("primary 1200, shadow 1200, reflection 0, refraction 0, total 2400"), std::string::npos) << r.out;
     for (const char* phase : {"load", "pipeline", "render", "readback", "write"})
         EXPECT_NE(r.out.find(phase), std::string::npos) << phase;
     EXPECT_NE(r.out.find("Mrays/s"), std::string::npos);

@@ -155,7 +155,7 @@ TEST(BufferPlan, TheFrameIsCheckedAgainstTheUniformRange) {
     DeviceLimits limits = kLavapipe;
     limits.maxUniformBufferRange = 64;
     BufferPlan plan = wholeImage(sceneOfSize(64, 48), 0, limits);
-    EXPECT_TRUE(mentions(plan.problem, "scene array frame parameters (1 x 144 B) needs")) << plan.problem.value_or("no problem");
+    EXPECT_TRUE(mentions(plan.problem, "scene array frame parameters (1 x 176 B) needs")) << plan.problem.value_or("no problem");
     EXPECT_TRUE(mentions(plan.problem, "maxUniformBufferRange is")) << *plan.problem;
 }
 
@@ -172,7 +172,7 @@ TEST(BufferPlan, AllBuffersMustFitTheHostVisibleHeap) {
     // 64 rows of 1024 px: 1 MiB of colour per tile, two in flight.
     GpuScene scene = sceneOfSize(1024, 1024);
     BufferPlan plan = wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 2 * kMiB));
-    EXPECT_EQ(plan.tileBytes, 2 * (kMiB + sizeof(gpu::RayCounters) + 16));
+    EXPECT_EQ(plan.tileBytes, 2 * (kMiB + sizeof(gpu::RayCounters) + 16 + sizeof(uint32_t)));
     EXPECT_TRUE(mentions(plan.problem, "largest host-visible heap has 2.00 MiB")) << plan.problem.value_or("no problem");
     EXPECT_FALSE(wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 3 * kMiB)).problem);
 }

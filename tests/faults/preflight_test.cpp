@@ -35,8 +35,8 @@ TEST(Preflight, EstimateCountsImageEncodeAndEveryPlannedBuffer) {
     EXPECT_EQ(e.imageBytes, 4096ull * 2304 * 16);
     EXPECT_EQ(e.encodeBytes, 4096ull * 2304 * 12);
     // 16 rows of 4096 RGBA float pixels, two tiles in flight, plus each tile's
-    // counters and one-vec4 AOV stand-in; the scene arrays as packed.
-    EXPECT_EQ(plan.tileBytes, 2 * (16ull * 4096 * 16 + sizeof(gpu::RayCounters) + 16));
+    // counters, one-vec4 AOV stand-in and one-entry pixel list; the scene arrays as packed.
+    EXPECT_EQ(plan.tileBytes, 2 * (16ull * 4096 * 16 + sizeof(gpu::RayCounters) + 16 + sizeof(uint32_t)));
     EXPECT_EQ(e.bufferBytes, plan.sceneBytes + plan.tileBytes);
     EXPECT_EQ(e.hostBytes(), e.imageBytes + e.encodeBytes + e.bufferBytes);
 

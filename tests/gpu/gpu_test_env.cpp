@@ -87,7 +87,7 @@ gpu::TestQuery sphereQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 center, fl
     q.origin = v4(origin, tMin);
     q.dir = v4(dir, tMax);
     q.a = v4(center, radius);
-    q.select = {TEST_KIND_SPHERE, method, 0, 0};
+    q.select = {RT_PRIM_SPHERE, method, 0, 0};
     return q;
 }
 
@@ -99,7 +99,7 @@ gpu::TestQuery triangleQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm:
     q.a = v4(v0, 0);
     q.b = v4(v1, 0);
     q.c = v4(v2, 0);
-    q.select = {TEST_KIND_TRIANGLE, method, 0, 0};
+    q.select = {RT_PRIM_TRIANGLE, method, 0, 0};
     return q;
 }
 
@@ -110,7 +110,7 @@ gpu::TestQuery cylinderQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 base, gl
     q.dir = v4(dir, tMax);
     q.a = v4(base, radius);
     q.b = v4(top, caps ? 1.0f : 0.0f);
-    q.select = {TEST_KIND_CYLINDER, method, 0, 0};
+    q.select = {RT_PRIM_CYLINDER, method, 0, 0};
     return q;
 }
 
@@ -119,7 +119,7 @@ gpu::TestQuery offsetQuery(glm::vec3 p, glm::vec3 n, glm::vec3 w, uint32_t metho
     q.origin = v4(p, 0);
     q.dir = v4(n, 0);
     q.a = v4(w, epsilon);
-    q.select = {TEST_KIND_OFFSET, method, 0, 0};
+    q.select = {TEST_QUERY_OFFSET, method, 0, 0};
     return q;
 }
 

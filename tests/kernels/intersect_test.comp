@@ -1,6 +1,7 @@
 #version 460
 // Runs one intersection or offset routine per invocation on queries read from
-// an SSBO: the very functions the renderer includes, selected at run time.
+// an SSBO: the renderer's own method dispatch (intersectSphere and friends,
+// offsetRay), with the method chosen per query at run time.
 #extension GL_GOOGLE_include_directive : require
 
 #include "host_device.h"
@@ -32,38 +33,30 @@ void main() {
     rvec3 n = rvec3(0);
     uint method = q.select.y;
 
-    if (q.select.x == TEST_KIND_SPHERE) {
+    if (q.select.x == RT_PRIM_SPHERE) {
         rvec3 center = rvec3(q.a.xyz);
         real radius = real(q.a.w);
-        found = method == RT_SPHERE_NAIVE ? intersectSphereNaive(ray, center, radius, tMin, tMax, t)
-                                          : intersectSphereStable(ray, center, radius, tMin, tMax, t);
+        found = intersectSphere(method, ray, center, radius, tMin, tMax, t);
         if (found) n = sphereNormal(rayAt(ray, t), center, radius);
-    } else if (q.select.x == TEST_KIND_TRIANGLE) {
+    } else if (q.select.x == RT_PRIM_TRIANGLE) {
         rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
         rvec2 bary;
-        if (method == RT_TRIANGLE_CRAMER)
-            found = intersectTriangleCramer(ray, v0, v1, v2, tMin, tMax, t, bary);
-        else if (method == RT_TRIANGLE_MOLLER_TRUMBORE)
-            found = intersectTriangleMollerTrumbore(ray, v0, v1, v2, tMin, tMax, t, bary);
-        else
-            found = intersectTriangleWatertight(ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary);
+        found = intersectTriangle(method, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary);
         hit.yz = vec2(bary);
         if (found) n = triangleNormal(v0, v1, v2);
-    } else if (q.select.x == TEST_KIND_CYLINDER) {
+    } else if (q.select.x == RT_PRIM_CYLINDER) {
         rvec3 base = rvec3(q.a.xyz), top = rvec3(q.b.xyz);
         real radius = real(q.a.w);
-        bool caps = q.b.w != 0.0;
         int part;
-        found = method == RT_CYLINDER_BASIC
-                    ? intersectCylinderBasic(ray, base, top, radius, caps, tMin, tMax, t, part)
-                    : intersectCylinderRobust(ray, base, top, radius, caps, tMin, tMax, t, part);
+        found = intersectCylinder(method, ray, base, top, radius, q.b.w != 0.0, tMin, tMax, t, part);
         hit.y = float(part);
         if (found) n = cylinderNormal(rayAt(ray, t), base, top, part);
-    } else if (q.select.x == TEST_KIND_OFFSET) {
+    } else if (q.select.x == TEST_QUERY_OFFSET) {
         // The side is the one w points to, as a caller that knows only w would pick.
         rvec3 w = rvec3(q.a.xyz);
-        rvec3 origin = offsetRay(method, rvec3(q.origin.xyz), rvec3(q.b.xyz), outgoingNormal(rvec3(q.dir.xyz), w), w,
-                                 real(q.a.w));
+        rvec3 normal = rvec3(q.dir.xyz);
+        if (dot(normal, w) < real(0)) normal = -normal;
+        rvec3 origin = offsetRay(method, rvec3(q.origin.xyz), rvec3(q.b.xyz), normal, w, real(q.a.w));
         results[i].hit = vec4(0.0);
         results[i].normal = vec4(vec3(origin), 0.0);
         return;

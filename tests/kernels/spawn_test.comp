@@ -1,9 +1,9 @@
 #version 460
-// Spawns one secondary ray per invocation the way shaders/raytrace.comp does:
+// Spawns one secondary ray per invocation with the renderer's own functions:
 // primary ray -> intersect (the renderer's default methods) -> refine the hit
-// onto the surface -> normal facing the ray -> offsetRay -> secondary ray, which
-// is then traced against its own primitive (acne) and an occluder (leaks).
-// The chain calls the same lib functions as surfacePoint() and main() there.
+// onto the surface -> normal facing the ray -> the spawn functions of
+// lib/spawn.glsl (feeler, mirror or refracted child) -> the secondary ray,
+// which is then traced against its own primitive (acne) and an occluder (leaks).
 #extension GL_GOOGLE_include_directive : require
 
 #include "host_device.h"
@@ -15,6 +15,7 @@
 #include "lib/intersect_cylinder.glsl"
 #include "lib/offset.glsl"
 #include "lib/surface.glsl"
+#include "lib/spawn.glsl"
 
 layout(local_size_x = 64) in;
 layout(std430, binding = TEST_BINDING_QUERIES) readonly buffer Queries { SpawnQuery queries[]; };
@@ -27,17 +28,19 @@ bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out S
     surface.p = rvec3(0);
     surface.n = rvec3(0);
     surface.pError = rvec3(0);
-    if (q.select.x == TEST_KIND_SPHERE) {
+    surface.outside = true;
+    if (q.select.x == RT_PRIM_SPHERE) {
         rvec3 center = rvec3(q.a.xyz);
         real radius = real(q.a.w);
-        if (!intersectSphereStable(ray, center, radius, tMin, tMax, t)) return false;
+        if (!intersectSphere(RT_SPHERE_STABLE, ray, center, radius, tMin, tMax, t)) return false;
         surface = sphereSurface(ray, t, center, radius);
         return true;
     }
-    if (q.select.x == TEST_KIND_TRIANGLE) {
+    if (q.select.x == RT_PRIM_TRIANGLE) {
         rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
         rvec2 bary;
-        if (!intersectTriangleWatertight(ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary))
+        if (!intersectTriangle(RT_TRIANGLE_WATERTIGHT, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t,
+                               bary))
             return false;
         surface = triangleSurface(ray, v0, v1, v2, bary);
         return true;
@@ -45,7 +48,8 @@ bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out S
     rvec3 base = rvec3(q.a.xyz), top = rvec3(q.b.xyz);
     real radius = real(q.a.w);
     int part;
-    if (!intersectCylinderRobust(ray, base, top, radius, q.b.w != 0.0, tMin, tMax, t, part)) return false;
+    if (!intersectCylinder(RT_CYLINDER_ROBUST, ray, base, top, radius, q.b.w != 0.0, tMin, tMax, t, part))
+        return false;
     surface = cylinderSurface(ray, t, base, top, radius, part);
     return true;
 }
@@ -71,10 +75,11 @@ void main() {
     }
     rvec3 p = surface.p;
     rvec3 n = normalize(surface.n);  // faces the primary ray, as in the renderer
+    uint method = q.select.y;
+    real epsilon = real(q.origin.w);
 
     Ray secondary;
     real tMax;
-    real epsilon = real(q.origin.w);
     if (q.select.w == SPAWN_SECONDARY_SHADOW) {
         rvec3 lightPos = rvec3(q.light.xyz);
         if (!(dot(n, lightPos - p) > real(0))) {  // the renderer sends no feeler
@@ -82,13 +87,13 @@ void main() {
             results[i] = r;
             return;
         }
-        secondary.origin = offsetRay(q.select.y, p, surface.pError, n, normalize(lightPos - p), epsilon);
-        secondary.dir = lightPos - secondary.origin;  // light at t = 1
+        secondary = feelerRay(method, feelerBase(method, surface, n, epsilon), lightPos, epsilon);
         tMax = real(1);
+    } else if (q.select.w == SPAWN_SECONDARY_REFRACTION) {
+        secondary = refractedRay(method, primary, surface, n, n, real(q.light.w), epsilon);
+        tMax = REAL_MAX;
     } else {
-        rvec3 reflected = reflectedDirection(primary.dir, n, n);
-        secondary.origin = offsetRay(q.select.y, p, surface.pError, n, reflected, epsilon);
-        secondary.dir = reflected;
+        secondary = reflectedRay(method, primary, surface, n, n, epsilon);
         tMax = REAL_MAX;
     }
 
@@ -99,9 +104,9 @@ void main() {
     if (q.select.z == 1u) {
         real tOcc;
         rvec2 bary;
-        occluded = intersectTriangleWatertight(secondary, makeWatertightRay(secondary.dir), rvec3(q.occluder0.xyz),
-                                               rvec3(q.occluder1.xyz), rvec3(q.occluder2.xyz), real(0), tMax,
-                                               tOcc, bary);
+        occluded = intersectTriangle(RT_TRIANGLE_WATERTIGHT, secondary, makeWatertightRay(secondary.dir),
+                                     rvec3(q.occluder0.xyz), rvec3(q.occluder1.xyz), rvec3(q.occluder2.xyz), real(0),
+                                     tMax, tOcc, bary);
     }
     r.point = vec4(vec3(p), 1.0);
     r.normal = vec4(vec3(n), ownHit ? 1.0 : 0.0);

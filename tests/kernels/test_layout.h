@@ -8,10 +8,9 @@
 namespace rt::gpu {
 #endif
 
-#define TEST_KIND_SPHERE 0
-#define TEST_KIND_TRIANGLE 1
-#define TEST_KIND_CYLINDER 2
-#define TEST_KIND_OFFSET 3
+// select.x of a query: a primitive kind (RT_PRIM_SPHERE, _TRIANGLE, _CYLINDER)
+// or an offset query.
+#define TEST_QUERY_OFFSET 4u
 
 #define TEST_BINDING_QUERIES 0
 #define TEST_BINDING_RESULTS 1
@@ -23,7 +22,7 @@ struct TestQuery {
     vec4 a;       // sphere centre+radius | triangle v0 | cylinder base+radius | offset: new direction w, w epsilon
     vec4 b;       // triangle v1 | cylinder top, w 1 = caps | offset: error bound of p
     vec4 c;       // triangle v2
-    uvec4 select; // x TEST_KIND_*, y method (RT_TRIANGLE_* / RT_SPHERE_* / RT_CYLINDER_* / RT_OFFSET_*)
+    uvec4 select; // x RT_PRIM_* or TEST_QUERY_OFFSET, y method (RT_TRIANGLE_* / RT_SPHERE_* / RT_CYLINDER_* / RT_OFFSET_*)
 };
 
 struct TestResult {
@@ -36,6 +35,7 @@ struct TestResult {
 // secondary ray is traced against that primitive and an optional occluder.
 #define SPAWN_SECONDARY_SHADOW 0      // towards a point light, t in (0, 1)
 #define SPAWN_SECONDARY_REFLECTION 1  // mirror direction, t in (0, inf)
+#define SPAWN_SECONDARY_REFRACTION 2  // refracted through the surface (ior in light.w), t in (0, inf)
 
 struct SpawnQuery {
     vec4 origin;    // primary ray origin xyz, w epsilon of the fixed/normal/scaled offsets
@@ -43,11 +43,11 @@ struct SpawnQuery {
     vec4 a;         // sphere centre+radius | triangle v0 | cylinder base+radius
     vec4 b;         // triangle v1 | cylinder top, w 1 = caps
     vec4 c;         // triangle v2
-    vec4 light;     // shadow rays: light position xyz
+    vec4 light;     // shadow rays: light position xyz; refraction: w index of refraction
     vec4 occluder0; // occluder triangle (used when select.z = 1)
     vec4 occluder1;
     vec4 occluder2;
-    uvec4 select;   // x TEST_KIND_SPHERE/TRIANGLE/CYLINDER, y RT_OFFSET_*, z 1 = occluder, w SPAWN_SECONDARY_*
+    uvec4 select;   // x RT_PRIM_SPHERE/TRIANGLE/CYLINDER, y RT_OFFSET_*, z 1 = occluder, w SPAWN_SECONDARY_*
 };
 
 struct SpawnResult {

@@ -266,7 +266,7 @@ TEST(ParseScene, MisspelledKeyGetsASuggestion) {
 TEST(ParseScene, UnknownKeyWithoutNearMatchListsTheValidKeys) {
     const std::string error = errorFor(sceneWith(R"(, "render": {"colour": [1, 1, 1]})"));
     EXPECT_EQ(error, R"(test.json: render: unknown key "colour"; expected one of "width", "height", )"
-                     R"("max_depth", "background", "ambient")");
+                     R"("max_depth", "min_weight", "samples", "aa_threshold", "background", "ambient")");
 }
 
 TEST(ParseScene, UnusualMaterialNamesAreQuotedInPaths) {

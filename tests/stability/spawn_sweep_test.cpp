@@ -75,7 +75,7 @@ SpawnCase makeCase(Primitive kind, double magnitude, double angleDeg, uint32_t s
         q.a = v4(center, size);
         normal = s.unit();
         aimed = dvec3(glm::vec3(center)) + double(float(size)) * normal;
-        q.select.x = TEST_KIND_SPHERE;
+        q.select.x = RT_PRIM_SPHERE;
     } else if (kind == Primitive::Triangle) {
         normal = s.unit();
         dvec3 t1 = s.tangent(normal), t2 = glm::cross(normal, t1);
@@ -91,7 +91,7 @@ SpawnCase makeCase(Primitive kind, double magnitude, double angleDeg, uint32_t s
         aimed = (1 - b1 - b2) * dvec3(v[0]) + b1 * dvec3(v[1]) + b2 * dvec3(v[2]);
         normal = glm::normalize(glm::cross(dvec3(v[1]) - dvec3(v[0]), dvec3(v[2]) - dvec3(v[0])));
         if (s.uni(s.rng) < 0.5) normal = -normal;  // either face
-        q.select.x = TEST_KIND_TRIANGLE;
+        q.select.x = RT_PRIM_TRIANGLE;
     } else {
         dvec3 axis = s.unit();
         glm::vec3 base = glm::vec3(center - size * axis), top = glm::vec3(center + size * axis);
@@ -108,7 +108,7 @@ SpawnCase makeCase(Primitive kind, double magnitude, double angleDeg, uint32_t s
             aimed = dvec3(top) + 0.8 * double(radius) * std::sqrt(s.uni(s.rng)) * radial;
             normal = exactAxis;
         }
-        q.select.x = TEST_KIND_CYLINDER;
+        q.select.x = RT_PRIM_CYLINDER;
     }
     double theta = angleDeg * M_PI / 180.0;
     dvec3 t = s.tangent(normal);

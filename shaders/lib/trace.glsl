@@ -1,0 +1,292 @@
+// Nearest hits and occlusion over a whole scene: the loop over every primitive,
+// the 4-wide BVH walk, and the surface point of the hit found.
+//
+// The scene is the including kernel's: before including this file it defines
+// the accessors declared below and the constants SPHERE_METHOD,
+// TRIANGLE_METHOD, CYLINDER_METHOD (RT_*_ method values) and USE_BVH (1: walk
+// the BVH, 0: loop over every primitive). In the renderer these are
+// specialization constants and texel fetches; a test kernel may back them
+// with anything.
+#ifndef RT_TRACE_GLSL
+#define RT_TRACE_GLSL
+#include "../host_device.h"
+#include "real.glsl"
+#include "ray.glsl"
+#include "intersect_sphere.glsl"
+#include "intersect_triangle.glsl"
+#include "intersect_cylinder.glsl"
+#include "intersect_box.glsl"
+#include "surface.glsl"
+
+uint sphereCount();
+uint triangleCount();
+uint cylinderCount();
+vec4 sphereCenterRadius(uint i);
+uint sphereMaterial(uint i);
+vec4 triangleVertex(uint i, uint k);
+uvec2 triangleMaterialNormals(uint i);  // material, 1 + vertex-normal index (0: flat)
+vec4 cylinderBaseRadius(uint i);
+vec4 cylinderTopCaps(uint i);           // xyz top, w 1 = caps
+uint cylinderMaterial(uint i);
+vec3 vertexNormal(uint i, uint k);
+vec4 bvh4Bounds(uint i, uint k);        // k: minX, minY, minZ, maxX, maxY, maxZ of the four children
+uvec4 bvh4Children(uint i);             // RT_BVH4_* links
+uint bvhPrimitive(uint k);              // RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
+
+struct SceneHit {
+    real t;
+    uint kind;  // RT_PRIM_*; RT_PRIM_NONE for a miss
+    uint index;
+    int cylinderPart;
+    rvec2 bary;  // triangles: weights of v1, v2
+};
+
+SceneHit noHit(real tMax) {
+    SceneHit hit;
+    hit.t = tMax;
+    hit.kind = RT_PRIM_NONE;
+    hit.index = 0;
+    hit.cylinderPart = CYLINDER_SIDE;
+    hit.bary = rvec2(0);
+    return hit;
+}
+
+// One primitive against (tMin, tMax); on a hit, fills hit with it.
+bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    vec4 cr = sphereCenterRadius(i);
+    real t;
+    bool found = intersectSphere(SPHERE_METHOD, ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t);
+    if (found) {
+        hit.t = t;
+        hit.kind = RT_PRIM_SPHERE;
+        hit.index = i;
+    }
+    return found;
+}
+
+bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
+    real t;
+    rvec2 bary;
+    bool found = intersectTriangle(TRIANGLE_METHOD, ray, wr, rvec3(triangleVertex(i, 0).xyz),
+                                   rvec3(triangleVertex(i, 1).xyz), rvec3(triangleVertex(i, 2).xyz), tMin, tMax, t,
+                                   bary);
+    if (found) {
+        hit.t = t;
+        hit.kind = RT_PRIM_TRIANGLE;
+        hit.index = i;
+        hit.bary = bary;
+    }
+    return found;
+}
+
+bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    vec4 br = cylinderBaseRadius(i);
+    vec4 tc = cylinderTopCaps(i);
+    real t;
+    int part;
+    bool found = intersectCylinder(CYLINDER_METHOD, ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
+                                   tMax, t, part);
+    if (found) {
+        hit.t = t;
+        hit.kind = RT_PRIM_CYLINDER;
+        hit.index = i;
+        hit.cylinderPart = part;
+    }
+    return found;
+}
+
+WatertightRay watertightRayFor(Ray ray) {
+    WatertightRay wr;
+    if (triangleCount() > 0 && TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) wr = makeWatertightRay(ray.dir);
+    return wr;
+}
+
+// Every primitive in turn: spheres, triangles, cylinders, each by index. A
+// later primitive replaces the best hit only when strictly nearer, so equal
+// distances go to the earlier one — the order the BVH path reproduces.
+bool traceFlat(Ray ray, real tMin, real tMax, out SceneHit hit) {
+    hit = noHit(tMax);
+    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, hit.t, hit);
+    if (triangleCount() > 0) {
+        WatertightRay wr = watertightRayFor(ray);
+        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, hit.t, hit);
+    }
+    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, hit.t, hit);
+    return hit.kind != RT_PRIM_NONE;
+}
+
+// Whether anything lies in (tMin, tMax). Every primitive is tested: an early
+// exit saves nothing on a device that runs lanes in lockstep unless all of
+// them take it, and it keeps the loops from being unrolled.
+bool occludedFlat(Ray ray, real tMin, real tMax) {
+    SceneHit hit = noHit(tMax);
+    for (uint i = 0; i < sphereCount(); ++i) testSphere(ray, i, tMin, tMax, hit);
+    if (triangleCount() > 0) {
+        WatertightRay wr = watertightRayFor(ray);
+        for (uint i = 0; i < triangleCount(); ++i) testTriangle(ray, wr, i, tMin, tMax, hit);
+    }
+    for (uint i = 0; i < cylinderCount(); ++i) testCylinder(ray, i, tMin, tMax, hit);
+    return hit.kind != RT_PRIM_NONE;
+}
+
+// The position of a primitive in traceFlat's order.
+uint flatOrder(SceneHit h) { return (h.kind << RT_PRIM_KIND_SHIFT) | h.index; }
+
+// Orders two (entry distance, link) pairs nearer first.
+void orderPair(inout real dA, inout uint cA, inout real dB, inout uint cB) {
+    bool swap = dB < dA;
+    real d = dA;
+    uint c = cA;
+    dA = swap ? dB : dA;
+    cA = swap ? cB : cA;
+    dB = swap ? d : dB;
+    cB = swap ? c : cB;
+}
+
+// Walk of the 4-wide BVH with a fixed stack: at an interior node all four
+// child boxes are tested at once, the children hit are visited nearest first
+// (the others pushed, farthest first), and a subtree whose box starts beyond
+// the best hit is skipped. For nearest hits a candidate at exactly the best
+// distance wins when it comes earlier in traceFlat's order, so both paths pick
+// the same primitive whatever order the leaves come in; shadow feelers end at
+// the first hit.
+bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
+    hit = noHit(tMax);
+    rvec3 invDir = safeInverseDirection(ray.dir);
+    WatertightRay wr = watertightRayFor(ray);
+
+    uint stackLink[RT_BVH4_STACK_SIZE];
+    real stackEnter[RT_BVH4_STACK_SIZE];
+    uint stackSize = 0;
+    uint link = 0;  // the root, an interior node
+    while (true) {
+        if ((link & RT_BVH4_LEAF) == 0) {
+            rvec4 tEnter;
+            bvec4 boxHit = intersectAabb4(ray.origin, invDir, rvec4(bvh4Bounds(link, 0)), rvec4(bvh4Bounds(link, 1)),
+                                          rvec4(bvh4Bounds(link, 2)), rvec4(bvh4Bounds(link, 3)),
+                                          rvec4(bvh4Bounds(link, 4)), rvec4(bvh4Bounds(link, 5)), tMin, hit.t, tEnter);
+            uvec4 child = bvh4Children(link);
+            bvec4 visit = bvec4(uvec4(boxHit) & uvec4(notEqual(child, uvec4(RT_BVH4_EMPTY))));
+            // Sorting network on the entry distances, children missed last.
+            real d0 = visit.x ? tEnter.x : REAL_MAX, d1 = visit.y ? tEnter.y : REAL_MAX;
+            real d2 = visit.z ? tEnter.z : REAL_MAX, d3 = visit.w ? tEnter.w : REAL_MAX;
+            uint c0 = child.x, c1 = child.y, c2 = child.z, c3 = child.w;
+            orderPair(d0, c0, d1, c1);
+            orderPair(d2, c2, d3, c3);
+            orderPair(d0, c0, d2, c2);
+            orderPair(d1, c1, d3, c3);
+            orderPair(d1, c1, d2, c2);
+            uint visits = uint(visit.x) + uint(visit.y) + uint(visit.z) + uint(visit.w);
+            // Three blocks written out rather than a loop, so the code stays straight-line.
+            if (visits > 3) {
+                stackLink[stackSize] = c3;
+                stackEnter[stackSize] = d3;
+                ++stackSize;
+            }
+            if (visits > 2) {
+                stackLink[stackSize] = c2;
+                stackEnter[stackSize] = d2;
+                ++stackSize;
+            }
+            if (visits > 1) {
+                stackLink[stackSize] = c1;
+                stackEnter[stackSize] = d1;
+                ++stackSize;
+            }
+            if (visits > 0) {
+                link = c0;
+                continue;
+            }
+        } else {
+            uint first = link & RT_BVH4_FIRST_MASK;
+            uint count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
+            real tLimit = nextUp(hit.t);
+            for (uint k = first; k < first + count; ++k) {
+                uint ref = bvhPrimitive(k);
+                uint kind = ref >> RT_PRIM_KIND_SHIFT;
+                uint index = ref & RT_PRIM_INDEX_MASK;
+                SceneHit candidate = noHit(tLimit);
+                bool found;
+                // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
+                if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
+                    found = testSphere(ray, index, tMin, tLimit, candidate);
+                else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
+                    found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
+                else if (cylinderCount() > 0)
+                    found = testCylinder(ray, index, tMin, tLimit, candidate);
+                else
+                    found = false;
+                if (!found) continue;
+                if (anyHit && candidate.t < tMax) {
+                    hit = candidate;
+                    return true;
+                }
+                if (candidate.t < hit.t ||
+                    (hit.kind != RT_PRIM_NONE && candidate.t == hit.t && flatOrder(candidate) < flatOrder(hit))) {
+                    hit = candidate;
+                    tLimit = nextUp(hit.t);
+                }
+            }
+        }
+        // Pop the next subtree that can still hold a hit no farther than the best.
+        bool resumed = false;
+        while (stackSize > 0 && !resumed) {
+            --stackSize;
+            if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
+                link = stackLink[stackSize];
+                resumed = true;
+            }
+        }
+        if (!resumed) break;
+    }
+    return hit.kind != RT_PRIM_NONE;
+}
+
+// Nearest hit in (tMin, tMax) over all primitives; occluded() only asks whether
+// there is one (shadow feelers), which ends a BVH walk at the first hit.
+bool traceScene(Ray ray, real tMin, real tMax, out SceneHit hit) {
+    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, false, hit);
+    return traceFlat(ray, tMin, tMax, hit);
+}
+
+bool occluded(Ray ray, real tMin, real tMax) {
+    SceneHit hit;
+    if (USE_BVH != 0) return traceBvh(ray, tMin, tMax, true, hit);
+    return occludedFlat(ray, tMin, tMax);
+}
+
+struct SurfacePoint {
+    SurfaceSample geometry;  // refined point, geometric normal facing the ray, error bound, side
+    vec3 shadingN;           // unit interpolated normal of smooth triangles; 0 = use the geometric one
+    uint material;
+};
+
+// Point, normal and material of the nearest hit; computed once per hit, not per test.
+SurfacePoint surfacePoint(Ray ray, SceneHit hit) {
+    SurfacePoint s;
+    s.shadingN = vec3(0.0);
+    if (hit.kind == RT_PRIM_SPHERE) {
+        vec4 cr = sphereCenterRadius(hit.index);
+        s.material = sphereMaterial(hit.index);
+        s.geometry = sphereSurface(ray, hit.t, rvec3(cr.xyz), real(cr.w));
+    } else if (hit.kind == RT_PRIM_TRIANGLE) {
+        uvec2 materialNormals = triangleMaterialNormals(hit.index);
+        s.material = materialNormals.x;
+        s.geometry = triangleSurface(ray, rvec3(triangleVertex(hit.index, 0).xyz), rvec3(triangleVertex(hit.index, 1).xyz),
+                                     rvec3(triangleVertex(hit.index, 2).xyz), hit.bary);
+        if (materialNormals.y != 0) {
+            uint normals = materialNormals.y - 1;
+            vec2 b = vec2(hit.bary);
+            s.shadingN = normalize(vertexNormal(normals, 0) * (1.0 - b.x - b.y) + vertexNormal(normals, 1) * b.x +
+                                   vertexNormal(normals, 2) * b.y);
+        }
+    } else {
+        vec4 br = cylinderBaseRadius(hit.index);
+        vec4 tc = cylinderTopCaps(hit.index);
+        s.material = cylinderMaterial(hit.index);
+        s.geometry = cylinderSurface(ray, hit.t, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), hit.cylinderPart);
+    }
+    return s;
+}
+
+#endif
