@@ -42,12 +42,12 @@ vk::Buffer upload(const vk::Context& ctx, const T* data, size_t bytes, VkBufferU
 
 TEST(SharedLayout, GlslReadsEveryFieldWhereCppWroteIt) {
     const vk::Context& ctx = gpuContext();
-    gpu::FrameParams frame{next4(), next4(), next4(), next4(), next4(), next4(), next4(), {101, 102, 103, 104},
-                           {105, 106, 107, 108}};
+    gpu::FrameParams frame{next4(), next4(), next4(), next4(), next4(), next4(), next4(), next4(),
+                           {101, 102, 103, 104}, {105, 106, 107, 108}, {109, 110, 111, 112}};
     gpu::GpuSphere spheres[2]{{next4(), 11}, {next4(), 12}};
     gpu::GpuTriangle triangles[2]{{next4(), next4(), next4(), 21, 23}, {next4(), next4(), next4(), 22, 24}};
     gpu::GpuCylinder cylinders[2]{{next4(), next4(), 31}, {next4(), next4(), 32}};
-    gpu::GpuMaterial materials[2]{{next4(), next4(), next4()}, {next4(), next4(), next4()}};
+    gpu::GpuMaterial materials[2]{{next4(), next4(), next4(), next4()}, {next4(), next4(), next4(), next4()}};
     gpu::GpuLight lights[2]{{next4(), next4()}, {next4(), next4()}};
     gpu::GpuBvhNode nodes[2]{{next4(), next4(), 41, 42}, {next4(), next4(), 43, 44}};
     gpu::GpuVertexNormals normals[2]{{next4(), next4(), next4()}, {next4(), next4(), next4()}};
@@ -55,12 +55,14 @@ TEST(SharedLayout, GlslReadsEveryFieldWhereCppWroteIt) {
     Words expected;
     expected.put(frame.eye); expected.put(frame.forward); expected.put(frame.rightScaled);
     expected.put(frame.upScaled); expected.put(frame.background); expected.put(frame.ambient);
-    expected.put(frame.offsetParams); expected.put(frame.imageSize); expected.put(frame.sceneCounts);
+    expected.put(frame.offsetParams); expected.put(frame.treeParams); expected.put(frame.imageSize);
+    expected.put(frame.treeDepth); expected.put(frame.sceneCounts);
     expected.put(spheres[1].centerRadius); expected.put(spheres[1].material);
     expected.put(triangles[1].v0); expected.put(triangles[1].v1); expected.put(triangles[1].v2);
     expected.put(triangles[1].material); expected.put(triangles[1].normals);
     expected.put(cylinders[1].baseRadius); expected.put(cylinders[1].topCaps); expected.put(cylinders[1].material);
     expected.put(materials[1].kaShininess); expected.put(materials[1].kdReflectivity); expected.put(materials[1].ks);
+    expected.put(materials[1].transmission);
     expected.put(lights[1].position); expected.put(lights[1].intensity);
     expected.put(nodes[1].boundsMin); expected.put(nodes[1].boundsMax); expected.put(nodes[1].childOrFirst);
     expected.put(nodes[1].count);

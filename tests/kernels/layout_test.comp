@@ -25,13 +25,14 @@ void put(uint v) { words[n++] = v; }
 void main() {
     // Element 1, not 0, so the array stride is checked too.
     put(frame.eye); put(frame.forward); put(frame.rightScaled); put(frame.upScaled);
-    put(frame.background); put(frame.ambient); put(frame.offsetParams); put(frame.imageSize);
-    put(frame.sceneCounts);
+    put(frame.background); put(frame.ambient); put(frame.offsetParams); put(frame.treeParams);
+    put(frame.imageSize); put(frame.treeDepth); put(frame.sceneCounts);
     put(spheres[1].centerRadius); put(spheres[1].material);
     put(triangles[1].v0); put(triangles[1].v1); put(triangles[1].v2); put(triangles[1].material);
     put(triangles[1].normals);
     put(cylinders[1].baseRadius); put(cylinders[1].topCaps); put(cylinders[1].material);
     put(materials[1].kaShininess); put(materials[1].kdReflectivity); put(materials[1].ks);
+    put(materials[1].transmission);
     put(lights[1].position); put(lights[1].intensity);
     put(nodes[1].boundsMin); put(nodes[1].boundsMax); put(nodes[1].childOrFirst); put(nodes[1].count);
     put(normals[1].n0); put(normals[1].n1); put(normals[1].n2);
