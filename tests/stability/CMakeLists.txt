@@ -17,7 +17,8 @@ add_executable(test_stability
   sphere_sweep_test.cpp
   cylinder_sweep_test.cpp
   spawn_sweep_test.cpp
-  hostile_input_test.cpp)
+  hostile_input_test.cpp
+  refraction_test.cpp)
 target_link_libraries(test_stability PRIVATE rt_gpu_test_env rt_stability_shaders GTest::gtest_main rt_warnings)
 # ctest runs the bounded CI sweep and writes its CSV into the build tree;
 # tools/stability/run_full_sweep.sh runs the full sweep into docs/stability/.
