@@ -1,6 +1,6 @@
 add_subdirectory(scene)
 
-add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp)
+add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp gpu/supersampling.cpp)
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
@@ -27,7 +27,7 @@ set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-imag
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}" CXX_VISIBILITY_PRESET hidden)
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
-add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp)
+add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp vk/antialias.cpp)
 target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image PRIVATE rt_shaders rt_warnings)
 

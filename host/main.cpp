@@ -28,6 +28,7 @@
 #include "progress.h"
 #include "render_report.h"
 #include "render_window.h"
+#include "antialias.h"
 #include "renderer.h"
 #include "scene_info.h"
 #include "scene_loader.h"
@@ -75,7 +76,8 @@ int fail(int code, const std::string& message) {
 struct RenderArgs {
     std::string scene;
     std::string output;
-    std::optional<int> width, height, maxDepth;
+    std::optional<int> width, height, maxDepth, samples;
+    std::optional<float> aaThreshold;
     std::string device;
     std::optional<std::string> triangle, sphere, cylinder, offset, precision;
     std::optional<float> epsilon;
@@ -121,6 +123,8 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
     if (a.width) scene.render.width = *a.width;
     if (a.height) scene.render.height = *a.height;
     if (a.maxDepth) scene.render.maxDepth = *a.maxDepth;
+    if (a.samples) scene.render.samples = *a.samples;
+    if (a.aaThreshold) scene.render.aaThreshold = *a.aaThreshold;
     if (a.triangle) scene.methods.triangle = *rt::parseTriangleMethod(*a.triangle);
     if (a.sphere) scene.methods.sphere = *rt::parseSphereMethod(*a.sphere);
     if (a.cylinder) scene.methods.cylinder = *rt::parseCylinderMethod(*a.cylinder);
@@ -167,6 +171,9 @@ int runRender(const RenderArgs& a) {
         if (!a.quiet) std::cerr << "warning: " << w << "\n";
     rt::Scene& scene = loaded.scene;
     applyOverrides(a, scene);
+    if (scene.render.aaThreshold && scene.render.samples == 1)
+        return fail(kExitUsage, "--aa-threshold / render.aa_threshold needs samples > 1 (--samples N or render.samples)");
+    if (auto unbounded = rt::unboundedRayTree(scene)) return fail(kExitUsage, sceneName(a.scene) + ": " + *unbounded);
     std::string windowError;
     std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
     if (!window) return fail(kExitUsage, windowError);
@@ -219,13 +226,17 @@ int runRender(const RenderArgs& a) {
         options.cancel = &gCancel;
         options.maxTilePixels = a.tilePixels;
         options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
-        // Every buffer within this device's limits, or refused before rendering.
-        if (auto problem = rt::vk::planRender(ctx, gpuScene, options).problem) {
+        rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
+        // Every buffer within this device's limits, or refused before rendering
+        // (an adaptive render's first pass has one ray per pixel).
+        rt::vk::RenderOptions planned = options;
+        planned.samples = sampling.threshold ? 1 : sampling.samples;
+        if (auto problem = rt::vk::planRender(ctx, gpuScene, planned).problem) {
             rt::vk::destroyContext(ctx);
             return fail(kExitUsage, *problem);
         }
         rt::AovImages aovImages;
-        rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
+        rt::Image image = rt::vk::renderSampled(ctx, gpuScene, options, sampling, report.stats, &aovImages);
         rt::finishProgress(progress);
 
         phase = Clock::now();
@@ -318,7 +329,15 @@ int main(int argc, char** argv) {
         ->required();
     render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
     render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
-    render->add_option("--max-depth", r.maxDepth, "Reflection bounces after the primary hit")->check(CLI::Range(0, 64));
+    render->add_option("--max-depth", r.maxDepth,
+                       "Depth of the ray tree below the camera ray (reflected and refracted rays)")
+        ->check(CLI::Range(0, RT_MAX_DEPTH_LIMIT));
+    render->add_option("--samples", r.samples, "Anti-aliasing: each pixel the mean of N x N camera rays (1-16)")
+        ->check(CLI::Range(1, RT_MAX_SAMPLES));
+    render->add_option("--aa-threshold", r.aaThreshold,
+                       "Adaptive anti-aliasing: N x N rays only where a pixel differs from a neighbour by more "
+                       "than T in a channel (needs --samples > 1)")
+        ->check(CLI::NonNegativeNumber);
     render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
     render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
     render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));

@@ -62,6 +62,7 @@ std::string statsText(const RenderReport& r) {
        << format("%.4f", s.readbackSeconds) << ", write " << format("%.4f", r.times.write) << ", total "
        << format("%.4f", r.times.total) << "\n"
        << "tiles          " << s.tiles << " of " << s.tileRows << " rows\n"
+       << "supersampled   " << s.supersampledPixels << " pixels\n"
        << "buffers        " << format("%.2f", double(s.sceneBufferBytes) / double(1 << 20)) << " MiB scene, "
        << format("%.2f", double(s.tileBufferBytes) / double(1 << 20)) << " MiB tiles in flight\n"
        << "throughput     " << format("%.2f", mraysPerSecond(s)) << " Mrays/s\n";
@@ -90,6 +91,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
                    {"write", r.times.write},       {"total", r.times.total}};
     j["render_time_source"] = s.gpuTimeFromTimestamps ? "timestamps" : "wall_clock";
     j["tiles"] = s.tiles;
+    j["pixels"] = {{"supersampled", s.supersampledPixels}};
     j["tile_rows"] = s.tileRows;
     j["buffer_bytes"] = {{"scene", s.sceneBufferBytes}, {"tiles", s.tileBufferBytes}};
     j["mrays_per_s"] = mraysPerSecond(s);

@@ -73,7 +73,17 @@ std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const Devic
 }  // namespace
 
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
-                       const DeviceLimits& limits) {
+                       const DeviceLimits& limits, PassShape pass) {
+    const uint32_t budget = std::max(1u, (maxTilePixels ? maxTilePixels : kDefaultTilePixels) / std::max(1u, pass.raysPerPixel));
+    if (pass.listed) {
+        // A list of n pixels as rows of up to `budget` entries, one row per tile.
+        const uint32_t listed = regionWidth;
+        regionWidth = std::max(1u, std::min(listed, budget));
+        regionHeight = (listed + regionWidth - 1) / regionWidth;
+        maxTilePixels = regionWidth;
+    } else {
+        maxTilePixels = budget;
+    }
     BufferPlan plan;
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
@@ -102,7 +112,7 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
 
     // Per-tile buffers scale with the tile's pixels; tiles are bands of whole
     // region rows, as many as the budget allows and every binding can hold.
-    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0 && !pass.listed;
     const uint64_t pixelBytes = sizeof(float[4]);
     struct RowScaled {
         const char* name;
@@ -111,9 +121,9 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     };
     std::vector<RowScaled> rowScaled = {{"tile output", RT_BINDING_OUTPUT, uint64_t(regionWidth) * pixelBytes}};
     if (writeAovs) rowScaled.push_back({"tile AOVs", RT_BINDING_AOVS, uint64_t(regionWidth) * pixelBytes * RT_AOV_VEC4S});
+    if (pass.listed) rowScaled.push_back({"pixel list", RT_BINDING_PIXEL_LIST, uint64_t(regionWidth) * sizeof(uint32_t)});
 
-    const uint32_t budget = maxTilePixels ? maxTilePixels : kDefaultTilePixels;
-    uint64_t rows = std::clamp<uint64_t>(budget / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
+    uint64_t rows = std::clamp<uint64_t>(maxTilePixels / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
     for (const RowScaled& r : rowScaled) {
         PlannedBuffer probe = perTileBuffer(r.name, r.binding, r.rowBytes);
         Limit limit = bindingLimit(probe, limits);
@@ -131,7 +141,8 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     plan.buffers.push_back(perTileBuffer("ray counters", RT_BINDING_COUNTERS, sizeof(gpu::RayCounters)));
     // Without AOVs the binding still needs a buffer; one vec4 does.
     if (!writeAovs) plan.buffers.push_back(perTileBuffer("tile AOVs", RT_BINDING_AOVS, pixelBytes));
-    plan.buffers.push_back(perTileBuffer("pixel list", RT_BINDING_PIXEL_LIST, sizeof(uint32_t)));
+    // A pass over a region reads no pixel list; one entry does for its binding.
+    if (!pass.listed) plan.buffers.push_back(perTileBuffer("pixel list", RT_BINDING_PIXEL_LIST, sizeof(uint32_t)));
     for (const PlannedBuffer& b : plan.buffers)
         if (b.perTile) plan.tileBytes += kTilesInFlight * b.bytes;
 

@@ -67,7 +67,17 @@ struct BufferPlan {
 
 // writeAovs follows the scene's specialization (RT_SPEC_WRITE_AOVS); a budget
 // of 0 means kDefaultTilePixels.
+// The work of one pass: camera rays per pixel (N x N when anti-aliasing),
+// and whether it renders a list of pixels rather than a region.
+struct PassShape {
+    uint32_t raysPerPixel = 1;
+    bool listed = false;  // the region is then listedPixels wide and 1 high
+};
+
+// maxTilePixels (0 = kDefaultTilePixels) bounds camera rays per dispatch:
+// a tile holds maxTilePixels / raysPerPixel pixels. A listed pass takes the
+// list in runs of that many; its tiles are "rows" of one run each.
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
-                       const DeviceLimits& limits);
+                       const DeviceLimits& limits, PassShape pass = {});
 
 }  // namespace rt

@@ -26,22 +26,8 @@ constexpr InputKind kSceneInput{"scene file", "a scene file (.json)"};
 // methods, lights, materials (optional; empty or default when absent).
 // baseDir resolves the relative paths of mesh files. `capacity` bytes may be
 // read from text.data() (see parseJsonDocument).
-// A material that both reflects and transmits doubles the rays at every
-// level of the ray tree: 2^(max_depth + 1) - 1 rays per camera ray. Above
-// depth 16 (131 071 rays) such a scene must bound the tree by weight instead.
-constexpr int kMaxBranchingDepth = 16;
-
 void checkRayTreeBound(const Scene& scene, const ObjectReader& reader) {
-    const RenderSettings& r = scene.render;
-    if (r.maxDepth <= kMaxBranchingDepth || r.minWeight > 0.0f) return;
-    for (const Material& m : scene.materials) {
-        if (!(m.reflectivity > 0.0f && m.transparency > 0.0f)) continue;
-        reader.at("render").key("max_depth")
-            .fail("max_depth " + std::to_string(r.maxDepth) + " with material \"" + m.name +
-                  "\", which has both reflectivity and transparency, allows 2^" + std::to_string(r.maxDepth + 1) +
-                  " - 1 rays per camera ray; use max_depth <= " + std::to_string(kMaxBranchingDepth) +
-                  " or set render.min_weight > 0 to stop tracing rays of small path weight");
-    }
+    if (auto problem = unboundedRayTree(scene)) reader.at("render").key("max_depth").fail(*problem);
 }
 
 LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const std::string& displayName,
@@ -109,6 +95,19 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
 }
 
 }  // namespace
+
+std::optional<std::string> unboundedRayTree(const Scene& scene) {
+    const RenderSettings& r = scene.render;
+    if (r.maxDepth <= kMaxBranchingDepth || r.minWeight > 0.0f) return std::nullopt;
+    for (const Material& m : scene.materials) {
+        if (!(m.reflectivity > 0.0f && m.transparency > 0.0f)) continue;
+        return "max_depth " + std::to_string(r.maxDepth) + " with material \"" + m.name +
+               "\", which has both reflectivity and transparency, allows 2^" + std::to_string(r.maxDepth + 1) +
+               " - 1 rays per camera ray; use max_depth <= " + std::to_string(kMaxBranchingDepth) +
+               " or set render.min_weight > 0 to stop tracing rays of small path weight";
+    }
+    return std::nullopt;
+}
 
 LoadedScene loadSceneFile(const std::filesystem::path& path) {
     const bool isStdin = path == "-";

@@ -18,6 +18,15 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// A material that both reflects and transmits doubles the rays at every
+// level of the ray tree: 2^(max_depth + 1) - 1 rays per camera ray. Above
+// this depth (131 071 rays) such a scene must bound the tree by weight instead.
+constexpr int kMaxBranchingDepth = 16;
+
+// Why the scene's ray tree is unbounded (max_depth above kMaxBranchingDepth
+// with a reflecting and transmitting material and no min_weight), if it is.
+std::optional<std::string> unboundedRayTree(const Scene& scene);
+
 struct LoadedScene {
     Scene scene;
     std::vector<std::string> warnings;  // e.g. degenerate geometry; each names file and path

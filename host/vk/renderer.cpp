@@ -30,6 +30,7 @@ struct Slot {
     const Buffer* output = nullptr;
     const Buffer* counters = nullptr;
     const Buffer* aovs = nullptr;
+    const Buffer* pixelList = nullptr;
 };
 
 // Everything render() creates, destroyed in one place on every exit path.
@@ -120,7 +121,9 @@ uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) 
 
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
     Region region = wholeImageOr(options.region, scene);
-    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx));
+    PassShape pass{options.samples * options.samples, !options.pixelList.empty()};
+    if (pass.listed) return planBuffers(scene, uint32_t(options.pixelList.size()), 1, options.maxTilePixels, deviceLimits(ctx), pass);
+    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx), pass);
 }
 
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
@@ -160,13 +163,19 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     for (const PlannedBuffer& planned : plan.buffers)
         desc.bindings[planned.binding] = descriptorType(planned.kind);
     desc.pushConstantSize = sizeof(gpu::TileParams);
-    desc.specialization = scene.specialization;
+    // The pass's own constants: samples per axis, and a listed pass writes no AOVs.
+    const bool listed = !options.pixelList.empty();
+    Specialization specialization = scene.specialization;
+    specialization[RT_SPEC_SAMPLES] = options.samples;
+    specialization[RT_SPEC_LISTED] = listed ? 1u : 0u;
+    if (listed) specialization[RT_SPEC_WRITE_AOVS] = 0u;
+    desc.specialization = specialization;
     desc.setCount = kTilesInFlight;
     res.kernel = createKernel(ctx, desc);
     stats.pipelineSeconds = secondsSince(start);
 
     const uint32_t tileRows = plan.tileRows, tileCount = plan.tileCount;
-    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const bool writeAovs = specialization[RT_SPEC_WRITE_AOVS] != 0;
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -192,6 +201,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             if (planned->binding == RT_BINDING_OUTPUT) s.output = &s.buffers.back();
             if (planned->binding == RT_BINDING_COUNTERS) s.counters = &s.buffers.back();
             if (planned->binding == RT_BINDING_AOVS) s.aovs = &s.buffers.back();
+            if (planned->binding == RT_BINDING_PIXEL_LIST) s.pixelList = &s.buffers.back();
         }
         VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
         alloc.commandPool = res.pool;
@@ -203,9 +213,13 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     }
 
     Image image;
-    image.width = region.width();
-    image.height = region.height();
-    image.rgba.resize(size_t(image.width) * image.height * 4);
+    if (!listed) {
+        image.width = region.width();
+        image.height = region.height();
+        image.rgba.resize(size_t(image.width) * image.height * 4);
+    } else if (!options.listTarget) {
+        throw std::invalid_argument("a listed pass needs a target image");
+    }
     if (aovs && writeAovs) {
         for (Image* aov : {&aovs->normalDepth, &aovs->albedo}) {
             aov->width = image.width;
@@ -221,7 +235,14 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         auto copyStart = Clock::now();
         invalidateForHost(ctx, *s.output);
         const float* src = static_cast<const float*>(s.output->mapped);
-        for (uint32_t row = 0; row < s.tile.size.y; ++row) {
+        if (listed) {
+            for (uint32_t k = 0; k < s.tile.size.x; ++k) {
+                uint32_t index = options.pixelList[s.tile.origin.x + k];
+                std::memcpy(options.listTarget->pixel(index % scene.width - region.x0, index / scene.width - region.y0),
+                            src + size_t(k) * 4, sizeof(float[4]));
+            }
+        }
+        for (uint32_t row = 0; !listed && row < s.tile.size.y; ++row) {
             uint32_t y = s.tile.origin.y - region.y0 + row;
             std::memcpy(image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
                         size_t(s.tile.size.x) * sizeof(float[4]));
@@ -263,10 +284,20 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             collect(slotIndex);
             if (options.onProgress) options.onProgress(double(t + 1 - kTilesInFlight) / tileCount);
         }
-        uint32_t rowStart = region.y0 + t * tileRows;
-        s.tile.origin = {region.x0, rowStart};
-        s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
-        s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y, RT_WORKGROUP_Y));
+        if (listed) {
+            // Tile t: the t-th run of the list; origin.x is where it starts.
+            uint32_t first = t * plan.regionWidth;
+            s.tile.origin = {first, 0};
+            s.tile.size = {std::min<uint32_t>(plan.regionWidth, uint32_t(options.pixelList.size()) - first), 1};
+            s.tile.rowStride = 1;
+            std::memcpy(s.pixelList->mapped, options.pixelList.data() + first, size_t(s.tile.size.x) * sizeof(uint32_t));
+            flushForDevice(ctx, *s.pixelList, 0, size_t(s.tile.size.x) * sizeof(uint32_t));
+        } else {
+            uint32_t rowStart = region.y0 + t * tileRows;
+            s.tile.origin = {region.x0, rowStart};
+            s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
+            s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y, RT_WORKGROUP_Y));
+        }
         std::memset(s.counters->mapped, 0, sizeof(gpu::RayCounters));
         flushForDevice(ctx, *s.counters, 0, sizeof(gpu::RayCounters));
 
@@ -279,8 +310,12 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             vkCmdResetQueryPool(s.cmd, res.queries, 2 * slotIndex, 2);
             vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, res.queries, 2 * slotIndex);
         }
-        recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X),
-                       groupCount(s.tile.size.y, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
+        if (listed)
+            recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X * RT_WORKGROUP_Y), 1,
+                           &s.tile, sizeof(s.tile));
+        else
+            recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X),
+                           groupCount(s.tile.size.y, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
         if (timestamps)
             vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, res.queries, 2 * slotIndex + 1);
         RT_VK_CHECK(vkEndCommandBuffer(s.cmd));

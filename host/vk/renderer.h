@@ -29,10 +29,16 @@ struct RenderOptions {
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
     std::function<void(double)> onProgress;  // fraction done, called after each tile
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles
+    uint32_t samples = 1;          // N: each pixel the mean of N x N camera rays
+    // A listed pass: renders only these pixels (y * width + x of the full
+    // image, inside region) into *listTarget, an image of the region.
+    std::span<const uint32_t> pixelList;
+    Image* listTarget = nullptr;
 };
 
 struct RenderStats {
     uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;  // when counting was specialized in
+    uint64_t supersampledPixels = 0;  // pixels given N x N camera rays
     double pipelineSeconds = 0;  // shader module + pipeline creation
     double uploadSeconds = 0;    // scene buffers
     double gpuSeconds = 0;       // sum of dispatch times from timestamp queries (or wall clock)
