@@ -30,7 +30,7 @@ target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warn
 gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
 
 # Whole renders checked against colours computed from the geometry.
-add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp)
+add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp render/antialias_test.cpp)
 target_link_libraries(test_render PRIVATE rt_gpu_test_env rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_render PRIVATE RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
