@@ -224,27 +224,16 @@ Ray cameraRay(uvec2 pixel, uvec2 size) {
     return ray;
 }
 
-// The colour of a pixel: its centre ray, or with SAMPLES = N the mean of the
-// camera rays of pixels (N·i + a, N·j + b) of the N-times larger image, rows
-// b outer and columns a inner. The AOVs always come from the centre ray.
-vec3 pixelColor(uvec2 pixel, uint aovPixel) {
-    if (SAMPLES == 1) return radiance(cameraRay(pixel, frame.imageSize.xy), aovPixel);
-    if (WRITE_AOVS != 0 && aovPixel != NO_AOV) {
-        SceneHit hit;
-        Ray centre = cameraRay(pixel, frame.imageSize.xy);
-        if (traceScene(centre, real(0), REAL_MAX, hit)) {
-            SurfacePoint surface = surfacePoint(centre, hit);
-            float eyeDistance = float(distance(surface.geometry.p, rvec3(frame.eye.xyz)));
-            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] =
-                vec4(vec3(normalize(surface.geometry.n)), eyeDistance);
-            aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(material(surface.material).kdReflectivity.rgb, 0.0);
-        }
-    }
-    vec3 sum = vec3(0.0);
-    for (uint b = 0; b < SAMPLES; ++b)
-        for (uint a = 0; a < SAMPLES; ++a)
-            sum += radiance(cameraRay(pixel * SAMPLES + uvec2(a, b), frame.imageSize.xy * SAMPLES), NO_AOV);
-    return sum / float(SAMPLES * SAMPLES);
+// The AOVs of a pixel's centre ray, for kernels whose invocations trace
+// anti-aliasing samples rather than centres.
+void writeCentreAovs(uvec2 pixel, uint aovPixel) {
+    SceneHit hit;
+    Ray centre = cameraRay(pixel, frame.imageSize.xy);
+    if (!traceScene(centre, real(0), REAL_MAX, hit)) return;
+    SurfacePoint surface = surfacePoint(centre, hit);
+    float eyeDistance = float(distance(surface.geometry.p, rvec3(frame.eye.xyz)));
+    aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(vec3(normalize(surface.geometry.n)), eyeDistance);
+    aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(material(surface.material).kdReflectivity.rgb, 0.0);
 }
 
 // Adds a count to a 64-bit counter of RayCounters: the low word, and one
@@ -266,30 +255,49 @@ uvec2 tilePixel() {
     return uvec2(gl_WorkGroupID.x, blockRow) * gl_WorkGroupSize.xy + gl_LocalInvocationID.xy;
 }
 
+// One invocation traces one camera ray: a pixel's centre, or with SAMPLES = N
+// one sample (a, b) of it, the camera ray of pixel (N·i + a, N·j + b) of the
+// N-times larger image; the host averages a pixel's N² sample colours. (One
+// sample per invocation, not a loop over them: llvmpipe stops every loop of
+// an invocation once their iterations together reach 65535, which N² whole
+// ray trees per invocation exceed.)
 void main() {
-    uint outputIndex;
-    uvec2 pixel;
+    const uint samplesPerPixel = SAMPLES * SAMPLES;
+    uint outputIndex;  // of this invocation's sample in the tile's output
+    uvec2 pixel;       // in the full image
+    uvec2 sampleOffset;
+    uint aovPixel = NO_AOV;
     bool rendered;
     if (LISTED != 0) {
-        // Invocation k renders listed pixel k, stored at output slot k.
+        // Samples k·N² … k·N² + N² − 1 belong to listed pixel k, a fastest.
         outputIndex = gl_WorkGroupID.x * (RT_WORKGROUP_X * RT_WORKGROUP_Y) + gl_LocalInvocationIndex;
-        rendered = outputIndex < tile.size.x;
-        uint listed = rendered ? pixelList[outputIndex] : 0u;
+        rendered = outputIndex < tile.size.x * samplesPerPixel;
+        uint listed = rendered ? pixelList[outputIndex / samplesPerPixel] : 0u;
         pixel = uvec2(listed % frame.imageSize.x, listed / frame.imageSize.x);
+        uint j = outputIndex % samplesPerPixel;
+        sampleOffset = uvec2(j % SAMPLES, j / SAMPLES);
     } else {
-        uvec2 local = tilePixel();
-        rendered = local.x < tile.size.x && local.y < tile.size.y;
-        outputIndex = local.y * tile.size.x + local.x;
-        pixel = tile.origin + local;
+        uvec2 local = tilePixel();  // in samples of the tile
+        rendered = local.x < tile.size.x * SAMPLES && local.y < tile.size.y * SAMPLES;
+        outputIndex = local.y * (tile.size.x * SAMPLES) + local.x;
+        pixel = tile.origin + local / SAMPLES;
+        sampleOffset = local % SAMPLES;
+        if (sampleOffset == uvec2(0)) aovPixel = (local.y / SAMPLES) * tile.size.x + local.x / SAMPLES;
     }
 
     if (rendered) {
-        uint aovPixel = outputIndex;
-        if (WRITE_AOVS != 0 && LISTED == 0) {
+        if (WRITE_AOVS != 0 && aovPixel != NO_AOV) {
             aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
             aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(0.0);
         }
-        pixels[outputIndex] = vec4(pixelColor(pixel, LISTED != 0 ? NO_AOV : aovPixel), 1.0);
+        vec3 color;
+        if (SAMPLES == 1) {
+            color = radiance(cameraRay(pixel, frame.imageSize.xy), aovPixel);
+        } else {
+            if (WRITE_AOVS != 0 && aovPixel != NO_AOV) writeCentreAovs(pixel, aovPixel);
+            color = radiance(cameraRay(pixel * SAMPLES + sampleOffset, frame.imageSize.xy * SAMPLES), NO_AOV);
+        }
+        pixels[outputIndex] = vec4(color, 1.0);
     }
 
     if (COUNT_RAYS != 0) {

@@ -119,7 +119,10 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
         uint32_t binding;
         uint64_t rowBytes;
     };
-    std::vector<RowScaled> rowScaled = {{"tile output", RT_BINDING_OUTPUT, uint64_t(regionWidth) * pixelBytes}};
+    // The output holds one colour per camera ray (the host averages a pixel's samples).
+    const uint64_t raysPerPixel = std::max(1u, pass.raysPerPixel);
+    std::vector<RowScaled> rowScaled = {
+        {"tile output", RT_BINDING_OUTPUT, uint64_t(regionWidth) * pixelBytes * raysPerPixel}};
     if (writeAovs) rowScaled.push_back({"tile AOVs", RT_BINDING_AOVS, uint64_t(regionWidth) * pixelBytes * RT_AOV_VEC4S});
     if (pass.listed) rowScaled.push_back({"pixel list", RT_BINDING_PIXEL_LIST, uint64_t(regionWidth) * sizeof(uint32_t)});
 

@@ -78,6 +78,19 @@ void bindPlanned(const Context& ctx, Kernel& kernel, uint32_t set, const Planned
     bindTexelBuffer(ctx, kernel, set, planned.binding, buffer, format);
 }
 
+// The mean of the N x N sample colours of one pixel, rows b outer and columns a
+// inner, summed in float: samples[b * rowFloats + a * 4 + c]. RGB averaged,
+// alpha 1.
+void averageSamples(const float* samples, size_t rowFloats, uint32_t n, float* pixel) {
+    float sum[3] = {0.0f, 0.0f, 0.0f};
+    for (uint32_t b = 0; b < n; ++b)
+        for (uint32_t a = 0; a < n; ++a)
+            for (int c = 0; c < 3; ++c) sum[c] += samples[b * rowFloats + a * 4 + c];
+    const float count = float(n * n);
+    for (int c = 0; c < 3; ++c) pixel[c] = sum[c] / count;
+    pixel[3] = 1.0f;
+}
+
 // A stride near rows / golden ratio and coprime with rows, so y -> y * stride
 // % rows permutes the rows and sends consecutive ones far apart.
 uint32_t spreadingStride(uint32_t rows) {
@@ -176,6 +189,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
 
     const uint32_t tileRows = plan.tileRows, tileCount = plan.tileCount;
     const bool writeAovs = specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const uint32_t samplesPerPixel = options.samples * options.samples;
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -238,11 +252,19 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         if (listed) {
             for (uint32_t k = 0; k < s.tile.size.x; ++k) {
                 uint32_t index = options.pixelList[s.tile.origin.x + k];
-                std::memcpy(options.listTarget->pixel(index % scene.width - region.x0, index / scene.width - region.y0),
-                            src + size_t(k) * 4, sizeof(float[4]));
+                averageSamples(src + size_t(k) * samplesPerPixel * 4, size_t(options.samples) * 4, options.samples,
+                               options.listTarget->pixel(index % scene.width - region.x0, index / scene.width - region.y0));
+            }
+        } else if (options.samples > 1) {
+            const size_t sampleRow = size_t(s.tile.size.x) * options.samples * 4;  // floats per row of samples
+            for (uint32_t row = 0; row < s.tile.size.y; ++row) {
+                uint32_t y = s.tile.origin.y - region.y0 + row;
+                for (uint32_t x = 0; x < s.tile.size.x; ++x)
+                    averageSamples(src + row * options.samples * sampleRow + size_t(x) * options.samples * 4,
+                                   sampleRow, options.samples, image.pixel(x, y));
             }
         }
-        for (uint32_t row = 0; !listed && row < s.tile.size.y; ++row) {
+        for (uint32_t row = 0; !listed && options.samples == 1 && row < s.tile.size.y; ++row) {
             uint32_t y = s.tile.origin.y - region.y0 + row;
             std::memcpy(image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
                         size_t(s.tile.size.x) * sizeof(float[4]));
@@ -296,7 +318,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             uint32_t rowStart = region.y0 + t * tileRows;
             s.tile.origin = {region.x0, rowStart};
             s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
-            s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y, RT_WORKGROUP_Y));
+            s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y * options.samples, RT_WORKGROUP_Y));
         }
         std::memset(s.counters->mapped, 0, sizeof(gpu::RayCounters));
         flushForDevice(ctx, *s.counters, 0, sizeof(gpu::RayCounters));
@@ -310,12 +332,14 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
             vkCmdResetQueryPool(s.cmd, res.queries, 2 * slotIndex, 2);
             vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, res.queries, 2 * slotIndex);
         }
+        // One invocation per camera ray: N x N per pixel.
         if (listed)
-            recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X * RT_WORKGROUP_Y), 1,
-                           &s.tile, sizeof(s.tile));
+            recordDispatch(s.cmd, res.kernel, slotIndex,
+                           groupCount(s.tile.size.x * samplesPerPixel, RT_WORKGROUP_X * RT_WORKGROUP_Y), 1, &s.tile,
+                           sizeof(s.tile));
         else
-            recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X),
-                           groupCount(s.tile.size.y, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
+            recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x * options.samples, RT_WORKGROUP_X),
+                           groupCount(s.tile.size.y * options.samples, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
         if (timestamps)
             vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, res.queries, 2 * slotIndex + 1);
         RT_VK_CHECK(vkEndCommandBuffer(s.cmd));

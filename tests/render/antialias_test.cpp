@@ -13,6 +13,7 @@
 #include "gpu_scene.h"
 #include "gpu_test_env.h"
 #include "image.h"
+#include "renderer.h"
 #include "scene_loader.h"
 
 namespace rt::test {
@@ -67,6 +68,34 @@ TEST(AntiAliasing, PixelIsTheMeanOfTheLargerImagesBlock) {
                 }
         EXPECT_EQ(stats.primaryRays, uint64_t(kWidth) * kHeight * n * n);
         EXPECT_EQ(stats.supersampledPixels, uint64_t(kWidth) * kHeight);
+    }
+}
+
+TEST(AntiAliasing, SixteenBySixteenSamplesOfTheGlassSceneOnBothPaths) {
+    // 256 ray trees per pixel through 130 primitives: far more loop iterations
+    // than llvmpipe runs in one invocation (65535 for all its loops together,
+    // after which every loop stops silently), so each sample needs its own.
+    for (Accel accel : {Accel::None, Accel::Bvh}) {
+        Scene scene = loadSceneFile(std::string(RT_SCENES_DIR) + "/whitted1980.json").scene;
+        const uint32_t n = 16, w = 12, h = 8;
+        PackOptions pack;
+        pack.accel = accel;
+        scene.render.width = int(w * n);
+        scene.render.height = int(h * n);
+        vk::RenderStats stats;
+        Image large = vk::renderSampled(gpuContext(), packScene(scene, pack), {}, {1, {}}, stats);
+        scene.render.width = int(w);
+        scene.render.height = int(h);
+        Image sampled = vk::renderSampled(gpuContext(), packScene(scene, pack), {}, {n, {}}, stats);
+        for (uint32_t y = 0; y < h; ++y)
+            for (uint32_t x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    double mean = 0;
+                    for (uint32_t b = 0; b < n; ++b)
+                        for (uint32_t a = 0; a < n; ++a) mean += large.pixel(n * x + a, n * y + b)[c];
+                    ASSERT_NEAR(sampled.pixel(x, y)[c], mean / (n * n), 1e-5)
+                        << (accel == Accel::Bvh ? "bvh" : "flat") << " pixel " << x << "," << y;
+                }
     }
 }
 
