@@ -228,6 +228,10 @@ struct RayCounters {
     uint shadowHigh;
     uint reflectionHigh;
     uint refractionHigh;
+    uint truncated;  // invocations whose loops the device cut short (llvmpipe's limit); always written
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
 
 // Arbitrary output variables of the primary hit, RT_AOV_VEC4S vec4 per pixel:

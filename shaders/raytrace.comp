@@ -7,6 +7,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "host_device.h"
 #include "lib/real.glsl"
@@ -299,6 +300,13 @@ void main() {
         }
         pixels[outputIndex] = vec4(color, 1.0);
     }
+
+    // llvmpipe runs each loop of an invocation only while the iterations of all
+    // of them together stay below 65535, and then ends every loop after one
+    // pass, silently. A loop that must run twice tells whether that happened.
+    uint passes = 0;
+    [[dont_unroll]] for (uint k = 0; k < 2u + frame.treeDepth.y; ++k) ++passes;  // treeDepth.y is 0
+    if (passes != 2u) atomicAdd(counters.truncated, 1u);
 
     if (COUNT_RAYS != 0) {
         // One atomic per subgroup rather than per invocation.

@@ -72,6 +72,17 @@ std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const Devic
 
 }  // namespace
 
+uint64_t flatLoopIterations(const GpuScene& scene) {
+    if (scene.specialization[RT_SPEC_USE_BVH] != 0) return 0;
+    const uint64_t primitives = scene.spheres.size() + scene.triangles.size() + scene.cylinders.size();
+    const uint64_t lights = scene.lights.size();
+    const uint64_t depth = scene.specialization[RT_SPEC_MAX_DEPTH];
+    const bool tree = scene.specialization[RT_SPEC_TRANSPARENT] != 0;
+    const uint64_t nodes = tree ? (depth >= 62 ? UINT64_MAX / 4 : (uint64_t(2) << depth) - 1) : depth + 1;
+    const uint64_t perNode = primitives * (1 + lights) + lights + 1;
+    return nodes > UINT64_MAX / perNode ? UINT64_MAX : nodes * perNode;
+}
+
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
                        const DeviceLimits& limits, PassShape pass) {
     const uint32_t budget = std::max(1u, (maxTilePixels ? maxTilePixels : kDefaultTilePixels) / std::max(1u, pass.raysPerPixel));
@@ -85,6 +96,13 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
         maxTilePixels = budget;
     }
     BufferPlan plan;
+    if (uint64_t iterations = flatLoopIterations(scene); iterations > limits.maxLoopIterations)
+        plan.problem = "the loop over every primitive (" + std::to_string(scene.spheres.size() + scene.triangles.size() +
+                                                                     scene.cylinders.size()) +
+                       " of them, --accel none) needs up to " + std::to_string(iterations) +
+                       " loop iterations per camera ray, but this device stops the loops of an invocation after " +
+                       std::to_string(limits.maxLoopIterations) +
+                       " (llvmpipe); use the BVH (--accel bvh or auto), or fewer lights or a smaller max_depth";
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
 

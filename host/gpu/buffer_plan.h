@@ -30,11 +30,24 @@ struct DeviceLimits {
     uint64_t maxMemoryAllocationSize = 0;
     uint64_t hostVisibleHeapBytes = 0;  // the largest heap holding a host-visible memory type
     uint64_t maxTexelBufferElements = 0;  // texels per texel-buffer view: the scene arrays' limit
+    // Loop iterations one invocation may run, all its loops together: llvmpipe
+    // (Mesa's gallivm) stops every loop of an invocation, silently, once they
+    // have iterated 65535 times; other devices have no such limit.
+    uint64_t maxLoopIterations = UINT64_MAX;
 };
+
+constexpr uint64_t kLlvmpipeLoopIterations = 65535;  // LP_MAX_TGSI_LOOP_ITERATIONS
 
 // Before a device is chosen: no limit lowers the tiles, so the plan's totals
 // bound those of the plan for any device (the host memory preflight uses it).
-constexpr DeviceLimits kUnlimitedDevice{UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX};
+constexpr DeviceLimits kUnlimitedDevice{UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX};
+
+// The most loop iterations one camera ray can take on the flat path (no BVH):
+// per node of its ray tree, a loop over every primitive for the nearest hit
+// and one per light for its shadow feeler, plus the light loop; nodes: the
+// mirror chain's max_depth + 1, or the whole binary tree when a material
+// transmits. 0 for a BVH scene, whose walk has no such bound.
+uint64_t flatLoopIterations(const GpuScene& scene);
 
 // Uniform: the frame parameters; Texel: the scene arrays the kernel reads
 // (host_device.h: uniform texel buffers); Storage: what it writes.

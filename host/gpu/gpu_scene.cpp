@@ -30,7 +30,7 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
 static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::TileParams) == 32);
-static_assert(sizeof(gpu::RayCounters) == 32);
+static_assert(sizeof(gpu::RayCounters) == 48);
 
 static_assert(uint32_t(TriangleMethod::Cramer) == RT_TRIANGLE_CRAMER);
 static_assert(uint32_t(TriangleMethod::MollerTrumbore) == RT_TRIANGLE_MOLLER_TRUMBORE);

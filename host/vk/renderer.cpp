@@ -121,6 +121,8 @@ DeviceLimits deviceLimits(const Context& ctx) {
     limits.maxTexelBufferElements = ctx.properties.limits.maxTexelBufferElements;
     limits.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
     limits.hostVisibleHeapBytes = largestHostVisibleHeap(ctx.memoryProperties);
+    if (ctx.info.name.find("llvmpipe") != std::string::npos)  // lavapipe names its device after llvmpipe
+        limits.maxLoopIterations = kLlvmpipeLoopIterations;
     return limits;
 }
 
@@ -288,6 +290,11 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         stats.shadowRays += count(counters->shadow, counters->shadowHigh);
         stats.reflectionRays += count(counters->reflection, counters->reflectionHigh);
         stats.refractionRays += count(counters->refraction, counters->refractionHigh);
+        if (counters->truncated != 0)
+            throw std::runtime_error(
+                std::to_string(counters->truncated) +
+                " camera rays needed more loop iterations than the device runs in one invocation (llvmpipe stops "
+                "them after 65535), so the image would be wrong; lower max_depth or set render.min_weight");
         stats.readbackSeconds += secondsSince(copyStart);
         if (timestamps) {
             uint64_t ticks[2];

@@ -177,6 +177,28 @@ TEST(BufferPlan, AllBuffersMustFitTheHostVisibleHeap) {
     EXPECT_FALSE(wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 3 * kMiB)).problem);
 }
 
+TEST(BufferPlan, FlatLoopBeyondTheDevicesLoopLimitIsRefused) {
+    // 40 000 spheres and one light, max_depth 5, no BVH: 6 nodes x (40 000 x 2 + 2).
+    GpuScene scene = sceneOfSize(64, 48);
+    scene.spheres.resize(40000);
+    scene.lights.resize(1);
+    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    scene.specialization[RT_SPEC_MAX_DEPTH] = 5;
+    EXPECT_EQ(flatLoopIterations(scene), 6u * (40000 * 2 + 2));
+    DeviceLimits llvmpipe = kLavapipe;
+    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
+    BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    EXPECT_TRUE(mentions(plan.problem, "needs up to 480012 loop iterations per camera ray")) << plan.problem.value_or("none");
+    EXPECT_TRUE(mentions(plan.problem, "--accel bvh")) << *plan.problem;
+    EXPECT_FALSE(wholeImage(scene, 0, kLavapipe).problem) << "a device without the limit renders it";
+    // A transmitting material makes the tree binary: 2^(5+1) - 1 nodes.
+    scene.specialization[RT_SPEC_TRANSPARENT] = 1;
+    scene.spheres.resize(100);
+    EXPECT_EQ(flatLoopIterations(scene), 63u * (100 * 2 + 2));
+    scene.specialization[RT_SPEC_USE_BVH] = 1;
+    EXPECT_EQ(flatLoopIterations(scene), 0u);
+}
+
 TEST(BufferPlan, UnlimitedDeviceBoundsEveryDevicesPlan) {
     GpuScene scene = sceneOfSize(4096, 2304, true);
     BufferPlan unlimited = wholeImage(scene, 1u << 28, kUnlimitedDevice);

@@ -137,5 +137,35 @@ TEST(RayTree, DeepBranchingTreeIsRefusedUnlessBoundedByWeight) {
     EXPECT_NO_THROW(withDepth(R"(, "max_depth": 40, "min_weight": 0.001)"));
 }
 
+TEST(RayTree, TreeTooBigForTheDevicesLoopLimitIsAnErrorNotAWrongImage) {
+    // Twenty overlapping spheres that reflect and transmit half each, depth 12:
+    // thousands of nodes per camera ray. llvmpipe cuts an invocation's loops
+    // short after 65535 iterations; the kernel detects it and the render fails
+    // rather than returning the truncated trees. Other devices render it.
+    std::string objects;
+    for (int z = 0; z < 20; ++z)
+        objects += R"(, {"type": "sphere", "center": [)" + std::to_string(0.1 * (z % 3)) + ", " +
+                   std::to_string(0.1 * (z % 2)) + ", " + std::to_string(0.3 * z) + R"(], "radius": )" +
+                   std::to_string(1.5 + 0.1 * z) + R"(, "material": "bush"})";
+    Scene scene = sceneFrom(R"({"version": 1, "camera": {"eye": [0, 0, -8], "look_at": [0, 0, 0]},
+      "render": {"width": 16, "height": 8, "max_depth": 12},
+      "lights": [{"type": "point", "position": [2, 3, -4]}],
+      "materials": {"bush": {"kd": [0.1, 0.1, 0.1], "reflectivity": 0.5, "transparency": 0.5, "ior": 1.3}},
+      "objects": [{"type": "sphere", "center": [0, 0, 40], "radius": 1, "material": "bush"})" +
+                            objects + "]}");
+    if (gpuContext().info.name.find("llvmpipe") == std::string::npos) {
+        EXPECT_NO_THROW(renderScene(scene));
+        return;
+    }
+    try {
+        renderScene(scene);
+        ADD_FAILURE() << "a truncated render returned an image";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("65535"), std::string::npos) << e.what();
+    }
+    scene.render.maxDepth = 8;  // about 15 rays per camera ray: within the limit
+    EXPECT_NO_THROW(renderScene(scene));
+}
+
 }  // namespace
 }  // namespace rt::test
