@@ -52,6 +52,14 @@ Image renderWith(const Scene& scene, vk::Sampling sampling, vk::RenderOptions op
 
 constexpr int kWidth = 64, kHeight = 40;
 
+// Channel c of the mean of the n x n block of `large` that pixel (x, y) covers, in double.
+double blockMean(const Image& large, uint32_t n, uint32_t x, uint32_t y, int c) {
+    double sum = 0;
+    for (uint32_t b = 0; b < n; ++b)
+        for (uint32_t a = 0; a < n; ++a) sum += large.pixel(n * x + a, n * y + b)[c];
+    return sum / (n * n);
+}
+
 TEST(AntiAliasing, PixelIsTheMeanOfTheLargerImagesBlock) {
     for (uint32_t n : {2u, 3u}) {
         Image large = renderWith(edgyScene(kWidth * int(n), kHeight * int(n)), {1, {}});
@@ -59,13 +67,9 @@ TEST(AntiAliasing, PixelIsTheMeanOfTheLargerImagesBlock) {
         Image sampled = renderWith(edgyScene(kWidth, kHeight), {n, {}}, {}, &stats);
         for (uint32_t y = 0; y < kHeight; ++y)
             for (uint32_t x = 0; x < kWidth; ++x)
-                for (int c = 0; c < 3; ++c) {
-                    double mean = 0;
-                    for (uint32_t b = 0; b < n; ++b)
-                        for (uint32_t a = 0; a < n; ++a) mean += large.pixel(n * x + a, n * y + b)[c];
-                    mean /= n * n;
-                    ASSERT_NEAR(sampled.pixel(x, y)[c], mean, 1e-5) << "N " << n << " pixel " << x << "," << y;
-                }
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(sampled.pixel(x, y)[c], blockMean(large, n, x, y, c), 1e-5)
+                        << "N " << n << " pixel " << x << "," << y;
         EXPECT_EQ(stats.primaryRays, uint64_t(kWidth) * kHeight * n * n);
         EXPECT_EQ(stats.supersampledPixels, uint64_t(kWidth) * kHeight);
     }
@@ -89,13 +93,9 @@ TEST(AntiAliasing, SixteenBySixteenSamplesOfTheGlassSceneOnBothPaths) {
         Image sampled = vk::renderSampled(gpuContext(), packScene(scene, pack), {}, {n, {}}, stats);
         for (uint32_t y = 0; y < h; ++y)
             for (uint32_t x = 0; x < w; ++x)
-                for (int c = 0; c < 3; ++c) {
-                    double mean = 0;
-                    for (uint32_t b = 0; b < n; ++b)
-                        for (uint32_t a = 0; a < n; ++a) mean += large.pixel(n * x + a, n * y + b)[c];
-                    ASSERT_NEAR(sampled.pixel(x, y)[c], mean / (n * n), 1e-5)
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(sampled.pixel(x, y)[c], blockMean(large, n, x, y, c), 1e-5)
                         << (accel == Accel::Bvh ? "bvh" : "flat") << " pixel " << x << "," << y;
-                }
     }
 }
 
