@@ -304,9 +304,14 @@ void main() {
     // llvmpipe runs each loop of an invocation only while the iterations of all
     // of them together stay below 65535, and then ends every loop after one
     // pass, silently. A loop that must run twice tells whether that happened.
-    uint passes = 0;
-    [[dont_unroll]] for (uint k = 0; k < 2u + frame.treeDepth.y; ++k) ++passes;  // treeDepth.y is 0
-    if (passes != 2u) atomicAdd(counters.truncated, 1u);
+    // The flat path's loops are bounded on the host (flatLoopIterations), so
+    // only the BVH walk, which has no such bound, pays for the check (it cost
+    // the flat showcase 10 %).
+    if (USE_BVH != 0) {
+        uint passes = 0;
+        [[dont_unroll]] for (uint k = 0; k < 2u + frame.treeDepth.y; ++k) ++passes;  // treeDepth.y is 0
+        if (passes != 2u) atomicAdd(counters.truncated, 1u);
+    }
 
     if (COUNT_RAYS != 0) {
         // One atomic per subgroup rather than per invocation.
