@@ -23,7 +23,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from image_compare import linear_rmse  # noqa: E402
-from raytrace_cli import REPO, Raytrace  # noqa: E402
+from raytrace_cli import REPO, Raytrace, add_out_dir_argument, add_rounds_arguments  # noqa: E402
 from timing import Summary, interleave  # noqa: E402
 
 PATCHES = os.path.join(REPO, "tools", "bench", "ablation")
@@ -72,11 +72,10 @@ def build_variant(name, revision, patch, root):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--warmup", type=int, default=1)
+    add_rounds_arguments(parser, rounds=5)
     parser.add_argument("--scenes", nargs="+", default=DEFAULT_SCENES)
     parser.add_argument("--build-root", default=os.path.join(REPO, "build", "ablation"))
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    add_out_dir_argument(parser)
     parser.add_argument("--build-only", action="store_true", help="build the variants, time nothing")
     args = parser.parse_args()
 

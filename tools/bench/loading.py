@@ -32,7 +32,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_gen  # noqa: E402
-from raytrace_cli import DEFAULT_BINARY  # noqa: E402
+from raytrace_cli import DEFAULT_BINARY, add_rounds_arguments  # noqa: E402
 
 COUNT = 1_000_000
 
@@ -131,7 +131,7 @@ def print_profiles(binaries, scenes, work):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=5)
+    add_rounds_arguments(parser, rounds=5, warmup=None)
     parser.add_argument("--work", help="directory for the generated scenes (kept between runs)")
     parser.add_argument("--label", action="append", default=[],
                         help="NAME=BINARY to compare (default: this checkout's build/raytrace)")

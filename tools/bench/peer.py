@@ -21,7 +21,7 @@ import image_compare
 import povray_export
 import report
 import scene_gen
-from raytrace_cli import REPO, Raytrace, add_benchmark_arguments
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments, size_flags
 from timing import Summary, interleave
 
 SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
@@ -50,7 +50,7 @@ def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
     pov_png = os.path.join(work_dir, name + "_povray.png")
     stats_path = os.path.join(work_dir, name + "_stats.json")
     povray_export.export(scene, pov, args.width, args.height, args.max_depth)
-    size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
+    size = size_flags(args.width, args.height, args.max_depth)
     last_stats = {}
 
     def ours():

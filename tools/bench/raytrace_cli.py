@@ -80,13 +80,43 @@ class Raytrace:
         return listed[0] if listed else "unknown device"
 
 
-def add_benchmark_arguments(parser, rounds):
-    """The flags the A/B benchmarks share; defaults are the issue's benchmark
-    setting (1920x1080, depth 5) and a build in build/."""
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+def add_binary_argument(parser):
+    """--binary: the raytrace under test (default: this checkout's build/raytrace)."""
+    parser.add_argument("--binary", default=DEFAULT_BINARY)
+
+
+def add_rounds_arguments(parser, rounds, warmup=1):
+    """--rounds (timed, interleaved) and, unless warmup is None, --warmup (thrown away)."""
     parser.add_argument("--rounds", type=int, default=rounds)
-    parser.add_argument("--warmup", type=int, default=1)
+    if warmup is not None:
+        parser.add_argument("--warmup", type=int, default=warmup)
+
+
+def add_size_arguments(parser):
+    """--width and --height of the benchmark image: the issue's 1920x1080."""
     parser.add_argument("--width", type=int, default=1920)
     parser.add_argument("--height", type=int, default=1080)
+
+
+def add_max_depth_argument(parser):
+    """--max-depth of the benchmark renders: 5, the scenes' own setting."""
     parser.add_argument("--max-depth", type=int, default=5)
+
+
+def add_out_dir_argument(parser):
+    """--out-dir for tables and charts: docs/bench."""
     parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+
+
+def size_flags(width, height, max_depth):
+    """The render flags for the size and depth the arguments above chose."""
+    return ["--width", str(width), "--height", str(height), "--max-depth", str(max_depth)]
+
+
+def add_benchmark_arguments(parser, rounds):
+    """Every flag the A/B benchmarks share, each declared once above."""
+    add_binary_argument(parser)
+    add_rounds_arguments(parser, rounds)
+    add_size_arguments(parser)
+    add_max_depth_argument(parser)
+    add_out_dir_argument(parser)

@@ -10,7 +10,7 @@ Usage: tools/bench/readme_section.py [--out-dir docs/bench]
 import argparse
 import os
 
-from raytrace_cli import REPO
+from raytrace_cli import add_out_dir_argument
 
 FRAGMENTS = ["peer.md", "speed_vs_accuracy.md", "scaling.md", "specialization.md", "profile.md"]
 
@@ -40,7 +40,7 @@ oiiotool (openimageio-tools), and a built `build/raytrace` (--binary to use anot
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    add_out_dir_argument(parser)
     args = parser.parse_args()
     parts = [INTRO]
     for name in FRAGMENTS:

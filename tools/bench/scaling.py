@@ -20,7 +20,8 @@ import tempfile
 import povray_export
 import report
 import scene_gen
-from raytrace_cli import REPO, Raytrace
+from raytrace_cli import (Raytrace, add_binary_argument, add_max_depth_argument, add_out_dir_argument,
+                          add_rounds_arguments, size_flags)
 from scaling_chart import draw_chart
 from timing import Summary, interleave
 
@@ -98,7 +99,7 @@ def povray_contender(scene, args, work_dir):
 
 def ours_contender(raytrace, scene, extra, args, work_dir):
     width, height = args.size
-    size = ["--width", str(width), "--height", str(height), "--max-depth", str(args.max_depth)]
+    size = size_flags(width, height, args.max_depth)
 
     def run():
         wall, stats = raytrace.render(scene, os.path.join(work_dir, "ours.png"), size + extra,
@@ -184,16 +185,15 @@ def parse_size(text):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+    add_binary_argument(parser)
     parser.add_argument("--size", type=parse_size, default=(1920, 1080), help="WIDTHxHEIGHT")
-    parser.add_argument("--max-depth", type=int, default=5)
+    add_max_depth_argument(parser)
     parser.add_argument("--counts", type=int, nargs="+", default=[10, 100, 1000, 10_000, 100_000, 1_000_000])
     parser.add_argument("--family", action="append", choices=sorted(FAMILIES), help="default: both")
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--warmup", type=int, default=1)
+    add_rounds_arguments(parser, rounds=3)
     parser.add_argument("--cap-s", type=float, default=60.0, help="skip a series once one run would take longer")
     parser.add_argument("--povray-threads", type=int, default=povray_export.DEFAULT_POVRAY_THREADS)
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    add_out_dir_argument(parser)
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)

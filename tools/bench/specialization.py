@@ -20,7 +20,7 @@ import os
 import tempfile
 
 import report
-from raytrace_cli import REPO, Raytrace, add_benchmark_arguments
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments, size_flags
 from timing import Summary, interleave
 
 GENERAL_FLAG = "--no-specialize"
@@ -47,7 +47,7 @@ def derived_scenes(work_dir):
 
 
 def measure(raytrace, name, scene, pipelines, args, work_dir):
-    size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
+    size = size_flags(args.width, args.height, args.max_depth)
     specializations = {}
 
     def contender(pipeline, extra):

@@ -19,7 +19,8 @@ import tempfile
 import image_compare
 import method_sets
 import report
-from raytrace_cli import REPO, Raytrace
+from raytrace_cli import (REPO, Raytrace, add_binary_argument, add_max_depth_argument, add_out_dir_argument,
+                          add_size_arguments, size_flags)
 from speed_vs_accuracy_chart import draw_chart, pareto_front
 from timing import CommandFailed, Summary, interleave
 
@@ -32,7 +33,7 @@ DEFAULT_TIME_MARGIN = 0.15  # the issue's target: default within 15 % of the fas
 def measure_scene(raytrace, scene, args, work_dir):
     """Rows for every distinct method set of one scene; also returns the default set."""
     name = os.path.splitext(os.path.basename(scene))[0]
-    size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
+    size = size_flags(args.width, args.height, args.max_depth)
     _, stats = raytrace.render(scene, os.path.join(work_dir, "probe.png"), ["--width", "8", "--height", "8"],
                                os.path.join(work_dir, "probe.json"))
     defaults = method_sets.parse_specialization(stats["specialization"])
@@ -121,15 +122,14 @@ def markdown(scene_rows, args, device):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--binary", default=os.path.join(REPO, "build", "raytrace"))
+    add_binary_argument(parser)
     parser.add_argument("--runs", type=int, default=3, help="timed renders per method set")
-    parser.add_argument("--width", type=int, default=1920)
-    parser.add_argument("--height", type=int, default=1080)
-    parser.add_argument("--max-depth", type=int, default=5)
+    add_size_arguments(parser)
+    add_max_depth_argument(parser)
     parser.add_argument("--scene", action="append", help="scene JSON (default: scenes/showcase.json)")
     parser.add_argument("--vary", action="append", choices=method_sets.FAMILIES,
                         help="vary only these method families, the others at their default (default: all)")
-    parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "bench"))
+    add_out_dir_argument(parser)
     args = parser.parse_args()
 
     args.vary = args.vary or method_sets.FAMILIES

@@ -23,7 +23,7 @@ import subprocess
 import tempfile
 
 import report
-from raytrace_cli import REPO, add_benchmark_arguments
+from raytrace_cli import REPO, add_benchmark_arguments, size_flags
 from timing import Summary, interleave, run_timed
 
 SHOWCASE = os.path.join(REPO, "scenes", "showcase.json")
@@ -33,7 +33,7 @@ COLUMNS = ["command", "old_s", "old_min_s", "old_max_s", "new_s", "new_min_s", "
 
 def commands(args, out_dir):
     """(label, argv after the binary) for every timed command."""
-    big = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
+    big = size_flags(args.width, args.height, args.max_depth)
     return [
         ("--version", ["--version"]),
         ("validate showcase", ["validate", SHOWCASE]),
