@@ -39,16 +39,6 @@ void releaseSlot(int slot) {
 
 }  // namespace
 
-bool registerTempFile(const char* path) { return claimSlot(path) >= 0; }
-
-void unregisterTempFile(const char* path) {
-    for (Slot& s : gSlots) {
-        int expected = Ready;
-        if (s.state.load() == Ready && std::strcmp(s.path, path) == 0 && s.state.compare_exchange_strong(expected, Free))
-            return;
-    }
-}
-
 void unlinkTempFiles() {
     for (Slot& s : gSlots)
         if (s.state.load() == Ready) ::unlink(s.path);

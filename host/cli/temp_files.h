@@ -11,16 +11,13 @@ namespace rt {
 constexpr size_t kMaxTempFiles = 16;      // files one render writes at once: colour + AOV sidecars, stats
 constexpr size_t kMaxTempPathBytes = 4096;  // PATH_MAX, terminating NUL included
 
-// Register a path before creating the file and unregister it after the file
-// was renamed into place or removed. False when the table is full or the path
-// too long: the file is then not removed by a signal.
-bool registerTempFile(const char* path);
-void unregisterTempFile(const char* path);
-
 // Unlinks every registered file. Async-signal-safe.
 void unlinkTempFiles();
 
-// Registered for its lifetime; a writer keeps one beside each temporary file.
+// A path registered for the object's lifetime: a writer makes one before
+// creating each temporary file and drops it once the file was renamed into
+// place or removed. When the table is full or the path too long nothing is
+// registered, and a signal then leaves that file.
 class TempFileRegistration {
 public:
     explicit TempFileRegistration(const char* path);

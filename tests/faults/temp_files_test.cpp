@@ -1,5 +1,6 @@
-// The table a second Ctrl-C unlinks from: registered files go, unregistered
-// ones stay, and a full table or an overlong path is reported, not truncated.
+// The table a second Ctrl-C unlinks from: registered files go, released ones
+// stay, and a full table or an overlong path registers nothing (never a
+// truncated path).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,23 +36,36 @@ TEST(TempFiles, UnlinksRegisteredFilesOnly) {
     fs::remove(released);
 }
 
-TEST(TempFiles, UnregisterByPath) {
-    fs::path path = touch("rt-temp-unregistered");
-    ASSERT_TRUE(registerTempFile(path.c_str()));
-    unregisterTempFile(path.c_str());
-    unlinkTempFiles();
-    EXPECT_TRUE(fs::exists(path));
-    fs::remove(path);
+TEST(TempFiles, AnOverlongPathTakesNoSlot) {
+    TempFileRegistration overlong(std::string(kMaxTempPathBytes, 'x').c_str());
+    std::vector<TempFileRegistration> all;
+    for (size_t i = 0; i + 1 < kMaxTempFiles; ++i)
+        all.emplace_back(("/nonexistent/rt-temp-" + std::to_string(i)).c_str());
+    fs::path last = touch("rt-temp-last-slot");
+    {
+        TempFileRegistration lastSlot(last.c_str());
+        unlinkTempFiles();
+    }
+    EXPECT_FALSE(fs::exists(last)) << "the overlong path took a slot";
+    fs::remove(last);
 }
 
-TEST(TempFiles, AFullTableOrAnOverlongPathIsRefused) {
-    EXPECT_FALSE(registerTempFile(std::string(kMaxTempPathBytes, 'x').c_str()));
+TEST(TempFiles, AFullTableRegistersNoMore) {
     std::vector<TempFileRegistration> all;
     for (size_t i = 0; i < kMaxTempFiles; ++i) all.emplace_back(("/nonexistent/rt-temp-" + std::to_string(i)).c_str());
-    EXPECT_FALSE(registerTempFile("/nonexistent/one-too-many"));
+    fs::path extra = touch("rt-temp-one-too-many");
+    {
+        TempFileRegistration tooMany(extra.c_str());
+        unlinkTempFiles();
+        EXPECT_TRUE(fs::exists(extra)) << "a full table registered one more";
+    }
     all.pop_back();
-    ASSERT_TRUE(registerTempFile("/nonexistent/fits-again"));
-    unregisterTempFile("/nonexistent/fits-again");
+    {
+        TempFileRegistration fits(extra.c_str());
+        unlinkTempFiles();
+        EXPECT_FALSE(fs::exists(extra)) << "a freed slot must take the next file";
+    }
+    fs::remove(extra);
 }
 
 }  // namespace
