@@ -1,3 +1,7 @@
+# The error types every layer throws (error/error.h); main maps their kinds to exit codes.
+add_library(rt_error INTERFACE)
+target_include_directories(rt_error INTERFACE error)
+
 add_subdirectory(scene)
 
 add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp)
@@ -14,7 +18,7 @@ target_link_libraries(rt_temp_files PRIVATE rt_warnings)
 add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/encode_png.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PUBLIC rt_temp_files PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_temp_files rt_error PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
 
 # The encoder for every other format, the only code linked to OpenImageIO: a
 # module loaded with dlopen when a render writes such a file, so that nothing
@@ -22,21 +26,23 @@ target_link_libraries(rt_image PUBLIC rt_temp_files PRIVATE PNG::PNG ${CMAKE_DL_
 # lib/raytrace/ of an installed prefix (see image/image_module.h).
 add_library(raytrace_image_module MODULE image/encode_oiio.cpp)
 target_include_directories(raytrace_image_module PRIVATE image)
-target_link_libraries(raytrace_image_module PRIVATE PkgConfig::OIIO rt_warnings)
+target_link_libraries(raytrace_image_module PRIVATE PkgConfig::OIIO rt_error rt_warnings)
 set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-image PREFIX ""
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}" CXX_VISIBILITY_PRESET hidden)
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp)
 target_include_directories(rt_vk PUBLIC vk)
-target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image PRIVATE rt_shaders rt_warnings)
+target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVATE rt_shaders rt_warnings)
 
 add_library(rt_cli STATIC cli/render_report.cpp cli/progress.cpp cli/render_window.cpp cli/scene_info.cpp
                    cli/preflight.cpp)
 target_include_directories(rt_cli PUBLIC cli)
 target_link_libraries(rt_cli PUBLIC rt_vk rt_scene PRIVATE nlohmann_json::nlohmann_json rt_warnings)
 
+configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
 add_executable(raytrace main.cpp)
+target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 # Anything that builds or tests the binary gets the module it loads.

@@ -1,14 +1,17 @@
-// raytrace: the command line. Exit codes: 0 success, 2 for every problem found
-// before rendering starts (usage, scene, output path), 1 for failures during
-// or after rendering (device, memory, write), 128 + the signal when stopped by
-// SIGHUP (129), SIGINT (130) or SIGTERM (143).
+// raytrace: the command line. main parses the arguments, runs one command and
+// turns the error kinds every layer throws (error.h) into the exit code, in one
+// place (exitCodeOf): 0 success, 2 for every problem found before rendering
+// starts (usage, scene, output path), 1 for failures during or after rendering
+// (device, memory, write), 128 + the signal when stopped by SIGHUP (129),
+// SIGINT (130) or SIGTERM (143).
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <iostream>
 #include <new>
 #include <string>
@@ -18,8 +21,8 @@
 #include <CLI/CLI.hpp>
 
 #include "aov_files.h"
-#include "check.h"
 #include "context.h"
+#include "error.h"
 #include "gpu_scene.h"
 #include "image.h"
 #include "image_module.h"
@@ -32,13 +35,13 @@
 #include "scene_info.h"
 #include "scene_loader.h"
 #include "temp_files.h"
+#include "version.h"
 
 namespace {
 
 constexpr int kExitOk = 0;
-constexpr int kExitRuntime = 1;
+constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
-constexpr const char* kVersion = "raytrace 0.1.0";
 
 std::atomic<bool> gCancel{false};
 std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
@@ -64,13 +67,22 @@ void installStopSignalHandlers() {
     for (int signal : {SIGHUP, SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
 }
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+int exitCodeOf(const rt::Error& error) {
+    switch (error.kind()) {
+        case rt::ErrorKind::Input: return kExitUsage;
+        case rt::ErrorKind::Failure: return kExitFailure;
+        case rt::ErrorKind::Cancelled: return 128 + gStopSignal.load();
+    }
+    return kExitFailure;
+}
 
 int fail(int code, const std::string& message) {
     std::cerr << "error: " << message << "\n";
     return code;
 }
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct RenderArgs {
     std::string scene;
@@ -98,23 +110,13 @@ std::string devicePreference(const std::string& flag) {
     return env ? env : "";
 }
 
-// A preference no device matches is the user's mistake, found before
-// rendering: reported like a usage error rather than a device failure.
-std::optional<std::string> unmatchedDevicePreference(const std::string& preference) {
-    if (preference.empty()) return std::nullopt;
-    VkInstance instance = rt::vk::createInstance(false, nullptr);
-    std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
-    vkDestroyInstance(instance, nullptr);
-    std::string reason;
-    // No device at all is a missing driver, not a usage mistake: exit 1 later.
-    if (devices.empty() || rt::vk::chooseDevice(devices, preference, reason)) return std::nullopt;
-    return reason.find("raytrace devices") == std::string::npos ? reason + " (see `raytrace devices`)" : reason;
-}
-
 bool validationRequested() {
     const char* env = std::getenv("RAYTRACE_VALIDATION");
     return env && std::string(env) == "1";
 }
+
+// The scene file as messages name it.
+std::string sceneName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // Command-line values override the scene's after the scene itself validated.
 void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
@@ -129,177 +131,188 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
     if (a.epsilon) scene.methods.epsilon = *a.epsilon;
 }
 
-// The scene file as messages name it.
-std::string sceneName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+// The render command's steps, in the order runRender takes them.
+
+// Every file the render will write must be writable before any work starts.
+void checkOutputs(const RenderArgs& a, const rt::AovSelection& aovs) {
+    rt::checkOutputPath(a.output);
+    for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs)) rt::checkOutputPath(sidecar);
+}
+
+// The scene file, validated, with the command line's overrides applied.
+rt::Scene loadScene(const RenderArgs& a) {
+    rt::LoadedScene loaded = rt::loadSceneFile(a.scene);
+    for (const std::string& w : loaded.warnings)
+        if (!a.quiet) std::cerr << "warning: " << w << "\n";
+    applyOverrides(a, loaded.scene);
+    return std::move(loaded.scene);
+}
 
 // The window to render: --region, --tile or the whole image.
-std::optional<rt::vk::Region> renderWindow(const RenderArgs& a, const rt::Scene& scene, std::string& error) {
+rt::vk::Region renderWindow(const RenderArgs& a, const rt::Scene& scene) {
     uint32_t width = uint32_t(scene.render.width), height = uint32_t(scene.render.height);
-    if (!a.region.empty()) return rt::parseRegion(a.region, width, height, error);
-    if (!a.tile.empty()) return rt::parseTile(a.tile, width, height, error);
+    if (!a.region.empty()) return rt::parseRegion(a.region, width, height);
+    if (!a.tile.empty()) return rt::parseTile(a.tile, width, height);
     return rt::vk::Region{0, 0, width, height};
 }
 
-int runRender(const RenderArgs& a) {
-    auto start = Clock::now();
-    rt::RenderReport report;
-    report.sceneFile = sceneName(a.scene);
-    report.outputFile = a.output;
+// Scene -> GPU arrays and specialization constants, as the flags ask.
+rt::GpuScene packForGpu(const RenderArgs& a, const rt::Scene& scene, bool writeAovs) {
+    rt::PackOptions options;
+    options.countRays = a.stats || !a.statsJson.empty();
+    options.accel = a.accel == "bvh" ? rt::Accel::Bvh : a.accel == "none" ? rt::Accel::None : rt::Accel::Auto;
+    options.specialize = !a.noSpecialize;
+    options.writeAovs = writeAovs;
+    return rt::packScene(scene, options);
+}
+
+// Host memory before any device exists: no device's limits can make the plan bigger.
+void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, const rt::vk::Region& window,
+                         bool writeAovs) {
+    rt::BufferPlan unlimited =
+        rt::planBuffers(gpuScene, window.width(), window.height(), a.tilePixels, rt::kUnlimitedDevice);
+    rt::MemoryEstimate memory = rt::estimateRenderMemory(unlimited, rt::isFloatFormat(a.output), writeAovs);
+    rt::checkHostMemory(memory, rt::availableHostMemory());
+}
+
+// OpenImageIO's encoder module, when a file needs it, loading while the
+// device renders. Only now: dlopen holds the dynamic linker's lock, so loading
+// it earlier would hold up the Vulkan driver's own load.
+std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const rt::AovSelection& aovs) {
+    std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
+    outputs.push_back(a.output);
+    return rt::needsImageModule(outputs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
+}
+
+// The render on the device, feeding the progress display. The plan is checked
+// against this device's limits first: what it cannot hold is refused before
+// anything renders.
+rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
+                         const rt::vk::Region& window, rt::vk::RenderStats& stats, rt::AovImages& aovImages) {
+    rt::Progress progress = rt::startProgress(a.quiet);
+    struct FinishProgress {  // on every way out, so that an error starts on a fresh line
+        rt::Progress& progress;
+        ~FinishProgress() { rt::finishProgress(progress); }
+    } finish{progress};
+    rt::vk::RenderOptions options;
+    options.region = window;
+    options.cancel = &gCancel;
+    options.maxTilePixels = a.tilePixels;
+    options.minTiles = rt::progressTiles(progress);
+    options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
+    if (auto problem = rt::vk::planRender(ctx, gpuScene, options).problem) throw rt::InputError(*problem);
+    return rt::vk::render(ctx, gpuScene, options, stats, &aovImages);
+}
+
+// The image and its AOV files, all or none.
+void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
+                  const rt::AovSelection& aovs, const std::string& description,
+                  std::future<rt::ImageModule>& imageModule) {
+    rt::WriteOptions options;
+    options.jpegQuality = a.quality;
+    options.exrHalf = a.exrHalf;
+    options.software = rt::kVersionText;
+    options.description = description;
+    std::optional<rt::ImageModule> module;
+    if (imageModule.valid()) module = imageModule.get();
+    rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, options), options,
+                        module ? &*module : nullptr);
+}
+
+// The summary line, --stats and --stats-json.
+void reportRender(const RenderArgs& a, const rt::RenderReport& report) {
+    if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
+    if (a.stats) std::cout << rt::statsText(report);
+    if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
+}
+
+// Validation messages are counted until the device is gone; any is a failure.
+void checkValidationMessages() {
+    uint32_t count = rt::vk::validationMessageCount();
+    if (count > 0) throw rt::FailureError("Vulkan validation reported " + std::to_string(count) + " message(s)");
+}
+
+void runRender(const RenderArgs& a) {
+    const auto start = Clock::now();
     // Installed first, so a signal during loading or device start-up also ends
     // cleanly at the first tile instead of killing the process.
     installStopSignalHandlers();
     const rt::AovSelection aovs = rt::aovSelection(a.aovs);
+    rt::RenderReport report;
+    report.sceneFile = sceneName(a.scene);
+    report.outputFile = a.output;
 
-    // 1. Everything that can be checked before rendering: output path, scene, window, device name.
-    if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
-    for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
-        if (auto problem = rt::checkOutputPath(sidecar)) return fail(kExitUsage, *problem);
-    // The device is created on a thread while the scene loads and packs.
-    const std::string preference = devicePreference(a.device);
-    rt::vk::PendingContext pendingContext({preference, validationRequested()});
-    rt::LoadedScene loaded;
-    try {
-        loaded = rt::loadSceneFile(a.scene);
-    } catch (const rt::SceneError& e) {
-        return fail(kExitUsage, e.what());
-    }
-    for (const std::string& w : loaded.warnings)
-        if (!a.quiet) std::cerr << "warning: " << w << "\n";
-    rt::Scene& scene = loaded.scene;
-    applyOverrides(a, scene);
-    std::string windowError;
-    std::optional<rt::vk::Region> window = renderWindow(a, scene, windowError);
-    if (!window) return fail(kExitUsage, windowError);
+    // Load: everything that can be checked before rendering, while the device starts on its thread.
+    checkOutputs(a, aovs);
+    rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
+    const rt::Scene scene = loadScene(a);
+    const rt::vk::Region window = renderWindow(a, scene);
     report.times.load = secondsSince(start);
-    try {
-        if (auto unmatched = unmatchedDevicePreference(preference)) return fail(kExitUsage, *unmatched);
-    } catch (const std::exception& e) {
-        return fail(kExitRuntime, e.what());
-    }
+    device.waitForDeviceChoice();
 
-    // 2. Scene -> GPU arrays and specialization constants.
+    // Plan: the packed scene and the host memory it needs.
     auto phase = Clock::now();
-    rt::PackOptions packOptions;
-    packOptions.countRays = a.stats || !a.statsJson.empty();
-    packOptions.accel = a.accel == "bvh" ? rt::Accel::Bvh : a.accel == "none" ? rt::Accel::None : rt::Accel::Auto;
-    packOptions.specialize = !a.noSpecialize;
-    packOptions.writeAovs = aovs.any();
-    rt::GpuScene gpuScene = rt::packScene(scene, packOptions);
-    report.width = window->width();
-    report.height = window->height();
+    const rt::GpuScene gpuScene = packForGpu(a, scene, aovs.any());
+    report.width = window.width();
+    report.height = window.height();
     report.fullWidth = gpuScene.width;
     report.fullHeight = gpuScene.height;
-    report.region = *window;
+    report.region = window;
     report.specialization = rt::describeSpecialization(gpuScene);
     report.times.pack = secondsSince(phase);
     report.times.bvhBuild = gpuScene.bvhBuildSeconds;
-    // Host memory before any device exists: no device's limits can make the plan bigger.
-    rt::BufferPlan unlimited =
-        rt::planBuffers(gpuScene, window->width(), window->height(), a.tilePixels, rt::kUnlimitedDevice);
-    rt::MemoryEstimate memory = rt::estimateRenderMemory(unlimited, rt::isFloatFormat(a.output), aovs.any());
-    if (auto problem = rt::checkHostMemory(memory, rt::availableHostMemory())) return fail(kExitUsage, *problem);
+    preflightHostMemory(a, gpuScene, window, aovs.any());
 
-    // 3. Device, render, write.
-    rt::vk::Context ctx;
-    std::future<rt::ImageModule> imageModule;
-    rt::Progress progress = rt::startProgress(a.quiet);
-    try {
-        ctx = pendingContext.get();
-        report.times.device = pendingContext.creationSeconds();
-        // Only now: dlopen holds the dynamic linker's lock, so loading OpenImageIO
-        // earlier would hold up the Vulkan driver's own load. It overlaps the
-        // pipeline compile and the render instead.
-        std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
-        outputs.push_back(a.output);
-        if (rt::needsImageModule(outputs)) imageModule = rt::loadImageModuleAsync();
-        report.device = &ctx.info;
+    // Render.
+    const rt::vk::Context& ctx = device.get();
+    report.times.device = device.creationSeconds();
+    report.device = &ctx.info;
+    std::future<rt::ImageModule> imageModule = loadImageModuleIfNeeded(a, aovs);
+    rt::AovImages aovImages;
+    const rt::Image image = renderOnDevice(a, ctx, gpuScene, window, report.stats, aovImages);
 
-        rt::vk::RenderOptions options;
-        options.region = *window;
-        options.cancel = &gCancel;
-        options.maxTilePixels = a.tilePixels;
-        options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
-        // Every buffer within this device's limits, or refused before rendering.
-        if (auto problem = rt::vk::planRender(ctx, gpuScene, options).problem) {
-            rt::vk::destroyContext(ctx);
-            return fail(kExitUsage, *problem);
-        }
-        rt::AovImages aovImages;
-        rt::Image image = rt::vk::render(ctx, gpuScene, options, report.stats, &aovImages);
-        rt::finishProgress(progress);
-
-        phase = Clock::now();
-        rt::WriteOptions writeOptions;
-        writeOptions.jpegQuality = a.quality;
-        writeOptions.exrHalf = a.exrHalf;
-        writeOptions.software = kVersion;
-        writeOptions.description = rt::imageDescription(report, secondsSince(start));
-        std::optional<rt::ImageModule> module;
-        if (imageModule.valid()) module = imageModule.get();
-        rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions,
-                            module ? &*module : nullptr);
-        report.times.write = secondsSince(phase);
-    } catch (const rt::vk::RenderCancelled&) {
-        rt::finishProgress(progress);
-        rt::vk::destroyContext(ctx);
-        return fail(128 + gStopSignal.load(), "interrupted; no image written");
-    } catch (const std::exception& e) {
-        rt::finishProgress(progress);
-        rt::vk::destroyContext(ctx);
-        return fail(kExitRuntime, e.what());
-    }
+    // Write, then report.
+    phase = Clock::now();
+    writeOutputs(a, image, aovImages, aovs, rt::imageDescription(report, secondsSince(start)), imageModule);
+    report.times.write = secondsSince(phase);
     report.times.total = secondsSince(start);
-
-    if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
-    if (a.stats) std::cout << rt::statsText(report);
-    int code = kExitOk;
-    try {
-        if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
-    } catch (const std::exception& e) {
-        code = fail(kExitRuntime, e.what());
-    }
-    rt::vk::destroyContext(ctx);
-    uint32_t validationMessages = rt::vk::validationMessageCount();
-    if (validationMessages > 0)
-        code = fail(kExitRuntime, "Vulkan validation reported " + std::to_string(validationMessages) + " message(s)");
-    return code;
+    reportRender(a, report);
+    device.destroy();
+    checkValidationMessages();
 }
 
 // validate and info: load and check a scene, no device needed.
-int runSceneCommand(const std::string& file, bool info) {
-    rt::LoadedScene loaded;
-    try {
-        loaded = rt::loadSceneFile(file);
-    } catch (const rt::SceneError& e) {
-        return fail(kExitUsage, e.what());
-    }
+void runSceneCommand(const std::string& file, bool info) {
+    rt::LoadedScene loaded = rt::loadSceneFile(file);
     for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
     if (info) std::cout << rt::sceneInfoText(sceneName(file), loaded.scene);
     else std::cout << sceneName(file) << ": ok" << (loaded.warnings.empty() ? "" : " (with warnings)") << "\n";
-    return kExitOk;
 }
 
-int runDevices() {
+// The device a render would choose, if any, to mark in the list.
+std::optional<size_t> defaultDevice(const std::vector<rt::vk::DeviceInfo>& devices) {
     try {
-        VkInstance instance = rt::vk::createInstance(false, nullptr);
-        std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
-        vkDestroyInstance(instance, nullptr);
-        std::string reason;
-        auto chosen = rt::vk::chooseDevice(devices, devicePreference(""), reason);
-        for (const rt::vk::DeviceInfo& d : devices) {
-            std::cout << d.index << ": " << d.name << "\n"
-                      << "   type:    " << rt::vk::deviceTypeName(d.type) << "\n"
-                      << "   driver:  " << d.driver << "\n"
-                      << "   vulkan:  " << rt::vk::versionString(d.apiVersion) << "\n"
-                      << "   float64: " << (d.hasFloat64 ? "yes" : "no") << "\n"
-                      << "   usable:  " << (d.unsuitableReason.empty() ? "yes" : "no: " + d.unsuitableReason)
-                      << (chosen && *chosen == d.index ? " (default)" : "") << "\n";
-        }
-        if (devices.empty()) std::cout << "no Vulkan devices found\n";
-    } catch (const std::exception& e) {
-        return fail(kExitRuntime, e.what());
+        return rt::vk::chooseDevice(devices, devicePreference(""));
+    } catch (const rt::Error&) {
+        return std::nullopt;  // the list itself shows why
     }
-    return kExitOk;
+}
+
+void runDevices() {
+    VkInstance instance = rt::vk::createInstance(false, nullptr);
+    std::vector<rt::vk::DeviceInfo> devices = rt::vk::listDevices(instance);
+    vkDestroyInstance(instance, nullptr);
+    std::optional<size_t> chosen = defaultDevice(devices);
+    for (const rt::vk::DeviceInfo& d : devices) {
+        std::cout << d.index << ": " << d.name << "\n"
+                  << "   type:    " << rt::vk::deviceTypeName(d.type) << "\n"
+                  << "   driver:  " << d.driver << "\n"
+                  << "   vulkan:  " << rt::vk::versionString(d.apiVersion) << "\n"
+                  << "   float64: " << (d.hasFloat64 ? "yes" : "no") << "\n"
+                  << "   usable:  " << (d.unsuitableReason.empty() ? "yes" : "no: " + d.unsuitableReason)
+                  << (chosen && *chosen == d.index ? " (default)" : "") << "\n";
+    }
+    if (devices.empty()) std::cout << "no Vulkan devices found\n";
 }
 
 }  // namespace
@@ -308,7 +321,7 @@ int main(int argc, char** argv) {
     // A fixed name, so help (and the man page made from it) does not show the build path.
     CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)",
                  "raytrace"};
-    app.set_version_flag("--version", kVersion);
+    app.set_version_flag("--version", rt::kVersionText);
     app.require_subcommand(1, 1);
 
     RenderArgs r;
@@ -316,9 +329,12 @@ int main(int argc, char** argv) {
     render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
     render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
         ->required();
-    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
-    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
-    render->add_option("--max-depth", r.maxDepth, "Reflection bounces after the primary hit")->check(CLI::Range(0, 64));
+    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")
+        ->check(CLI::Range(1, rt::kMaxImageSide));
+    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")
+        ->check(CLI::Range(1, rt::kMaxImageSide));
+    render->add_option("--max-depth", r.maxDepth, "Reflection bounces after the primary hit")
+        ->check(CLI::Range(0, rt::kMaxReflectionDepth));
     render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
     render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
     render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));
@@ -338,7 +354,7 @@ int main(int argc, char** argv) {
     render->add_option("--tile-pixels", r.tilePixels,
                        "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
                            "); smaller tiles react to Ctrl-C sooner")
-        ->check(CLI::Range(1u, 1u << 28));
+        ->check(CLI::Range(1u, rt::kMaxPixels));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
                                            std::to_string(rt::kBvhCrossoverPrimitives) +
@@ -380,12 +396,17 @@ int main(int argc, char** argv) {
                                         "\"; expected render, validate, info or devices (see raytrace --help)");
         return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
     }
-    try {  // running out of memory anywhere is a failure with a message, not an abort
-        if (render->parsed()) return runRender(r);
-        if (validate->parsed()) return runSceneCommand(sceneFile, false);
-        if (info->parsed()) return runSceneCommand(sceneFile, true);
-        return runDevices();
-    } catch (const std::bad_alloc&) {
-        return fail(kExitRuntime, "out of memory");
+    try {
+        if (render->parsed()) runRender(r);
+        else if (validate->parsed()) runSceneCommand(sceneFile, false);
+        else if (info->parsed()) runSceneCommand(sceneFile, true);
+        else runDevices();
+        return kExitOk;
+    } catch (const rt::Error& e) {
+        return fail(exitCodeOf(e), e.kind() == rt::ErrorKind::Cancelled ? "interrupted; no image written" : e.what());
+    } catch (const std::bad_alloc&) {  // running out of memory anywhere is a failure with a message, not an abort
+        return fail(kExitFailure, "out of memory");
+    } catch (const std::exception& e) {
+        return fail(kExitFailure, e.what());
     }
 }

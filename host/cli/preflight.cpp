@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "error.h"
 
 namespace rt {
 namespace {
@@ -90,12 +91,12 @@ std::optional<AvailableMemory> availableHostMemory() {
     return best;
 }
 
-std::optional<std::string> checkHostMemory(const MemoryEstimate& e, const std::optional<AvailableMemory>& available) {
-    if (!available || e.hostBytes() <= available->bytes) return std::nullopt;
-    return "image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
-           gib(e.hostBytes()) + " of host memory (" + gib(e.imageBytes) + " image, " + gib(e.encodeBytes) +
-           " to encode, " + gib(e.bufferBytes) + " buffers) but " + gib(available->bytes) +
-           " is available (" + available->source + "); render a smaller image";
+void checkHostMemory(const MemoryEstimate& e, const std::optional<AvailableMemory>& available) {
+    if (!available || e.hostBytes() <= available->bytes) return;
+    throw InputError("image " + std::to_string(e.width) + "x" + std::to_string(e.height) + " needs about " +
+                     gib(e.hostBytes()) + " of host memory (" + gib(e.imageBytes) + " image, " +
+                     gib(e.encodeBytes) + " to encode, " + gib(e.bufferBytes) + " buffers) but " +
+                     gib(available->bytes) + " is available (" + available->source + "); render a smaller image");
 }
 
 }  // namespace rt

@@ -38,7 +38,8 @@ std::optional<uint64_t> parseMemAvailable(std::string_view meminfo);
 // nullopt when none of them is known.
 std::optional<AvailableMemory> availableHostMemory();
 
-// The reason to refuse, or nullopt when the estimate fits.
-std::optional<std::string> checkHostMemory(const MemoryEstimate& estimate, const std::optional<AvailableMemory>& available);
+// Refuses (InputError, with the estimate) an estimate above what is
+// available; an unknown availability never refuses.
+void checkHostMemory(const MemoryEstimate& estimate, const std::optional<AvailableMemory>& available);
 
 }  // namespace rt

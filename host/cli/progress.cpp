@@ -11,9 +11,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+int wholePercent(double fraction) { return int(std::floor(std::clamp(fraction, 0.0, 1.0) * 100.0)); }
+
 std::string percentText(double fraction) {
     char buf[8];
-    std::snprintf(buf, sizeof buf, "%3d%%", int(std::floor(std::clamp(fraction, 0.0, 1.0) * 100.0)));
+    std::snprintf(buf, sizeof buf, "%3d%%", wholePercent(fraction));
     return buf;
 }
 
@@ -38,8 +40,10 @@ void updateProgress(Progress& p, double fraction) {
     if (elapsed < kProgressDelaySeconds) return;
     double sinceShown = secondsBetween(p.lastShown, now);
     if (p.mode == Progress::Mode::Bar) {
-        if (p.shown && sinceShown < kBarRedrawSeconds && fraction < 1.0) return;
+        const bool newPercent = wholePercent(fraction) != p.shownPercent;
+        if (p.shown && sinceShown < kBarRedrawSeconds && !newPercent) return;
         std::fprintf(p.out, "\r%s", progressBarText(fraction, elapsed, 30).c_str());
+        p.shownPercent = wholePercent(fraction);
     } else {
         if (sinceShown < kPlainLineSeconds || fraction >= 1.0) return;
         std::fprintf(p.out, "%s\n", progressLineText(fraction, elapsed).c_str());
@@ -48,6 +52,8 @@ void updateProgress(Progress& p, double fraction) {
     p.shown = true;
     p.lastShown = now;
 }
+
+uint32_t progressTiles(const Progress& p) { return p.mode == Progress::Mode::Bar ? kBarMinTiles : 1; }
 
 void finishProgress(Progress& p) {
     if (p.mode == Progress::Mode::Bar && p.shown) std::fputc('\n', p.out);

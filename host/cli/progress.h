@@ -1,9 +1,13 @@
 // Render progress on stderr, fed by the tiled dispatch's onProgress: a bar
 // redrawn in place on a terminal, an occasional plain line otherwise, nothing
-// for renders shorter than kProgressDelaySeconds or under --quiet.
+// for renders shorter than kProgressDelaySeconds or under --quiet. The bar
+// moves in steps of at most 1 / kBarMinTiles: a render it is shown for is cut
+// into at least that many tiles (progressTiles); the renderer reports every
+// 0.1 s while it waits for a tile, so the clock and ETA move between steps.
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -11,19 +15,26 @@
 namespace rt {
 
 constexpr double kProgressDelaySeconds = 0.5;   // quick renders stay silent
-constexpr double kBarRedrawSeconds = 0.1;       // terminal redraw rate limit
+constexpr double kBarRedrawSeconds = 0.1;       // the clock's redraw rate (each new percent is drawn at once)
 constexpr double kPlainLineSeconds = 10.0;      // log lines stay rare
+constexpr uint32_t kBarMinTiles = 50;           // bar steps of at most 2 %
 
 struct Progress {
     enum class Mode { Silent, Bar, Lines } mode = Mode::Silent;
     std::FILE* out = stderr;
     std::chrono::steady_clock::time_point start, lastShown;
     bool shown = false;
+    int shownPercent = -1;  // the bar's last percentage
 };
 
 // Bar when stderr is a terminal, plain lines when not, silent when quiet.
+// The bar is redrawn for every new whole percent and, for the clock, at most
+// every kBarRedrawSeconds otherwise.
 Progress startProgress(bool quiet);
 void updateProgress(Progress& progress, double fraction);
+// The fewest tiles a render shown this way needs: kBarMinTiles for the bar,
+// else 1 (plain lines are rare, and fewer tiles cost less).
+uint32_t progressTiles(const Progress& progress);
 // Ends a drawn bar's line so later output starts on a fresh one.
 void finishProgress(Progress& progress);
 

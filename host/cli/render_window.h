@@ -2,7 +2,6 @@
 // --tile i/n, checked against the image size before anything renders.
 #pragma once
 
-#include <optional>
 #include <string>
 
 #include "renderer.h"
@@ -10,13 +9,13 @@
 namespace rt {
 
 // "x0,y0,x1,y1" in full-image pixels, x1 and y1 exclusive; needs
-// 0 <= x0 < x1 <= width and 0 <= y0 < y1 <= height.
-std::optional<vk::Region> parseRegion(const std::string& text, uint32_t width, uint32_t height,
-                                      std::string& error);
+// 0 <= x0 < x1 <= width and 0 <= y0 < y1 <= height. Throws InputError.
+vk::Region parseRegion(const std::string& text, uint32_t width, uint32_t height);
 
 // "i/n": the i-th (0-based, top first) of n horizontal bands, rows
 // [floor(i*H/n), floor((i+1)*H/n)), so bands differ by at most one row and
-// together cover every row exactly once; needs 0 <= i < n <= height.
-std::optional<vk::Region> parseTile(const std::string& text, uint32_t width, uint32_t height, std::string& error);
+// together cover every row exactly once; needs 0 <= i < n <= height. Throws
+// InputError.
+vk::Region parseTile(const std::string& text, uint32_t width, uint32_t height);
 
 }  // namespace rt

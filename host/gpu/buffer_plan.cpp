@@ -73,7 +73,7 @@ std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const Devic
 }  // namespace
 
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
-                       const DeviceLimits& limits) {
+                       const DeviceLimits& limits, uint32_t minTiles) {
     BufferPlan plan;
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
@@ -114,6 +114,7 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
 
     const uint32_t budget = maxTilePixels ? maxTilePixels : kDefaultTilePixels;
     uint64_t rows = std::clamp<uint64_t>(budget / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
+    rows = std::max<uint64_t>(1, std::min<uint64_t>(rows, regionHeight / std::max(1u, minTiles)));
     for (const RowScaled& r : rowScaled) {
         PlannedBuffer probe = perTileBuffer(r.name, r.binding, r.rowBytes);
         Limit limit = bindingLimit(probe, limits);

@@ -66,8 +66,10 @@ struct BufferPlan {
 };
 
 // writeAovs follows the scene's specialization (RT_SPEC_WRITE_AOVS); a budget
-// of 0 means kDefaultTilePixels.
+// of 0 means kDefaultTilePixels. minTiles caps a tile at regionHeight /
+// minTiles rows (at least one), so that each tile is at most 1 / minTiles of
+// the region: a progress bar's step (progress.h).
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
-                       const DeviceLimits& limits);
+                       const DeviceLimits& limits, uint32_t minTiles = 1);
 
 }  // namespace rt

@@ -23,9 +23,9 @@ vec3 roundDown(vec3 v) {
 vec3 roundUp(vec3 v) {
     return {std::nextafter(v.x, INFINITY), std::nextafter(v.y, INFINITY), std::nextafter(v.z, INFINITY)};
 }
-Aabb padded(vec3 lo, vec3 hi, float relative) {
-    vec3 margin = (glm::abs(lo) + glm::abs(hi)) * relative;
-    return {roundDown(lo - margin), roundUp(hi + margin)};
+Aabb padded(const Aabb& box, float relative) {
+    vec3 margin = (glm::abs(box.lo) + glm::abs(box.hi)) * relative;
+    return {roundDown(box.lo - margin), roundUp(box.hi + margin)};
 }
 
 // 40 SAH levels plus at most 22 median levels (4M primitives) stay below
@@ -238,38 +238,11 @@ void flatten(const std::vector<TopNode>& top, const std::vector<Subtree>& subtre
 
 }  // namespace
 
-void Aabb::grow(const Aabb& b) {
-    lo = glm::min(lo, b.lo);
-    hi = glm::max(hi, b.hi);
-}
-void Aabb::grow(const vec3& p) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-}
-float Aabb::surfaceArea() const {
-    if (empty()) return 0.0f;
-    vec3 d = hi - lo;
-    return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
-}
+Aabb bounds(const Sphere& s) { return padded(exactBounds(s), 1e-6f); }
 
-Aabb bounds(const Sphere& s) { return padded(s.center - s.radius, s.center + s.radius, 1e-6f); }
+Aabb bounds(const Triangle& t) { return exactBounds(t); }  // exact: min/max of the very floats the kernel reads
 
-Aabb bounds(const Triangle& t) {
-    Aabb b;
-    b.grow(t.v0);
-    b.grow(t.v1);
-    b.grow(t.v2);
-    return b;  // exact: min/max of the very floats the kernel reads
-}
-
-Aabb bounds(const Cylinder& c) {
-    // A disk of radius r with unit normal a extends r·sqrt(1 - a_i^2) along axis i.
-    vec3 axis = c.top - c.base;
-    float len2 = glm::dot(axis, axis);
-    vec3 a2 = len2 > 0.0f ? axis * axis / len2 : vec3(0.0f);
-    vec3 extent = c.radius * glm::sqrt(glm::max(vec3(0.0f), 1.0f - a2));
-    return padded(glm::min(c.base, c.top) - extent, glm::max(c.base, c.top) + extent, 1e-6f);
-}
+Aabb bounds(const Cylinder& c) { return padded(exactBounds(c), 1e-6f); }
 
 Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     std::vector<BuildPrim> prims;

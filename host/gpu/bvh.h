@@ -4,25 +4,16 @@
 #pragma once
 
 #include <cstdint>
-#include <limits>
 #include <vector>
 
+#include "bounds.h"
 #include "host_device.h"
 #include "scene.h"
 
 namespace rt {
 
-struct Aabb {
-    vec3 lo{std::numeric_limits<float>::infinity()};
-    vec3 hi{-std::numeric_limits<float>::infinity()};
-    void grow(const Aabb& b);
-    void grow(const vec3& p);
-    float surfaceArea() const;
-    bool empty() const { return !(lo.x <= hi.x); }
-};
-
-// Conservative bounds of each primitive kind (rounded outwards, so a float
-// box test never misses what the exact box holds).
+// Conservative bounds of each primitive kind: exactBounds (bounds.h) rounded
+// outwards, so a float box test never misses what the exact box holds.
 Aabb bounds(const Sphere& s);
 Aabb bounds(const Triangle& t);
 Aabb bounds(const Cylinder& c);

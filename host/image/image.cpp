@@ -74,11 +74,6 @@ uint8_t encodeSrgb8Fast(float linear) {
     return uint8_t(level);
 }
 
-float decodeSrgb8(uint8_t encoded) {
-    double v = encoded / 255.0;
-    return float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-}
-
 bool isSupportedOutputExtension(const std::filesystem::path& path) {
     static const char* known[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".ppm", ".exr", ".hdr"};
     std::string ext = lowerExtension(path);
@@ -90,22 +85,22 @@ bool isFloatFormat(const std::filesystem::path& path) {
     return ext == ".exr" || ext == ".hdr";
 }
 
-std::optional<std::string> checkOutputPath(const std::filesystem::path& path) {
+void checkOutputPath(const std::filesystem::path& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
-    if (path.empty()) return "no output path given";
-    if (fs::is_directory(path, ec)) return path.string() + ": is a directory, expected an image file name";
+    if (path.empty()) throw InputError("no output path given");
+    const std::string name = path.string();
+    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected an image file name");
     if (!isSupportedOutputExtension(path))
-        return path.string() + ": unsupported output extension \"" + path.extension().string() +
-               "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr";
+        throw InputError(name + ": unsupported output extension \"" + path.extension().string() +
+                         "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr");
     fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-        return path.string() + ": directory " + dir.string() + " is a file, not a directory";
-    if (!fs::is_directory(dir, ec)) return path.string() + ": directory " + dir.string() + " does not exist";
-    if (::access(dir.c_str(), W_OK) != 0) return path.string() + ": directory " + dir.string() + " is not writable";
+        throw InputError(name + ": directory " + dir.string() + " is a file, not a directory");
+    if (!fs::is_directory(dir, ec)) throw InputError(name + ": directory " + dir.string() + " does not exist");
+    if (::access(dir.c_str(), W_OK) != 0) throw InputError(name + ": directory " + dir.string() + " is not writable");
     if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
-        return path.string() + ": existing file is not writable";
-    return std::nullopt;
+        throw InputError(name + ": existing file is not writable");
 }
 
 ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {

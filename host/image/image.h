@@ -3,10 +3,10 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "error.h"
 
 namespace rt {
 
@@ -20,9 +20,10 @@ struct Image {
     const float* pixel(uint32_t x, uint32_t y) const { return &rgba[(size_t(y) * width + x) * 4]; }
 };
 
-class ImageError : public std::runtime_error {
+// A file that cannot be encoded or written: "PATH: reason".
+class ImageError : public FailureError {
 public:
-    using std::runtime_error::runtime_error;
+    using FailureError::FailureError;
 };
 
 // IEC 61966-2-1 sRGB encoding of a linear value clamped to [0, 1], rounded to
@@ -30,7 +31,6 @@ public:
 uint8_t encodeSrgb8(float linear);
 // The same mapping by table lookup (no pow per value), for whole images.
 uint8_t encodeSrgb8Fast(float linear);
-float decodeSrgb8(uint8_t encoded);
 
 struct WriteOptions {
     int jpegQuality = 95;
@@ -69,9 +69,10 @@ std::string lowerExtension(const std::filesystem::path& path);
 bool isSupportedOutputExtension(const std::filesystem::path& path);
 bool isFloatFormat(const std::filesystem::path& path);
 
-// Reasons the output cannot be written, checked before any rendering starts:
+// Refuses an output that cannot be written, before any rendering starts:
 // unsupported extension, a directory, a missing or unwritable directory.
-std::optional<std::string> checkOutputPath(const std::filesystem::path& path);
+// Throws InputError "PATH: reason".
+void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;
 

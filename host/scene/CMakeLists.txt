@@ -1,5 +1,6 @@
 # JSON scene file -> validated rt::Scene. No Vulkan here; tests/scene covers it.
 add_library(rt_scene STATIC
+  bounds.cpp
   duplicate_spheres.cpp
   input_file.cpp
   json_document.cpp
@@ -17,6 +18,6 @@ add_library(rt_scene STATIC
 target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
 target_link_libraries(rt_scene
-  PUBLIC glm::glm
+  PUBLIC glm::glm rt_error
   PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_warnings
 )

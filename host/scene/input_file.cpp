@@ -5,10 +5,13 @@
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "scene_loader.h"
 
 namespace rt {
 
@@ -16,24 +19,22 @@ namespace {
 
 constexpr std::size_t kChunkBytes = std::size_t(4) << 20;
 
-struct Limit {
-    std::uint64_t bytes = kDefaultMaxInputBytes;
-    std::string problem;
-};
+// A refused input: "<shownAs>: <reason>".
+[[noreturn]] void refuse(const std::string& shownAs, const std::string& reason) {
+    throw SceneError(shownAs + ": " + reason);
+}
 
-Limit inputLimit() {
-    Limit limit;
+std::uint64_t inputLimit(const std::string& shownAs) {
     const char* value = std::getenv(kMaxInputBytesVariable);
-    if (value == nullptr) return limit;
+    if (value == nullptr) return kDefaultMaxInputBytes;
     const std::string_view text(value);
     std::uint64_t bytes = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), bytes);
     if (text.empty() || error != std::errc() || end != text.data() + text.size() || bytes == 0) {
-        limit.problem = std::string("$") + kMaxInputBytesVariable + " is \"" + std::string(text) +
-                        "\"; expected a positive whole number of bytes";
+        refuse(shownAs, std::string("$") + kMaxInputBytesVariable + " is \"" + std::string(text) +
+                            "\"; expected a positive whole number of bytes");
     }
-    limit.bytes = bytes;
-    return limit;
+    return bytes;
 }
 
 std::string limitText(std::uint64_t bytes) {
@@ -41,19 +42,27 @@ std::string limitText(std::uint64_t bytes) {
            " to change it)";
 }
 
-// Refuses what can never be a finite text file; nullopt means read it.
-std::optional<std::string> refusedType(const struct stat& info, const InputKind& kind) {
+// Refuses what can never be a finite text file.
+void refuseNonText(const struct stat& info, const InputKind& kind, const std::string& shownAs) {
     const std::string expected = "; expected " + std::string(kind.expected);
-    if (S_ISDIR(info.st_mode)) return "is a directory" + expected;
-    if (S_ISCHR(info.st_mode)) return "is a character device" + expected;
-    if (S_ISBLK(info.st_mode)) return "is a block device" + expected;
-    if (S_ISSOCK(info.st_mode)) return "is a socket" + expected;
-    return std::nullopt;
+    if (S_ISDIR(info.st_mode)) refuse(shownAs, "is a directory" + expected);
+    if (S_ISCHR(info.st_mode)) refuse(shownAs, "is a character device" + expected);
+    if (S_ISBLK(info.st_mode)) refuse(shownAs, "is a block device" + expected);
+    if (S_ISSOCK(info.st_mode)) refuse(shownAs, "is a socket" + expected);
 }
 
-// Reads fd to its end into input.text, chunk by chunk, stopping at the limit
-// or at the first chunk with a NUL byte.
-void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure, TextInput& input) {
+// Closes the descriptor on every way out, a refusal included.
+struct OpenFile {
+    int fd = -1;
+    ~OpenFile() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+
+// Reads fd to its end into input.text, chunk by chunk, stopping at the first
+// chunk with a NUL byte; refuses an input past the limit or a failed read.
+void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure,
+             const std::string& shownAs, TextInput& input) {
     std::string& text = input.text;
     text.reserve(sizeHint);
     std::size_t used = 0;
@@ -63,8 +72,7 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
         const ssize_t got = ::read(fd, text.data() + used, text.size() - used);
         if (got < 0) {
             if (errno == EINTR) continue;
-            input.problem = readFailure + std::strerror(errno);
-            break;
+            refuse(shownAs, readFailure + std::strerror(errno));
         }
         if (got == 0) break;
         if (const void* nul = std::memchr(text.data() + used, '\0', std::size_t(got))) {
@@ -73,50 +81,33 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
             break;
         }
         used += std::size_t(got);
-        if (used > limit) {
-            input.problem = "is larger than " + limitText(limit);
-            break;
-        }
+        if (used > limit) refuse(shownAs, "is larger than " + limitText(limit));
     }
     text.resize(used);
 }
 
 }  // namespace
 
-TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, std::size_t padding) {
+TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                        std::size_t padding) {
     TextInput input;
-    const Limit limit = inputLimit();
-    if (!limit.problem.empty()) {
-        input.problem = limit.problem;
-        return input;
-    }
+    const std::uint64_t limit = inputLimit(shownAs);
     const std::string name(kind.name);
     if (path == "-") {
-        readAll(STDIN_FILENO, limit.bytes, 0, "cannot read standard input: ", input);
+        readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, input);
     } else {
         // stat before open: opening a device or FIFO can block or have effects.
         struct stat info{};
-        if (::stat(path.c_str(), &info) != 0) {
-            input.problem = errno == ENOENT || errno == ENOTDIR ? "no such " + name
-                                                                : "cannot open " + name + ": " + std::strerror(errno);
-            return input;
-        }
-        if (auto refused = refusedType(info, kind)) {
-            input.problem = *refused;
-            return input;
-        }
-        if (S_ISREG(info.st_mode) && std::uint64_t(info.st_size) > limit.bytes) {
-            input.problem = "is " + std::to_string(info.st_size) + " bytes, larger than " + limitText(limit.bytes);
-            return input;
-        }
-        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-        if (fd < 0) {
-            input.problem = "cannot open " + name + ": " + std::strerror(errno);
-            return input;
-        }
+        if (::stat(path.c_str(), &info) != 0)
+            refuse(shownAs, errno == ENOENT || errno == ENOTDIR ? "no such " + name
+                                                                : "cannot open " + name + ": " + std::strerror(errno));
+        refuseNonText(info, kind, shownAs);
+        if (S_ISREG(info.st_mode) && std::uint64_t(info.st_size) > limit)
+            refuse(shownAs, "is " + std::to_string(info.st_size) + " bytes, larger than " + limitText(limit));
+        const OpenFile file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+        if (file.fd < 0) refuse(shownAs, "cannot open " + name + ": " + std::strerror(errno));
         const std::size_t hint = S_ISREG(info.st_mode) ? std::size_t(info.st_size) + padding + 1 : 0;
-        readAll(fd, limit.bytes, hint, "cannot read " + name + ": ", input);
-        ::close(fd);
+        readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, input);
     }
     input.text.reserve(input.text.size() + padding);
     return input;

@@ -26,13 +26,15 @@ struct InputKind {
 
 struct TextInput {
     std::string text;                    // the bytes read; capacity >= size + the padding asked for
-    std::string problem;                 // non-empty: why the input was refused (without the file name)
     std::optional<std::size_t> nulByte;  // offset of a NUL byte in text (the read stopped there)
 };
 
 // Reads `path` ("-" is standard input) whole, up to the limit set by
 // $RAYTRACE_MAX_INPUT_BYTES (default kDefaultMaxInputBytes). `padding` spare
 // bytes of capacity follow the text (a SIMD parser reads past the end).
-TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, std::size_t padding = 0);
+// Throws SceneError "<shownAs>: <why it was refused>": shownAs names the input
+// as the caller's messages do (the scene file, or the mesh's place in it).
+TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                        std::size_t padding = 0);
 
 }  // namespace rt

@@ -22,8 +22,7 @@ namespace {
 constexpr InputKind kMeshInput{"mesh file", "an .obj file"};
 
 std::string readMeshFile(const std::filesystem::path& path, const std::string& name, const Location& where) {
-    TextInput input = readTextInput(path, kMeshInput);
-    if (!input.problem.empty()) where.fail(name + ": " + input.problem);
+    TextInput input = readTextInput(path, kMeshInput, where.describe(name));
     if (input.nulByte) {
         where.fail(name + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
                    ": NUL byte; an OBJ file is text");

@@ -13,14 +13,6 @@ namespace rt {
 
 namespace {
 
-// Image size limits: large enough for any print, small enough that a vec4
-// float framebuffer (16 bytes per pixel) stays within 4 GiB.
-constexpr int kMaxImageSide = 16384;
-constexpr long long kMaxPixels = 1LL << 28;
-static_assert(static_cast<long long>(kMaxImageSide) * kMaxImageSide <= kMaxPixels,
-              "the per-side limit already bounds the pixel count");
-constexpr int kMaxReflectionDepth = 64;
-
 // Below this, up is treated as parallel to the view direction: the camera basis
 // built from cross(forward, up) would be noise.
 constexpr double kMinUpSine = 1e-6;

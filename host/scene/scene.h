@@ -21,6 +21,15 @@ struct Camera {
     float fovYDeg = 45.0f;  // full vertical field of view, degrees
 };
 
+// Image size limits: large enough for any print, small enough that a vec4
+// float framebuffer (16 bytes per pixel) stays within 4 GiB. The scene's
+// render section and the command line's overrides both check them.
+constexpr int kMaxImageSide = 16384;
+constexpr uint32_t kMaxPixels = 1u << 28;
+static_assert(uint64_t(kMaxImageSide) * kMaxImageSide <= kMaxPixels,
+              "the per-side limit already bounds the pixel count");
+constexpr int kMaxReflectionDepth = 64;
+
 struct RenderSettings {
     int width = 640;
     int height = 480;

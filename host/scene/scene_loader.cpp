@@ -17,11 +17,6 @@ namespace {
 constexpr int kFormatVersion = 1;
 constexpr InputKind kSceneInput{"scene file", "a scene file (.json)"};
 
-// File-level failures have no JSON position, so they read "<file>: <message>".
-[[noreturn]] void failFile(const std::string& file, const std::string& message) {
-    throw SceneError(file + ": " + message);
-}
-
 // Top level: version (1 if present), camera and objects (required), render,
 // methods, lights, materials (optional; empty or default when absent).
 // baseDir resolves the relative paths of mesh files. `capacity` bytes may be
@@ -94,8 +89,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
 LoadedScene loadSceneFile(const std::filesystem::path& path) {
     const bool isStdin = path == "-";
     const std::string file = isStdin ? "<stdin>" : path.string();
-    TextInput input = readTextInput(path, kSceneInput, kJsonReadPadding);
-    if (!input.problem.empty()) failFile(file, input.problem);
+    TextInput input = readTextInput(path, kSceneInput, file, kJsonReadPadding);
     if (input.nulByte) {
         // The read stopped at the chunk with the NUL; report whichever problem comes first.
         const std::string_view before = std::string_view(input.text).substr(0, *input.nulByte);

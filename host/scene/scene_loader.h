@@ -2,20 +2,21 @@
 #pragma once
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "error.h"
 #include "scene.h"
 
 namespace rt {
 
 // A problem with the scene input. what() is "<file>: <where>: <message>", where
-// <where> is a JSON path such as objects[2].radius or a line:column.
-class SceneError : public std::runtime_error {
+// <where> is a JSON path such as objects[2].radius or a line:column. Found
+// before rendering, like every input problem.
+class SceneError : public InputError {
 public:
-    using std::runtime_error::runtime_error;
+    using InputError::InputError;
 };
 
 struct LoadedScene {

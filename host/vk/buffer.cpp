@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "check.h"
@@ -39,7 +38,7 @@ Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags us
             type = findMemoryType(ctx.memoryProperties, req.memoryTypeBits,
                                   visible | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
         if (!type) type = findMemoryType(ctx.memoryProperties, req.memoryTypeBits, visible);
-        if (!type) throw std::runtime_error("no host-visible memory type for a " + std::to_string(size) + "-byte buffer");
+        if (!type) throw FailureError("no host-visible memory type for a " + std::to_string(size) + "-byte buffer");
         b.coherent = ctx.memoryProperties.memoryTypes[*type].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
         VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
         alloc.allocationSize = req.size;

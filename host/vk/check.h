@@ -2,17 +2,17 @@
 // checks stay on in every build type.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
 #include <vulkan/vulkan.h>
 
+#include "error.h"
+
 namespace rt::vk {
 
-class VulkanError : public std::runtime_error {
+class VulkanError : public FailureError {
 public:
-    VulkanError(const std::string& message, VkResult result)
-        : std::runtime_error(message), result_(result) {}
+    VulkanError(const std::string& message, VkResult result) : FailureError(message), result_(result) {}
     VkResult result() const { return result_; }
 
 private:

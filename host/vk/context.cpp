@@ -5,7 +5,6 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <stdexcept>
 
 #include "check.h"
 
@@ -63,27 +62,25 @@ std::string versionString(uint32_t v) {
            std::to_string(VK_API_VERSION_PATCH(v));
 }
 
-std::optional<size_t> chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& preference,
-                                   std::string& reason) {
-    if (devices.empty()) {
-        reason = "no Vulkan device found (install mesa-vulkan-drivers for the lavapipe CPU device)";
-        return std::nullopt;
-    }
-    auto usable = [&](size_t i) -> std::optional<size_t> {
-        if (!devices[i].unsuitableReason.empty()) {
-            reason = "device " + std::to_string(i) + " (" + devices[i].name + ") cannot be used: " +
-                     devices[i].unsuitableReason;
-            return std::nullopt;
-        }
+size_t chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& preference) {
+    if (devices.empty())
+        throw FailureError("no Vulkan device found (install mesa-vulkan-drivers for the lavapipe CPU device)");
+    // A preference the devices cannot meet: the user's to change, with the list to choose from.
+    auto refuse = [](const std::string& reason) {
+        const char* seeDevices = " (see `raytrace devices`)";
+        throw InputError(reason.find("raytrace devices") == std::string::npos ? reason + seeDevices : reason);
+    };
+    auto usable = [&](size_t i) {
+        if (!devices[i].unsuitableReason.empty())
+            refuse("device " + std::to_string(i) + " (" + devices[i].name + ") cannot be used: " +
+                   devices[i].unsuitableReason);
         return i;
     };
     if (!preference.empty() && std::all_of(preference.begin(), preference.end(), ::isdigit)) {
         size_t index = std::stoul(preference);
-        if (index >= devices.size()) {
-            reason = "device index " + preference + " out of range: " + std::to_string(devices.size()) +
-                     " device(s) found (see `raytrace devices`)";
-            return std::nullopt;
-        }
+        if (index >= devices.size())
+            refuse("device index " + preference + " out of range: " + std::to_string(devices.size()) +
+                   " device(s) found (see `raytrace devices`)");
         return usable(index);
     }
     if (!preference.empty()) {
@@ -91,14 +88,12 @@ std::optional<size_t> chooseDevice(const std::vector<DeviceInfo>& devices, const
             if (lower(devices[i].name).find(lower(preference)) != std::string::npos) return usable(i);
         std::string names;
         for (const DeviceInfo& d : devices) names += (names.empty() ? "" : ", ") + d.name;
-        reason = "no device matches \"" + preference + "\"; available: " + names;
-        return std::nullopt;
+        refuse("no device matches \"" + preference + "\"; available: " + names);
     }
     for (int pass = 0; pass < 2; ++pass)
         for (size_t i = 0; i < devices.size(); ++i)
             if (devices[i].unsuitableReason.empty() && (pass == 1 || isRealGpu(devices[i].type))) return i;
-    reason = "no usable Vulkan device: " + devices[0].name + ": " + devices[0].unsuitableReason;
-    return std::nullopt;
+    throw FailureError("no usable Vulkan device: " + devices[0].name + ": " + devices[0].unsuitableReason);
 }
 
 VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger) {
@@ -109,7 +104,7 @@ VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger) 
     std::vector<const char*> extensions;
     if (validation) {
         if (!hasLayer("VK_LAYER_KHRONOS_validation"))
-            throw std::runtime_error(
+            throw FailureError(
                 "validation requested but VK_LAYER_KHRONOS_validation is not installed "
                 "(apt-get install vulkan-validationlayers)");
         layers.push_back("VK_LAYER_KHRONOS_validation");
@@ -135,7 +130,7 @@ VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger) 
             vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
         if (!create) {
             vkDestroyInstance(instance, nullptr);
-            throw std::runtime_error("vkCreateDebugUtilsMessengerEXT is unavailable");
+            throw FailureError("vkCreateDebugUtilsMessengerEXT is unavailable");
         }
         RT_VK_CHECK(create(instance, &m, nullptr, messenger));
     }
@@ -184,21 +179,20 @@ std::vector<DeviceInfo> listDevices(VkInstance instance) {
     return devices;
 }
 
-Context createContext(const ContextOptions& options) {
+Context createContext(const ContextOptions& options, const std::function<void()>& onDeviceChosen) {
     Context ctx;
     ctx.instance = createInstance(options.validation, &ctx.messenger);
     try {
         std::vector<DeviceInfo> devices = listDevices(ctx.instance);
-        std::string reason;
-        std::optional<size_t> chosen = chooseDevice(devices, options.devicePreference, reason);
-        if (!chosen) throw std::runtime_error(reason);
-        ctx.info = devices[*chosen];
+        const size_t chosen = chooseDevice(devices, options.devicePreference);
+        if (onDeviceChosen) onDeviceChosen();
+        ctx.info = devices[chosen];
 
         uint32_t count = 0;
         RT_VK_CHECK(vkEnumeratePhysicalDevices(ctx.instance, &count, nullptr));
         std::vector<VkPhysicalDevice> handles(count);
         RT_VK_CHECK(vkEnumeratePhysicalDevices(ctx.instance, &count, handles.data()));
-        ctx.physicalDevice = handles[*chosen];
+        ctx.physicalDevice = handles[chosen];
         vkGetPhysicalDeviceProperties(ctx.physicalDevice, &ctx.properties);
         vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memoryProperties);
 
@@ -235,24 +229,48 @@ Context createContext(const ContextOptions& options) {
 }
 
 PendingContext::PendingContext(ContextOptions options)
-    : context_(std::async(std::launch::async, [this, options = std::move(options)] {
+    : chosen_(choice_.get_future()),
+      context_(std::async(std::launch::async, [this, options = std::move(options)] {
           auto start = std::chrono::steady_clock::now();
-          Context ctx = createContext(options);
-          seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          return ctx;
+          bool told = false;
+          auto tell = [&](std::exception_ptr refusal) {
+              if (told) return;
+              told = true;
+              refusal ? choice_.set_exception(refusal) : choice_.set_value();
+          };
+          try {
+              Context ctx = createContext(options, [&] { tell(nullptr); });
+              seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              return ctx;
+          } catch (const InputError&) {
+              tell(std::current_exception());
+              throw;
+          } catch (...) {
+              tell(nullptr);  // not the preference's fault: reported by get(), at its place in the order
+              throw;
+          }
       })) {}
 
 PendingContext::~PendingContext() {
-    if (!context_.valid()) return;
     try {
-        Context ctx = context_.get();
-        destroyContext(ctx);
+        destroy();
     } catch (...) {
         // Creation failed and nobody asked why: the caller already failed for another reason.
     }
 }
 
-Context PendingContext::get() { return context_.get(); }
+void PendingContext::waitForDeviceChoice() { chosen_.get(); }
+
+const Context& PendingContext::get() {
+    if (!ready_) ready_ = context_.get();
+    return *ready_;
+}
+
+void PendingContext::destroy() {
+    if (!ready_ && context_.valid()) ready_ = context_.get();
+    if (ready_) destroyContext(*ready_);
+    ready_.reset();
+}
 
 void destroyContext(Context& ctx) {
     if (ctx.device) vkDestroyDevice(ctx.device, nullptr);

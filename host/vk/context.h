@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <future>
 #include <optional>
 #include <string>
@@ -31,9 +32,11 @@ std::string versionString(uint32_t apiVersion);
 
 // Picks a device: `preference` empty = the first suitable device, real GPUs
 // before CPU devices; all digits = that index; otherwise a case-insensitive
-// name substring. Returns the index into `devices`, or sets `reason`.
-std::optional<size_t> chooseDevice(const std::vector<DeviceInfo>& devices,
-                                   const std::string& preference, std::string& reason);
+// name substring. Returns the index into `devices`. A preference that matches
+// no usable device is the user's mistake: InputError, pointing to `raytrace
+// devices`. No device at all, or none usable, is a missing or unfit driver:
+// FailureError.
+size_t chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& preference);
 
 struct ContextOptions {
     std::string devicePreference;
@@ -57,25 +60,36 @@ struct Context {
 VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger);
 std::vector<DeviceInfo> listDevices(VkInstance instance);
 
-// Throws VulkanError for API failures and std::runtime_error when no device fits.
-Context createContext(const ContextOptions& options);
+// Throws VulkanError for API failures and chooseDevice's errors when no
+// device fits. onDeviceChosen, if set, runs once the device is chosen and
+// before the logical device is created.
+Context createContext(const ContextOptions& options, const std::function<void()>& onDeviceChosen = {});
 void destroyContext(Context& context);
 
 // createContext on a background thread, started at construction, so that
-// device creation overlaps the caller's own work (loading the scene). get()
-// waits and rethrows; a context never taken is destroyed with the object.
+// device creation overlaps the caller's own work (loading the scene). The
+// context belongs to this object and is destroyed with it (or by destroy()).
 class PendingContext {
 public:
     explicit PendingContext(ContextOptions options);
     ~PendingContext();
     PendingContext(const PendingContext&) = delete;
     PendingContext& operator=(const PendingContext&) = delete;
-    Context get();
+    // Waits until the device is chosen and rethrows chooseDevice's InputError
+    // (a preference no device matches); every other failure waits for get().
+    void waitForDeviceChoice();
+    // Waits for the context; rethrows whatever creating it threw.
+    const Context& get();
+    // Destroys the context now, e.g. before counting validation messages.
+    void destroy();
     // How long createContext itself took on its thread (valid after get()).
     double creationSeconds() const { return seconds_; }
 
 private:
+    std::promise<void> choice_;
+    std::future<void> chosen_;
     std::future<Context> context_;
+    std::optional<Context> ready_;
     double seconds_ = 0;
 };
 

@@ -20,6 +20,10 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// How often a wait for a tile reports progress: a display's clock keeps
+// moving through a long tile.
+constexpr double kWaitReportSeconds = 0.1;
+
 // A tile in flight: its own output, counter and AOV buffers, in plan order.
 struct Slot {
     std::vector<Buffer> buffers;
@@ -85,12 +89,226 @@ uint32_t spreadingStride(uint32_t rows) {
     return stride;
 }
 
+VkBufferUsageFlags usageOf(BufferKind kind) {
+    switch (kind) {
+        case BufferKind::Uniform: return VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
+        case BufferKind::Texel: return VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+        case BufferKind::Storage: break;
+    }
+    return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+}
+
+// The plan's scene buffers, in plan order, holding the packed arrays (zeros
+// past their data: an empty array still gets one element).
+void uploadSceneBuffers(const Context& ctx, const BufferPlan& plan, Resources& res) {
+    for (const PlannedBuffer& planned : plan.buffers) {
+        if (planned.perTile) continue;
+        res.buffers.push_back(createBuffer(ctx, planned.bytes, usageOf(planned.kind), BufferUse::Upload));
+        Buffer& b = res.buffers.back();
+        std::memset(b.mapped, 0, planned.bytes);
+        if (!planned.contents.empty()) std::memcpy(b.mapped, planned.contents.data(), planned.contents.size());
+        flushForDevice(ctx, b, 0, planned.bytes);
+    }
+}
+
+// The render kernel specialized to the scene, with one descriptor set per tile in flight.
+Kernel buildPipeline(const Context& ctx, const GpuScene& scene, const BufferPlan& plan) {
+    KernelDesc desc;
+    desc.spirv = renderKernelSpirv(ctx, scene.precision);
+    desc.bindings.assign(RT_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (const PlannedBuffer& planned : plan.buffers) desc.bindings[planned.binding] = descriptorType(planned.kind);
+    desc.pushConstantSize = sizeof(gpu::TileParams);
+    desc.specialization = scene.specialization;
+    desc.setCount = kTilesInFlight;
+    return createKernel(ctx, desc);
+}
+
+// Per tile in flight: the scene buffers and its own per-tile buffers bound to
+// its descriptor set, a command buffer and a fence; timestamp queries for all.
+void createTileSlots(const Context& ctx, const BufferPlan& plan, Resources& res) {
+    VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    poolInfo.queueFamilyIndex = ctx.queueFamily;
+    RT_VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &res.pool));
+    if (ctx.timestampValidBits > 0) {
+        VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        q.queryCount = 2 * kTilesInFlight;
+        RT_VK_CHECK(vkCreateQueryPool(ctx.device, &q, nullptr, &res.queries));
+    }
+    for (Slot& s : res.slots) {
+        uint32_t set = uint32_t(&s - res.slots);
+        size_t sceneIndex = 0;
+        for (const PlannedBuffer& planned : plan.buffers)
+            if (!planned.perTile) bindPlanned(ctx, res.kernel, set, planned, res.buffers[sceneIndex++]);
+        s.buffers.reserve(plan.buffers.size());  // the pointers below stay valid
+        for (const PlannedBuffer& planned : plan.buffers) {
+            if (!planned.perTile) continue;
+            s.buffers.push_back(
+                createBuffer(ctx, planned.bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback));
+            bindBuffer(ctx, res.kernel, set, planned.binding, s.buffers.back());
+            if (planned.binding == RT_BINDING_OUTPUT) s.output = &s.buffers.back();
+            if (planned.binding == RT_BINDING_COUNTERS) s.counters = &s.buffers.back();
+            if (planned.binding == RT_BINDING_AOVS) s.aovs = &s.buffers.back();
+        }
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = res.pool;
+        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        alloc.commandBufferCount = 1;
+        RT_VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &s.cmd));
+        VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        RT_VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &s.fence));
+    }
+}
+
+// Where finished tiles go: the region's colour image and, when the scene
+// writes them and the caller asked, its AOV images.
+struct Readback {
+    Region region;
+    Image image;
+    AovImages* aovs = nullptr;
+};
+
+Readback allocateReadback(const Region& region, bool writeAovs, AovImages* aovs) {
+    Readback out;
+    out.region = region;
+    out.image.width = region.width();
+    out.image.height = region.height();
+    out.image.rgba.resize(size_t(out.image.width) * out.image.height * 4);
+    if (aovs && writeAovs) {
+        out.aovs = aovs;
+        for (Image* aov : {&aovs->normalDepth, &aovs->albedo}) {
+            aov->width = out.image.width;
+            aov->height = out.image.height;
+            aov->rgba.assign(out.image.rgba.size(), 0.0f);
+        }
+    }
+    return out;
+}
+
+// One pass over the region: bands of tileRows whole rows, top first.
+std::vector<gpu::TileParams> tilesOf(const Region& region, uint32_t tileRows) {
+    std::vector<gpu::TileParams> tiles;
+    for (uint32_t rowStart = region.y0; rowStart < region.y1; rowStart += tileRows) {
+        gpu::TileParams tile{};
+        tile.origin = {region.x0, rowStart};
+        tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
+        tile.rowStride = spreadingStride(groupCount(tile.size.y, RT_WORKGROUP_Y));
+        tiles.push_back(tile);
+    }
+    return tiles;
+}
+
+// Records and submits one dispatch of `tile` on a free slot, with its ray
+// counters zeroed and timestamps around it.
+void dispatchTile(const Context& ctx, Resources& res, uint32_t slotIndex, const gpu::TileParams& tile) {
+    Slot& s = res.slots[slotIndex];
+    s.tile = tile;
+    std::memset(s.counters->mapped, 0, sizeof(gpu::RayCounters));
+    flushForDevice(ctx, *s.counters, 0, sizeof(gpu::RayCounters));
+
+    RT_VK_CHECK(vkResetFences(ctx.device, 1, &s.fence));
+    RT_VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    RT_VK_CHECK(vkBeginCommandBuffer(s.cmd, &begin));
+    if (res.queries) {
+        vkCmdResetQueryPool(s.cmd, res.queries, 2 * slotIndex, 2);
+        vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, res.queries, 2 * slotIndex);
+    }
+    recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(tile.size.x, RT_WORKGROUP_X),
+                   groupCount(tile.size.y, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
+    if (res.queries) vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, res.queries, 2 * slotIndex + 1);
+    RT_VK_CHECK(vkEndCommandBuffer(s.cmd));
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &s.cmd;
+    RT_VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, s.fence));
+    s.pending = true;
+}
+
+// Waits for the slot's tile, calling whileWaiting (if set) every
+// kWaitReportSeconds, so that a progress display keeps its clock running
+// through a long tile.
+void waitForTile(const Context& ctx, Slot& s, const std::function<void()>& whileWaiting) {
+    const uint64_t timeout = whileWaiting ? uint64_t(kWaitReportSeconds * 1e9) : UINT64_MAX;
+    VkResult result;
+    while ((result = vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)) == VK_TIMEOUT) whileWaiting();
+    check(result, "vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)");
+    s.pending = false;
+}
+
+// A finished tile's rows into the image (and AOVs), its ray counters and GPU time into the stats.
+void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, Readback& out, RenderStats& stats) {
+    const Slot& s = res.slots[slotIndex];
+    auto copyStart = Clock::now();
+    invalidateForHost(ctx, *s.output);
+    const float* src = static_cast<const float*>(s.output->mapped);
+    for (uint32_t row = 0; row < s.tile.size.y; ++row) {
+        uint32_t y = s.tile.origin.y - out.region.y0 + row;
+        std::memcpy(out.image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
+                    size_t(s.tile.size.x) * sizeof(float[4]));
+    }
+    if (out.aovs) {
+        invalidateForHost(ctx, *s.aovs);
+        const float* aovSrc = static_cast<const float*>(s.aovs->mapped);
+        for (uint32_t row = 0; row < s.tile.size.y; ++row) {
+            uint32_t y = s.tile.origin.y - out.region.y0 + row;
+            for (uint32_t x = 0; x < s.tile.size.x; ++x) {
+                const float* texel = aovSrc + (size_t(row) * s.tile.size.x + x) * RT_AOV_VEC4S * 4;
+                std::memcpy(out.aovs->normalDepth.pixel(x, y), texel + RT_AOV_NORMAL_DEPTH * 4, sizeof(float[4]));
+                std::memcpy(out.aovs->albedo.pixel(x, y), texel + RT_AOV_ALBEDO * 4, sizeof(float[4]));
+            }
+        }
+    }
+    invalidateForHost(ctx, *s.counters);
+    const auto* counters = static_cast<const gpu::RayCounters*>(s.counters->mapped);
+    stats.primaryRays += counters->primary;
+    stats.shadowRays += counters->shadow;
+    stats.reflectionRays += counters->reflection;
+    stats.readbackSeconds += secondsSince(copyStart);
+    if (res.queries) {
+        uint64_t ticks[2];
+        RT_VK_CHECK(vkGetQueryPoolResults(ctx.device, res.queries, 2 * slotIndex, 2, sizeof(ticks), ticks,
+                                          sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        stats.gpuSeconds += double(ticks[1] - ticks[0]) * ctx.properties.limits.timestampPeriod * 1e-9;
+    }
+}
+
+// Every tile dispatched in order with kTilesInFlight in flight: a slot's
+// previous tile is collected just before the slot is reused, so one tile
+// renders while the other is read back. Progress is the fraction of the
+// region's rows collected; a stop request is honoured before each dispatch.
+void renderTiles(const Context& ctx, Resources& res, const std::vector<gpu::TileParams>& tiles,
+                 const RenderOptions& options, Readback& out, RenderStats& stats) {
+    const double totalRows = out.region.height();
+    uint64_t rowsDone = 0;
+    std::function<void()> report;
+    if (options.onProgress) report = [&] { options.onProgress(double(rowsDone) / totalRows); };
+    auto collect = [&](uint32_t slotIndex) {
+        Slot& s = res.slots[slotIndex];
+        if (!s.pending) return;
+        waitForTile(ctx, s, report);
+        collectTile(ctx, res, slotIndex, out, stats);
+        rowsDone += s.tile.size.y;
+        if (report) report();
+    };
+    for (size_t t = 0; t < tiles.size(); ++t) {
+        if (options.cancel && options.cancel->load()) throw RenderCancelled();
+        const uint32_t slotIndex = uint32_t(t % kTilesInFlight);
+        collect(slotIndex);
+        dispatchTile(ctx, res, slotIndex, tiles[t]);
+        ++stats.tiles;
+    }
+    for (size_t t = tiles.size(); t < tiles.size() + kTilesInFlight; ++t) collect(uint32_t(t % kTilesInFlight));
+}
+
 }  // namespace
 
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision) {
     if (precision == Precision::Float64) {
         if (!ctx.float64Enabled)
-            throw std::runtime_error("precision float64 needs shaderFloat64, which " + ctx.info.name + " lacks");
+            throw FailureError("precision float64 needs shaderFloat64, which " + ctx.info.name + " lacks");
         return spirv::raytrace_f64();
     }
     return spirv::raytrace_f32();
@@ -120,7 +338,8 @@ uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) 
 
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
     Region region = wholeImageOr(options.region, scene);
-    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx));
+    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx),
+                       options.minTiles);
 }
 
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
@@ -129,175 +348,27 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     if (region.x0 >= region.x1 || region.y0 >= region.y1 || region.x1 > scene.width || region.y1 > scene.height)
         throw std::invalid_argument("render region outside the image");
     const BufferPlan plan = planRender(ctx, scene, options);
-    if (plan.problem) throw std::runtime_error(*plan.problem);
+    if (plan.problem) throw FailureError(*plan.problem);
     stats.tileRows = plan.tileRows;
     stats.sceneBufferBytes = plan.sceneBytes;
     stats.tileBufferBytes = plan.tileBytes;
 
     Resources res(ctx);
     auto start = Clock::now();
-    std::vector<const PlannedBuffer*> perTile;
-    for (const PlannedBuffer& planned : plan.buffers) {
-        if (planned.perTile) {
-            perTile.push_back(&planned);
-            continue;
-        }
-        VkBufferUsageFlags usage = planned.kind == BufferKind::Uniform ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT
-                                   : planned.kind == BufferKind::Texel ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT
-                                                                       : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-        res.buffers.push_back(createBuffer(ctx, planned.bytes, usage, BufferUse::Upload));
-        Buffer& b = res.buffers.back();
-        std::memset(b.mapped, 0, planned.bytes);
-        if (!planned.contents.empty()) std::memcpy(b.mapped, planned.contents.data(), planned.contents.size());
-        flushForDevice(ctx, b, 0, planned.bytes);
-    }
+    uploadSceneBuffers(ctx, plan, res);
     stats.uploadSeconds = secondsSince(start);
-
     start = Clock::now();
-    KernelDesc desc;
-    desc.spirv = renderKernelSpirv(ctx, scene.precision);
-    desc.bindings.assign(RT_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    for (const PlannedBuffer& planned : plan.buffers)
-        desc.bindings[planned.binding] = descriptorType(planned.kind);
-    desc.pushConstantSize = sizeof(gpu::TileParams);
-    desc.specialization = scene.specialization;
-    desc.setCount = kTilesInFlight;
-    res.kernel = createKernel(ctx, desc);
+    res.kernel = buildPipeline(ctx, scene, plan);
     stats.pipelineSeconds = secondsSince(start);
-
-    const uint32_t tileRows = plan.tileRows, tileCount = plan.tileCount;
-    const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
-
-    VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    poolInfo.queueFamilyIndex = ctx.queueFamily;
-    RT_VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &res.pool));
-    const bool timestamps = ctx.timestampValidBits > 0;
-    if (timestamps) {
-        VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-        q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-        q.queryCount = 2 * kTilesInFlight;
-        RT_VK_CHECK(vkCreateQueryPool(ctx.device, &q, nullptr, &res.queries));
-    }
-    for (Slot& s : res.slots) {
-        uint32_t set = uint32_t(&s - res.slots);
-        size_t sceneIndex = 0;
-        for (const PlannedBuffer& planned : plan.buffers)
-            if (!planned.perTile) bindPlanned(ctx, res.kernel, set, planned, res.buffers[sceneIndex++]);
-        s.buffers.reserve(perTile.size());  // the pointers below stay valid
-        for (const PlannedBuffer* planned : perTile) {
-            s.buffers.push_back(
-                createBuffer(ctx, planned->bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, BufferUse::Readback));
-            bindBuffer(ctx, res.kernel, set, planned->binding, s.buffers.back());
-            if (planned->binding == RT_BINDING_OUTPUT) s.output = &s.buffers.back();
-            if (planned->binding == RT_BINDING_COUNTERS) s.counters = &s.buffers.back();
-            if (planned->binding == RT_BINDING_AOVS) s.aovs = &s.buffers.back();
-        }
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = res.pool;
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        RT_VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &s.cmd));
-        VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        RT_VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &s.fence));
-    }
-
-    Image image;
-    image.width = region.width();
-    image.height = region.height();
-    image.rgba.resize(size_t(image.width) * image.height * 4);
-    if (aovs && writeAovs) {
-        for (Image* aov : {&aovs->normalDepth, &aovs->albedo}) {
-            aov->width = image.width;
-            aov->height = image.height;
-            aov->rgba.assign(image.rgba.size(), 0.0f);
-        }
-    }
-
-    auto collect = [&](uint32_t slotIndex) {
-        Slot& s = res.slots[slotIndex];
-        RT_VK_CHECK(vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, UINT64_MAX));
-        s.pending = false;
-        auto copyStart = Clock::now();
-        invalidateForHost(ctx, *s.output);
-        const float* src = static_cast<const float*>(s.output->mapped);
-        for (uint32_t row = 0; row < s.tile.size.y; ++row) {
-            uint32_t y = s.tile.origin.y - region.y0 + row;
-            std::memcpy(image.pixel(0, y), src + size_t(row) * s.tile.size.x * 4,
-                        size_t(s.tile.size.x) * sizeof(float[4]));
-        }
-        if (aovs && writeAovs) {
-            invalidateForHost(ctx, *s.aovs);
-            const float* aovSrc = static_cast<const float*>(s.aovs->mapped);
-            for (uint32_t row = 0; row < s.tile.size.y; ++row) {
-                uint32_t y = s.tile.origin.y - region.y0 + row;
-                for (uint32_t x = 0; x < s.tile.size.x; ++x) {
-                    const float* texel = aovSrc + (size_t(row) * s.tile.size.x + x) * RT_AOV_VEC4S * 4;
-                    std::memcpy(aovs->normalDepth.pixel(x, y), texel + RT_AOV_NORMAL_DEPTH * 4, sizeof(float[4]));
-                    std::memcpy(aovs->albedo.pixel(x, y), texel + RT_AOV_ALBEDO * 4, sizeof(float[4]));
-                }
-            }
-        }
-        invalidateForHost(ctx, *s.counters);
-        const auto* counters = static_cast<const gpu::RayCounters*>(s.counters->mapped);
-        stats.primaryRays += counters->primary;
-        stats.shadowRays += counters->shadow;
-        stats.reflectionRays += counters->reflection;
-        stats.readbackSeconds += secondsSince(copyStart);
-        if (timestamps) {
-            uint64_t ticks[2];
-            RT_VK_CHECK(vkGetQueryPoolResults(ctx.device, res.queries, 2 * slotIndex, 2, sizeof(ticks), ticks,
-                                              sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-            stats.gpuSeconds += double(ticks[1] - ticks[0]) * ctx.properties.limits.timestampPeriod * 1e-9;
-        }
-    };
+    createTileSlots(ctx, plan, res);
+    Readback out = allocateReadback(region, scene.specialization[RT_SPEC_WRITE_AOVS] != 0, aovs);
 
     start = Clock::now();
-    for (uint32_t t = 0; t < tileCount; ++t) {
-        if (options.cancel && options.cancel->load()) throw RenderCancelled();
-        uint32_t slotIndex = t % kTilesInFlight;
-        Slot& s = res.slots[slotIndex];
-        if (s.pending) {
-            collect(slotIndex);
-            if (options.onProgress) options.onProgress(double(t + 1 - kTilesInFlight) / tileCount);
-        }
-        uint32_t rowStart = region.y0 + t * tileRows;
-        s.tile.origin = {region.x0, rowStart};
-        s.tile.size = {region.width(), std::min(tileRows, region.y1 - rowStart)};
-        s.tile.rowStride = spreadingStride(groupCount(s.tile.size.y, RT_WORKGROUP_Y));
-        std::memset(s.counters->mapped, 0, sizeof(gpu::RayCounters));
-        flushForDevice(ctx, *s.counters, 0, sizeof(gpu::RayCounters));
-
-        RT_VK_CHECK(vkResetFences(ctx.device, 1, &s.fence));
-        RT_VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        RT_VK_CHECK(vkBeginCommandBuffer(s.cmd, &begin));
-        if (timestamps) {
-            vkCmdResetQueryPool(s.cmd, res.queries, 2 * slotIndex, 2);
-            vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, res.queries, 2 * slotIndex);
-        }
-        recordDispatch(s.cmd, res.kernel, slotIndex, groupCount(s.tile.size.x, RT_WORKGROUP_X),
-                       groupCount(s.tile.size.y, RT_WORKGROUP_Y), &s.tile, sizeof(s.tile));
-        if (timestamps)
-            vkCmdWriteTimestamp(s.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, res.queries, 2 * slotIndex + 1);
-        RT_VK_CHECK(vkEndCommandBuffer(s.cmd));
-        VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-        submit.commandBufferCount = 1;
-        submit.pCommandBuffers = &s.cmd;
-        RT_VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, s.fence));
-        s.pending = true;
-        ++stats.tiles;
-    }
-    for (uint32_t t = tileCount; t < tileCount + kTilesInFlight; ++t) {
-        uint32_t slotIndex = t % kTilesInFlight;
-        if (res.slots[slotIndex].pending) collect(slotIndex);
-    }
-    if (options.onProgress) options.onProgress(1.0);
+    renderTiles(ctx, res, tilesOf(region, plan.tileRows), options, out, stats);
     stats.renderSeconds = secondsSince(start);
-    stats.gpuTimeFromTimestamps = timestamps;
-    if (!timestamps) stats.gpuSeconds = stats.renderSeconds;
-    return image;
+    stats.gpuTimeFromTimestamps = res.queries != VK_NULL_HANDLE;
+    if (!stats.gpuTimeFromTimestamps) stats.gpuSeconds = stats.renderSeconds;
+    return std::move(out.image);
 }
 
 }  // namespace rt::vk

@@ -1,18 +1,19 @@
-// Renders a packed scene on a Vulkan context: the buffer plan's buffers, the
-// specialized pipeline, tiled dispatch (two tiles in flight) and readback into
-// an Image.
+// Renders a packed scene on a Vulkan context, one step per function in
+// renderer.cpp: upload the buffer plan's scene buffers, build the specialized
+// pipeline, create the tiles in flight, then the tile loop (dispatch one tile,
+// wait, read it back) over bands of rows.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
-#include <stdexcept>
 
 #include "buffer_plan.h"
-#include "context.h"
-#include "gpu_scene.h"
 #include "aov_files.h"
+#include "context.h"
+#include "error.h"
+#include "gpu_scene.h"
 #include "image.h"
 
 namespace rt::vk {
@@ -27,7 +28,9 @@ struct Region {
 struct RenderOptions {
     Region region;                 // empty (x1 == 0) = the whole image
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
-    std::function<void(double)> onProgress;  // fraction done, called after each tile
+    uint32_t minTiles = 1;         // at least this many tiles (where the region has the rows), see planBuffers
+    // Fraction of the region's rows done: after each tile, and every 0.1 s while waiting for one.
+    std::function<void(double)> onProgress;
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles
 };
 
@@ -46,12 +49,13 @@ struct RenderStats {
     uint64_t totalRays() const { return primaryRays + shadowRays + reflectionRays; }
 };
 
-class RenderCancelled : public std::runtime_error {
+// options.cancel was set: the render stopped between tiles.
+class RenderCancelled : public Error {
 public:
-    RenderCancelled() : std::runtime_error("render cancelled") {}
+    RenderCancelled() : Error(ErrorKind::Cancelled, "render cancelled") {}
 };
 
-// The SPIR-V variant for a precision on this device; throws if unavailable.
+// The SPIR-V variant for a precision on this device; FailureError if unavailable.
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
 
 // What the plan is checked against, from the device's properties.
@@ -64,8 +68,8 @@ BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOpt
 
 // Renders options.region (default: the whole image). When the scene was packed
 // with writeAovs, `aovs` (if given) receives the region's AOVs as well.
-// Throws std::runtime_error with the plan's problem when the device cannot
-// hold its buffers (callers that refuse earlier check planRender first).
+// Throws FailureError with the plan's problem when the device cannot hold its
+// buffers (callers that refuse before rendering check planRender first).
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
              AovImages* aovs = nullptr);
 

@@ -34,6 +34,12 @@ std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const std::vector
     return bytes;
 }
 
+// IEC 61966-2-1 sRGB decoding of an 8-bit level to linear light.
+float decodeSrgb8(uint8_t encoded) {
+    double v = encoded / 255.0;
+    return float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+}
+
 // Smooth gradients with a little hash noise, so every PNG row filter and
 // zlib's matcher get work like a rendered image gives them.
 rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::string>& channels,
@@ -51,7 +57,7 @@ rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::s
         size_t pixel = i / channels.size(), x = pixel % width, y = pixel / width;
         uint32_t hash = uint32_t(i * 2654435761u) >> 29;
         srgb8[i] = uint8_t((x * 255 / width + y * (i % channels.size() + 1) + hash) & 0xFF);
-        file.values[i] = rt::decodeSrgb8(srgb8[i]);
+        file.values[i] = decodeSrgb8(srgb8[i]);
     }
     return file;
 }

@@ -1,6 +1,13 @@
-// Progress text: ETA by linear extrapolation and the bar's layout.
+// Progress text: ETA by linear extrapolation and the bar's layout; the bar's
+// steps (tiles of at most 2 % of the rows) and when it is redrawn.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+
 #include <gtest/gtest.h>
 
+#include "buffer_plan.h"
 #include "progress.h"
 
 namespace rt {
@@ -27,6 +34,59 @@ TEST(Progress, BarFillsInProportion) {
 
 TEST(Progress, PlainLineHasNoControlCharacters) {
     EXPECT_EQ(progressLineText(0.75, 3.0), "progress  75%, elapsed 3.0s, ETA 1.0s");
+}
+
+// The renderer reports progress once per tile, as the fraction of rows done,
+// so the bar's step is the largest tile over the region's height.
+TEST(Progress, BarTilesAreAtMostTwoPercentOfTheRows) {
+    Progress bar;
+    bar.mode = Progress::Mode::Bar;
+    GpuScene scene;
+    for (uint32_t height : {50u, 99u, 720u, 1080u, 2160u, 4321u, 16384u})
+        for (uint32_t budget : {0u, 1u << 28}) {  // the default tile and the largest --tile-pixels
+            BufferPlan plan = planBuffers(scene, 1920, height, budget, kUnlimitedDevice, progressTiles(bar));
+            EXPECT_LE(double(plan.tileRows) / height, 0.02) << height << " rows, budget " << budget;
+            EXPECT_GE(plan.tileCount, 50u) << height;
+        }
+    // Without a bar the tiles stay as large as the budget allows: 1080p in four.
+    Progress lines;
+    lines.mode = Progress::Mode::Lines;
+    EXPECT_EQ(planBuffers(scene, 1920, 1080, 0, kUnlimitedDevice, progressTiles(lines)).tileCount, 4u);
+}
+
+// What a bar wrote to its stream so far.
+std::string drawn(std::FILE* out) {
+    std::fflush(out);
+    std::string text(size_t(std::ftell(out)), '\0');
+    std::rewind(out);
+    text.resize(std::fread(text.data(), 1, text.size(), out));
+    return text;
+}
+
+size_t redraws(std::FILE* out) {
+    std::string text = drawn(out);
+    return size_t(std::count(text.begin(), text.end(), '\r'));
+}
+
+TEST(Progress, BarDrawsEveryNewPercentAndTheClockBetweenThem) {
+    std::FILE* out = std::tmpfile();
+    ASSERT_NE(out, nullptr);
+    Progress p;
+    p.mode = Progress::Mode::Bar;
+    p.out = out;
+    p.start = p.lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);  // past the delay
+    updateProgress(p, 0.10);
+    EXPECT_EQ(redraws(out), 1u);
+    updateProgress(p, 0.12);  // a new percent at once, however soon
+    EXPECT_EQ(redraws(out), 2u);
+    updateProgress(p, 0.125);  // the same percent within kBarRedrawSeconds: no redraw
+    EXPECT_EQ(redraws(out), 2u);
+    p.lastShown -= std::chrono::milliseconds(int(kBarRedrawSeconds * 1000) + 50);
+    updateProgress(p, 0.125);  // the same percent later: the clock moved, so redraw
+    EXPECT_EQ(redraws(out), 3u);
+    updateProgress(p, 1.0);
+    EXPECT_NE(drawn(out).find("100%"), std::string::npos) << drawn(out);
+    std::fclose(out);
 }
 
 }  // namespace

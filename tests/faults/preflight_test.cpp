@@ -62,12 +62,17 @@ TEST(Preflight, RefusesTheLargestImageOnASmallMachineWithTheEstimate) {
     MemoryEstimate e = estimateRenderMemory(wholeImagePlan(sceneOfSize(16384, 16384), 0), true, false);
     // 16384^2 * (16 + 12) B = 7 GiB plus tiles.
     EXPECT_GT(e.hostBytes(), 7ull << 30);
-    auto problem = checkHostMemory(e, AvailableMemory{4ull << 30, "test"});
-    ASSERT_TRUE(problem);
-    EXPECT_NE(problem->find("image 16384x16384 needs about 7."), std::string::npos) << *problem;
-    EXPECT_NE(problem->find("4.00 GiB is available (test)"), std::string::npos) << *problem;
-    EXPECT_FALSE(checkHostMemory(e, AvailableMemory{8ull << 30, "test"}));
-    EXPECT_FALSE(checkHostMemory(e, std::nullopt)) << "unknown availability must not refuse";
+    std::string problem;
+    try {
+        checkHostMemory(e, AvailableMemory{4ull << 30, "test"});
+    } catch (const InputError& refused) {
+        problem = refused.what();
+    }
+    ASSERT_FALSE(problem.empty()) << "7 GiB must not fit in 4 GiB";
+    EXPECT_NE(problem.find("image 16384x16384 needs about 7."), std::string::npos) << problem;
+    EXPECT_NE(problem.find("4.00 GiB is available (test)"), std::string::npos) << problem;
+    EXPECT_NO_THROW(checkHostMemory(e, AvailableMemory{8ull << 30, "test"}));
+    EXPECT_NO_THROW(checkHostMemory(e, std::nullopt)) << "unknown availability must not refuse";
 }
 
 TEST(Preflight, DeviceLimitsUseTheLargestHostVisibleHeap) {
