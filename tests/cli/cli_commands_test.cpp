@@ -2,6 +2,7 @@
 // info, devices and device choice, progress output and --quiet.
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -152,6 +153,35 @@ TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
     EXPECT_NE(r.out.find("100%"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("elapsed "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("ETA "), std::string::npos) << r.out;
+}
+
+// The percentages a transcript's bar showed, in order.
+std::vector<int> barPercents(const std::string& transcript) {
+    std::vector<int> percents;
+    for (size_t at = transcript.find("\r["); at != std::string::npos; at = transcript.find("\r[", at + 1)) {
+        size_t close = transcript.find("] ", at);
+        if (close == std::string::npos) break;
+        percents.push_back(std::atoi(transcript.c_str() + close + 2));
+    }
+    return percents;
+}
+
+TEST(CliCommands, TerminalBarMovesInStepsOfAtMostTwoPercent) {
+    TempDir dir;
+    // A budget that would take the whole 4K image in one tile: the bar itself
+    // must cut it into tiles of at most 2 % (50 or more).
+    std::vector<std::string> words = {raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
+                                      "-o", "out.png", "--device", defaultDevice().index, "--width", "3840",
+                                      "--height", "2160", "--max-depth", "64", "--tile-pixels", "268435456"};
+    CliResult r = runShell("script -qec " + shellQuote(shellWords(words)) + " /dev/null", dir.path);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    std::vector<int> percents = barPercents(r.out);
+    ASSERT_GE(percents.size(), 2u) << r.out;
+    EXPECT_EQ(percents.back(), 100) << r.out;
+    for (size_t i = 1; i < percents.size(); ++i) {
+        EXPECT_GE(percents[i], percents[i - 1]) << "the bar went back: " << r.out;
+        EXPECT_LE(percents[i] - percents[i - 1], 2) << "a step over 2 % after " << percents[i - 1] << "%: " << r.out;
+    }
 }
 
 }  // namespace
