@@ -101,14 +101,12 @@ using uint = uint32_t;
 #define RT_BVH_STACK_SIZE 64
 #define RT_BVH4_STACK_SIZE (3 * RT_BVH_STACK_SIZE / 2 + 3)
 
-// The deepest ray tree a scene may ask for (render.max_depth), and the pending
-// rays the kernel's ray-tree stack holds: a depth-first walk leaves at most one
-// sibling per level plus the two children of the deepest node.
+// The deepest ray tree a scene may ask for (rt::kMaxReflectionDepth, checked
+// against this in host/gpu), and the pending rays the kernel's ray-tree stack
+// holds: a depth-first walk leaves at most one sibling per level plus the two
+// children of the deepest node.
 #define RT_MAX_DEPTH_LIMIT 64
 #define RT_RAY_STACK_SIZE (RT_MAX_DEPTH_LIMIT + 1)
-
-// Anti-aliasing: at most RT_MAX_SAMPLES x RT_MAX_SAMPLES camera rays per pixel.
-#define RT_MAX_SAMPLES 16
 
 // A child link of a GpuBvh4Node: an interior node's index, or a leaf, or nothing.
 #define RT_BVH4_LEAF 0x80000000u         // set: a leaf of count primitive entries from first

@@ -31,6 +31,7 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
 static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::TileParams) == 32);
 static_assert(sizeof(gpu::RayCounters) == 48);
+static_assert(RT_MAX_DEPTH_LIMIT == kMaxReflectionDepth, "the kernel's ray stack holds the deepest tree a scene may ask for");
 
 static_assert(uint32_t(TriangleMethod::Cramer) == RT_TRIANGLE_CRAMER);
 static_assert(uint32_t(TriangleMethod::MollerTrumbore) == RT_TRIANGLE_MOLLER_TRUMBORE);

@@ -6,7 +6,6 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
-#include "host_device.h"
 #include "json_reader.h"
 #include "methods.h"
 #include "scene_sections.h"
@@ -14,15 +13,6 @@
 namespace rt {
 
 namespace {
-
-// Image size limits: large enough for any print, small enough that a vec4
-// float framebuffer (16 bytes per pixel) stays within 4 GiB.
-constexpr int kMaxImageSide = 16384;
-constexpr long long kMaxPixels = 1LL << 28;
-static_assert(static_cast<long long>(kMaxImageSide) * kMaxImageSide <= kMaxPixels,
-              "the per-side limit already bounds the pixel count");
-constexpr int kMaxReflectionDepth = RT_MAX_DEPTH_LIMIT;
-constexpr int kMaxSamples = RT_MAX_SAMPLES;
 
 // Below this, up is treated as parallel to the view direction: the camera basis
 // built from cross(forward, up) would be noise.

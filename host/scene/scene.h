@@ -22,6 +22,16 @@ struct Camera {
     float fovYDeg = 45.0f;  // full vertical field of view, degrees
 };
 
+// Image size limits: large enough for any print, small enough that a vec4
+// float framebuffer (16 bytes per pixel) stays within 4 GiB. The scene's
+// render section and the command line's overrides both check them.
+constexpr int kMaxImageSide = 16384;
+constexpr uint32_t kMaxPixels = 1u << 28;
+static_assert(uint64_t(kMaxImageSide) * kMaxImageSide <= kMaxPixels,
+              "the per-side limit already bounds the pixel count");
+constexpr int kMaxReflectionDepth = 64;  // render.max_depth; the kernel's ray stack is sized for it
+constexpr int kMaxSamples = 16;          // render.samples: N x N camera rays per pixel at most
+
 struct RenderSettings {
     int width = 640;
     int height = 480;
