@@ -62,7 +62,10 @@ std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const voi
     vk::Buffer in = vk::createBuffer(ctx, slots * querySize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferUse::Upload);
     vk::Buffer out = vk::createBuffer(ctx, slots * resultSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                       vk::BufferUse::Readback);
-    if (count) std::memcpy(in.mapped, queries, count * querySize);
+    if (count) {
+        std::memcpy(in.mapped, queries, count * querySize);
+        vk::flushForDevice(ctx, in, 0, count * querySize);
+    }
     vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_QUERIES, in);
     vk::bindBuffer(ctx, kernel, 0, TEST_BINDING_RESULTS, out);
     uint32_t n = uint32_t(count);
