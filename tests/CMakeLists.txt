@@ -25,7 +25,8 @@ add_executable(test_gpu
   gpu/triangle_test.cpp
   gpu/cylinder_test.cpp
   gpu/offset_test.cpp
-  gpu/layout_test.cpp)
+  gpu/layout_test.cpp
+  gpu/query_kernel_test.cpp)
 target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
 

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,12 @@ namespace {
 
 struct SharedContext {
     vk::Context ctx;
+    // The query kernels, compiled once per binary and named by their SPIR-V
+    // (embedded arrays, so the address identifies the kernel): compiling one
+    // costs lavapipe ~10 ms of CPU, ten times a sweep point's dispatch, and
+    // the stability sweep makes 188 calls (docs/testing.md).
+    std::map<const uint32_t*, vk::Kernel> queryKernels;
+    size_t queryKernelCompilations = 0;
     SharedContext() {
 #if RT_SANITIZE
         // Keep lavapipe mapped after the loader unloads it, so LeakSanitizer
@@ -29,7 +36,10 @@ struct SharedContext {
         const char* validation = std::getenv("RAYTRACE_VALIDATION");
         ctx = vk::createContext({device ? device : "", validation && std::string(validation) == "1"});
     }
-    ~SharedContext() { vk::destroyContext(ctx); }
+    ~SharedContext() {
+        for (auto& [spirv, kernel] : queryKernels) vk::destroyKernel(ctx, kernel);
+        vk::destroyContext(ctx);
+    }
 };
 
 SharedContext& shared() {
@@ -46,18 +56,29 @@ const auto* gValidationEnv = ::testing::AddGlobalTestEnvironment(new ValidationE
 
 gpu::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
 
-}  // namespace
-
-const vk::Context& gpuContext() { return shared().ctx; }
-
-std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const void* queries, size_t count,
-                                      size_t querySize, size_t resultSize) {
-    const vk::Context& ctx = gpuContext();
+const vk::Kernel& queryKernel(std::span<const uint32_t> spirv) {
+    SharedContext& s = shared();
+    auto found = s.queryKernels.find(spirv.data());
+    if (found != s.queryKernels.end()) return found->second;
     vk::KernelDesc desc;
     desc.spirv = spirv;
     desc.bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
     desc.pushConstantSize = sizeof(uint32_t);
-    vk::Kernel kernel = vk::createKernel(ctx, desc);
+    const vk::Kernel& kernel = s.queryKernels.emplace(spirv.data(), vk::createKernel(s.ctx, desc)).first->second;
+    ++s.queryKernelCompilations;
+    return kernel;
+}
+
+}  // namespace
+
+const vk::Context& gpuContext() { return shared().ctx; }
+
+size_t queryKernelCompilations() { return shared().queryKernelCompilations; }
+
+std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const void* queries, size_t count,
+                                      size_t querySize, size_t resultSize) {
+    const vk::Context& ctx = gpuContext();
+    const vk::Kernel& kernel = queryKernel(spirv);
     size_t slots = std::max<size_t>(1, count);  // no zero-sized buffers
     vk::Buffer in = vk::createBuffer(ctx, slots * querySize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferUse::Upload);
     vk::Buffer out = vk::createBuffer(ctx, slots * resultSize, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -75,7 +96,6 @@ std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const voi
     if (count) std::memcpy(results.data(), out.mapped, results.size());
     vk::destroyBuffer(ctx, in);
     vk::destroyBuffer(ctx, out);
-    vk::destroyKernel(ctx, kernel);
     return results;
 }
 

@@ -20,7 +20,8 @@ const vk::Context& gpuContext();
 
 // Runs a query kernel (queries at TEST_BINDING_QUERIES, results at
 // TEST_BINDING_RESULTS, the query count as push constant, 64 per group) once
-// over `count` queries of `querySize` bytes; returns the results' bytes.
+// over `count` queries of `querySize` bytes; returns the results' bytes. Each
+// kernel is compiled on its first run and kept for the rest of the binary.
 std::vector<std::byte> runQueryKernel(std::span<const uint32_t> spirv, const void* queries, size_t count,
                                       size_t querySize, size_t resultSize);
 
@@ -31,6 +32,9 @@ std::vector<Result> runQueryKernel(std::span<const uint32_t> spirv, const std::v
     std::memcpy(results.data(), bytes.data(), bytes.size());
     return results;
 }
+
+// How many query kernels this binary has compiled so far.
+size_t queryKernelCompilations();
 
 std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries,
                                         Precision precision = Precision::Float32);
