@@ -10,6 +10,7 @@ rt_embed_shaders(rt_stability_shaders
 add_executable(test_stability
   stability_csv.cpp
   sweep_size.cpp
+  sweep_score.cpp
   spawn_runner.cpp
   exact_predicates.cpp
   closed_meshes.cpp

@@ -16,8 +16,8 @@
 #include "gpu_test_env.h"
 #include "stability_csv.h"
 #include "sweep_format.h"
+#include "sweep_score.h"
 #include "sweep_size.h"
-#include "sweep_stats.h"
 
 namespace rt::stability {
 namespace {
@@ -41,10 +41,8 @@ Frame frameOf(glm::vec3 base, glm::vec3 top, float radius) {
 }
 
 struct CylinderOracle {
-    bool hit = false;
+    RayTruth ray;
     int part = RT_CYLINDER_PART_SIDE;
-    double t = 0;
-    bool decidable = true;
 };
 
 CylinderOracle oracle(const Frame& f, dvec3 o, dvec3 d) {
@@ -52,12 +50,12 @@ CylinderOracle oracle(const Frame& f, dvec3 o, dvec3 d) {
     dvec3 lo{glm::dot(rel, f.e1), glm::dot(rel, f.e2), glm::dot(rel, f.axis)};
     dvec3 ld{glm::dot(d, f.e1), glm::dot(d, f.e2), glm::dot(d, f.axis)};
     CylinderOracle best;
-    best.t = INFINITY;
+    best.ray.t = INFINITY;
     auto consider = [&](double t, int part) {
-        if (t > 0 && t < best.t) {
-            best.t = t;
+        if (t > 0 && t < best.ray.t) {
+            best.ray.t = t;
             best.part = part;
-            best.hit = true;
+            best.ray.hit = true;
         }
     };
     double a = ld.x * ld.x + ld.y * ld.y;
@@ -83,7 +81,7 @@ CylinderOracle oracle(const Frame& f, dvec3 o, dvec3 d) {
         for (double capZ : {0.0, f.height}) {
             double t = (capZ - lo.z) / ld.z;
             double rho = std::hypot(lo.x + t * ld.x, lo.y + t * ld.y);
-            if (t > 0 && std::abs(rho - f.radius) < 1e-5 * f.radius) best.decidable = false;
+            if (t > 0 && std::abs(rho - f.radius) < 1e-5 * f.radius) best.ray.decidable = false;
         }
     return best;
 }
@@ -111,7 +109,8 @@ void sweepCylinder(const Axis& axis, RayFamily family, const char* familyName) {
     size_t count = raysPerPoint(1000);
     for (double tilt : {0.0, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2}) {
         std::vector<gpu::TestQuery> queries;
-        std::vector<CylinderOracle> truth;
+        std::vector<RayTruth> truth;
+        std::vector<int> parts;
         for (size_t i = 0; i < count; ++i) {
             double phi = 2 * M_PI * uni(rng);
             dvec3 radial = std::cos(phi) * f.e1 + std::sin(phi) * f.e2;
@@ -131,31 +130,18 @@ void sweepCylinder(const Axis& axis, RayFamily family, const char* familyName) {
             dvec3 dir = dirSign * (std::cos(tilt) * f.axis + std::sin(tilt) * sideways);
             glm::vec3 o = glm::vec3(f.base + rho * radial + z * f.axis);
             glm::vec3 d = glm::vec3(dir);
-            truth.push_back(oracle(f, dvec3(o), dvec3(d)));
+            CylinderOracle expected = oracle(f, dvec3(o), dvec3(d));
+            truth.push_back(expected.ray);
+            parts.push_back(expected.part);
             queries.push_back(test::cylinderQuery(o, d, axis.base, axis.top, radius, true, 0));
         }
         for (auto [method, name] : {std::pair{uint32_t(RT_CYLINDER_BASIC), "basic"},
                                     std::pair{uint32_t(RT_CYLINDER_ROBUST), "robust"}}) {
             for (gpu::TestQuery& q : queries) q.select.y = method;
             std::vector<gpu::TestResult> results = test::runQueries(queries);
-            SweepRow row{name, std::string("cylinder/") + axis.name + "/" + familyName, sweepValue("tilt", tilt)};
-            std::vector<double> relErrors;
-            for (size_t i = 0; i < count; ++i) {
-                bool hit = test::isHit(results[i]);
-                if (hit) {
-                    EXPECT_TRUE(std::isfinite(results[i].hit.x)) << "non-finite t reported as a hit";
-                }
-                if (!truth[i].decidable) {
-                    ++row.excluded;
-                    continue;
-                }
-                ++row.rays;
-                bool wrong = hit != truth[i].hit || (hit && int(results[i].hit.y) != truth[i].part);
-                row.failures += wrong;
-                if (hit && truth[i].hit) relErrors.push_back(std::abs(double(results[i].hit.x) - truth[i].t) / truth[i].t);
-            }
-            row.medianRelError = median(relErrors);
-            row.maxRelError = maximum(relErrors);
+            SweepRow row = scoreHits({name, std::string("cylinder/") + axis.name + "/" + familyName,
+                                      sweepValue("tilt", tilt)},
+                                     results, truth, [&](size_t i) { return int(results[i].hit.y) == parts[i]; });
             record(row);
             if (method == RT_CYLINDER_ROBUST) {
                 EXPECT_EQ(row.failures, 0u) << "robust, " << axis.name << " " << familyName << " tilt " << tilt;

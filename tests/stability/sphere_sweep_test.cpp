@@ -13,25 +13,19 @@
 #include "gpu_test_env.h"
 #include "stability_csv.h"
 #include "sweep_format.h"
+#include "sweep_score.h"
 #include "sweep_size.h"
-#include "sweep_stats.h"
 
 namespace rt::stability {
 namespace {
 
-struct SphereOracle {
-    bool hit;
-    bool decidable;
-    double t;
-};
-
-SphereOracle oracle(dvec3 o, dvec3 d, dvec3 c, double r, double band) {
+RayTruth oracle(dvec3 o, dvec3 d, dvec3 c, double r, double band) {
     dvec3 f = o - c;
     double a = glm::dot(d, d);
     double beta = -glm::dot(f, d);
     dvec3 l = f + (beta / a) * d;
     double dist = glm::length(l);
-    SphereOracle s{dist < r, std::abs(dist - r) > band, 0.0};
+    RayTruth s{dist < r, std::abs(dist - r) > band, 0.0};
     if (s.hit) {
         double disc = a * (r * r - glm::dot(l, l));
         double q = beta + std::copysign(std::sqrt(disc), beta);
@@ -68,7 +62,7 @@ void sweepSphere(const char* caseName, double radius, const std::vector<double>&
         dvec3 e2 = glm::cross(axis, e1);
         double band = 8.0 * floatUlp(std::max({std::abs(cd.x), std::abs(cd.y), std::abs(cd.z)}));
         std::vector<gpu::TestQuery> queries;
-        std::vector<SphereOracle> truth;
+        std::vector<RayTruth> truth;
         for (size_t i = 0; i < count; ++i) {
             glm::vec3 origin = glm::vec3(0.01 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng));
             dvec3 target = cd + radius * (uni(rng) * e1 + 0.3 * uni(rng) * e2);
@@ -78,24 +72,8 @@ void sweepSphere(const char* caseName, double radius, const std::vector<double>&
         }
         for (const Variant& v : kVariants) {
             for (gpu::TestQuery& q : queries) q.select.y = v.method;
-            std::vector<gpu::TestResult> results = test::runQueries(queries, v.precision);
-            SweepRow row{v.name, caseName, sweepValue("distance", distance)};
-            std::vector<double> relErrors;
-            for (size_t i = 0; i < count; ++i) {
-                bool hit = test::isHit(results[i]);
-                if (hit) {
-                    EXPECT_TRUE(std::isfinite(results[i].hit.x)) << "non-finite t reported as a hit";
-                }
-                if (!truth[i].decidable) {
-                    ++row.excluded;
-                    continue;
-                }
-                ++row.rays;
-                row.failures += hit != truth[i].hit;
-                if (hit && truth[i].hit) relErrors.push_back(std::abs(double(results[i].hit.x) - truth[i].t) / truth[i].t);
-            }
-            row.medianRelError = median(relErrors);
-            row.maxRelError = maximum(relErrors);
+            SweepRow row = scoreHits({v.name, caseName, sweepValue("distance", distance)},
+                                     test::runQueries(queries, v.precision), truth);
             record(row);
             if (assertStable && v.method == RT_SPHERE_STABLE) {
                 EXPECT_EQ(row.failures, 0u) << v.name << " wrong hit/miss at distance " << distance;
