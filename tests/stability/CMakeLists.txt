@@ -25,6 +25,6 @@ target_link_libraries(test_stability PRIVATE rt_gpu_test_env rt_stability_shader
 target_compile_definitions(test_stability PRIVATE
   RT_STABILITY_DEFAULT_CSV="${CMAKE_CURRENT_BINARY_DIR}/stability.csv")
 add_test(NAME stability_ci_sweep COMMAND test_stability)
-# Run alone: it failed twice in ~10 parallel full-suite runs and not in 60
-# runs beside other GPU test binaries; cause not found (docs/testing.md).
-set_tests_properties(stability_ci_sweep PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# The timeout ends a hang; what the sweep needs when starved of CPU, and why
+# it once ran out: docs/testing.md.
+set_tests_properties(stability_ci_sweep PROPERTIES TIMEOUT 120)
