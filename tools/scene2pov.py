@@ -28,6 +28,12 @@ tests/tools/test_scene2pov.py:
   missed rays return the background; a ray at trace level >= max_trace_level
   returns black (trace.cpp). So kd -> pigment, ka -> ambient/pigment, ks ->
   specular, 1/shininess -> roughness, max_depth + 1 -> max_trace_level.
+- Meshes: each mesh object becomes a mesh2 of its OBJ faces (tools/obj_reader.py
+  reads them as our loader does) placed by our transform, and with "smooth"
+  its transformed vertex normals as normal_vectors, which POV-Ray
+  interpolates and normalizes as our kernel does.
+
+Materials are mapped in texture_block alone; every material key goes there.
 
 Model differences that cannot be mapped:
 - POV-Ray skips a light entirely (specular too) where n.l < 1e-10; a model that
@@ -39,6 +45,11 @@ Model differences that cannot be mapped:
   far below one 8-bit level.
 - Shadow feelers ignore occluders within 1e-3 of the surface or of the light
   (SHADOW_TOLERANCE in trace.cpp).
+- On smooth meshes our kernel lights a point only from lights on the front of
+  its geometric normal and turns the smooth normal to that side; POV-Ray
+  decides both with the smooth normal, so pixels near a terminator or a
+  silhouette can differ (5 of 32400 pixels by more than one level on
+  scenes/mesh_knot.json at 240x135).
 """
 
 import argparse
@@ -47,6 +58,8 @@ import math
 import os
 import shlex
 import sys
+
+from obj_reader import ObjError, read_obj
 
 # Smallest pigment used for a colour channel whose kd is 0 (see module notes).
 ZERO_DIFFUSE_STANDIN = 1e-6
@@ -217,7 +230,7 @@ def light_block(reader, light, index):
     return f"light_source {{ {pov_vector(position)} color rgb {pov_vector(intensity)} }}"
 
 
-def object_block(reader, obj, index, material_names):
+def object_block(reader, obj, index, material_names, scene_dir):
     path = f"objects[{index}]"
     if not isinstance(obj, dict):
         reader.fail(path, f"expected an object, got {obj!r}")
@@ -251,8 +264,85 @@ def object_block(reader, obj, index, material_names):
         return (f"cylinder {{ {pov_vector(base)}, {pov_vector(top)}, {pov_number(radius)}"
                 f"{open_keyword} {texture} }}")
     if kind == "mesh":
-        reader.fail(f"{path}.type", "mesh export not supported yet")
+        return mesh_block(reader, obj, path, texture, scene_dir)
     reader.fail(f"{path}.type", f"unknown object type {kind!r}")
+
+
+# ---------------------------------------------------------------- meshes
+
+def mesh_placement(reader, obj, path):
+    """(place_point, place_normal): our mesh transform, scale, then rotations about x, y, z, then translate.
+
+    Rotations are right-handed, in degrees (glm::rotate, as in
+    host/scene/mesh_loader.cpp). Normals take the inverse transpose of the
+    linear part, which for R * S is R * S^-1: divide by the scale, rotate,
+    normalize.
+    """
+    if isinstance(obj.get("scale"), list):
+        scale = reader.vector(obj, "scale", path)
+    else:
+        scale = [reader.number(obj, "scale", path, 1)] * 3
+    if min(scale) <= 0.0:
+        reader.fail(f"{path}.scale", f"must be positive, got {obj.get('scale')!r}")
+    rotate_deg = reader.vector(obj, "rotate_deg", path, [0, 0, 0])
+    translate = reader.vector(obj, "translate", path, [0, 0, 0])
+    sines_cosines = [(math.sin(math.radians(a)), math.cos(math.radians(a))) for a in rotate_deg]
+
+    def rotate(v):
+        x, y, z = v
+        (sx, cx), (sy, cy), (sz, cz) = sines_cosines
+        y, z = y * cx - z * sx, y * sx + z * cx
+        x, z = x * cy + z * sy, -x * sy + z * cy
+        x, y = x * cz - y * sz, x * sz + y * cz
+        return [x, y, z]
+
+    def place_point(p):
+        return [c + t for c, t in zip(rotate([c * s for c, s in zip(p, scale)]), translate)]
+
+    def place_normal(n):
+        return normalize(rotate([c / s for c, s in zip(n, scale)]))
+
+    return place_point, place_normal
+
+
+def mesh_block(reader, obj, path, texture, scene_dir):
+    """A POV-Ray mesh2 for one mesh object; with "smooth", its vertex normals as normal_vectors.
+
+    POV-Ray interpolates normal_vectors by barycentric weight and normalizes,
+    as our kernel does; both then turn the normal towards the viewer.
+    """
+    file_name = obj.get("file")
+    if not isinstance(file_name, str) or not file_name:
+        reader.fail(f"{path}.file", f"expected a file name, got {file_name!r}")
+    smooth = obj.get("smooth", False)
+    if not isinstance(smooth, bool):
+        reader.fail(f"{path}.smooth", f"expected true or false, got {smooth!r}")
+    place_point, place_normal = mesh_placement(reader, obj, path)
+    try:
+        positions, normals, triangles = read_obj(os.path.join(scene_dir, file_name), file_name)
+    except ObjError as error:
+        reader.fail(f"{path}.file", str(error))
+    parts = ["mesh2 {",
+             f"  vertex_vectors {{ {len(positions)},",
+             ",\n".join("    " + pov_vector(place_point(p)) for p in positions),
+             "  }"]
+    if smooth:
+        for k, triangle in enumerate(triangles):
+            if any(vn is None for _, vn in triangle):
+                reader.fail(f"{path}.smooth", f"{file_name}: \"smooth\": true needs a vertex normal (vn) at "
+                            f"every corner; face {k + 1} lacks one")
+        parts += [f"  normal_vectors {{ {len(normals)},",
+                  ",\n".join("    " + pov_vector(place_normal(n)) for n in normals),
+                  "  }"]
+    parts += [f"  face_indices {{ {len(triangles)},",
+              ",\n".join("    <{}, {}, {}>".format(*(v for v, _ in t)) for t in triangles),
+              "  }"]
+    if smooth:
+        parts += [f"  normal_indices {{ {len(triangles)},",
+                  ",\n".join("    <{}, {}, {}>".format(*(vn for _, vn in t)) for t in triangles),
+                  "  }"]
+    parts += [f"  {texture}", "}"]
+    return "\n".join(parts)
 
 
 def render_settings(reader, scene, width=None, height=None, max_depth=None):
@@ -269,9 +359,13 @@ def render_settings(reader, scene, width=None, height=None, max_depth=None):
     return int(width), int(height), int(max_depth)
 
 
-def scene_to_pov(scene, source="<scene>", width=None, height=None, max_depth=None):
-    """POV-Ray 3.7 SDL text for a parsed scene JSON; overrides replace the render block's values."""
+def scene_to_pov(scene, source="<scene>", width=None, height=None, max_depth=None, scene_dir=None):
+    """POV-Ray 3.7 SDL text for a parsed scene JSON; overrides replace the render block's values.
+
+    Mesh files are read relative to scene_dir (default: the directory of source).
+    """
     reader = SceneReader(source)
+    scene_dir = os.path.dirname(source) if scene_dir is None else scene_dir
     if not isinstance(scene, dict) or scene.get("version") != 1:
         reader.fail("version", "expected scene format version 1")
     width, height, max_depth = render_settings(reader, scene, width, height, max_depth)
@@ -303,8 +397,30 @@ def scene_to_pov(scene, source="<scene>", width=None, height=None, max_depth=Non
             reader.fail(f"materials.{name}", "material names must be ASCII identifiers")
         parts.append(texture_block(reader, name, material))
     parts += [light_block(reader, light, k) for k, light in enumerate(reader.array(scene, "lights", ""))]
-    parts += [object_block(reader, obj, k, materials) for k, obj in enumerate(reader.array(scene, "objects", ""))]
+    parts += [object_block(reader, obj, k, materials, scene_dir)
+              for k, obj in enumerate(reader.array(scene, "objects", ""))]
     return "\n".join(parts) + "\n"
+
+
+def export_scene_file(scene_path, pov_path, width=None, height=None, max_depth=None):
+    """Write POV-Ray SDL for the scene file at scene_path; returns (width, height) it renders at.
+
+    Raises SceneError naming the file for unreadable input, a scene that
+    cannot be exported or an output that cannot be written.
+    """
+    try:
+        with open(scene_path, encoding="utf-8") as f:
+            scene = json.load(f)
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise SceneError(f"{scene_path}: {error}") from None
+    pov = scene_to_pov(scene, scene_path, width, height, max_depth)
+    width, height, _ = render_settings(SceneReader(scene_path), scene, width, height, max_depth)
+    try:
+        with open(pov_path, "w", encoding="utf-8") as f:
+            f.write(pov)
+    except OSError as error:
+        raise SceneError(f"{pov_path}: {error}") from None
+    return width, height
 
 
 def povray_command(pov_path, png_path, width, height, threads=None):
@@ -333,21 +449,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
 
     try:
-        with open(args.scene, encoding="utf-8") as f:
-            scene = json.load(f)
-    except (OSError, json.JSONDecodeError) as error:
-        sys.exit(f"{args.scene}: {error}")
-    try:
-        pov = scene_to_pov(scene, args.scene, args.width, args.height, args.max_depth)
-        width, height, _ = render_settings(SceneReader(args.scene), scene,
-                                           args.width, args.height, args.max_depth)
+        width, height = export_scene_file(args.scene, args.output, args.width, args.height, args.max_depth)
     except SceneError as error:
         sys.exit(str(error))
-    try:
-        with open(args.output, "w", encoding="utf-8") as f:
-            f.write(pov)
-    except OSError as error:
-        sys.exit(f"{args.output}: {error}")
     if args.print_command:
         png = args.png or os.path.splitext(args.output)[0] + ".png"
         print(shlex.join(povray_command(args.output, png, width, height, args.threads)))

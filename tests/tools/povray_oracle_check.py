@@ -1,12 +1,15 @@
 """The renderer against POV-Ray 3.7, an independent implementation of the same
 shading model (scene2pov maps the scene; tests/tools/test_scene2pov.py proves
-that mapping against a Python model of the equations). Every seed scene, at a
-small size: the two 8-bit images must agree to one level almost everywhere.
-A pixel may differ more only where a ray grazes an edge or silhouette and the
-two renderers' float arithmetic decides differently: at most 0.05 % of pixels
-(the open cylinder seen from inside once was 0.18 %: this catches it).
+that mapping against a Python model of the equations). Every seed scene
+(scenes/*.json, the mesh scene included), at a small size: the two 8-bit
+images must agree to one level almost everywhere. A pixel may differ more only
+where a ray grazes an edge or silhouette, or where a smooth normal's
+terminator falls between the two renderers' float arithmetic: at most 0.05 %
+of pixels (the open cylinder seen from inside once was 0.18 %: this catches it;
+a flat-shaded export of mesh_knot's smooth knot differed in 2785 pixels
+when the mesh export was written, the smooth one in 5).
 """
-import json
+import glob
 import os
 import shutil
 import subprocess
@@ -21,7 +24,8 @@ import scene2pov  # noqa: E402
 from png_read import read_png_rgb8  # noqa: E402
 
 RAYTRACE = os.environ.get("RT_RAYTRACE_BINARY", os.path.join(REPO, "build", "raytrace"))
-SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
+SEED_SCENES = sorted(os.path.splitext(os.path.basename(path))[0]
+                     for path in glob.glob(os.path.join(REPO, "scenes", "*.json")))
 WIDTH, HEIGHT = 240, 135
 
 
@@ -38,14 +42,14 @@ class RendererAgreesWithPovRay(unittest.TestCase):
         self.assertEqual(done.returncode, 0, done.stderr)
         pov = os.path.join(self.workdir, name + ".pov")
         theirs = os.path.join(self.workdir, name + ".povray.png")
-        with open(pov, "w") as f:
-            f.write(scene2pov.scene_to_pov(json.load(open(scene_path)), scene_path, width=WIDTH, height=HEIGHT))
+        scene2pov.export_scene_file(scene_path, pov, width=WIDTH, height=HEIGHT)
         done = subprocess.run(scene2pov.povray_command(pov, theirs, WIDTH, HEIGHT, threads=2),
                               capture_output=True, text=True)
         self.assertEqual(done.returncode, 0, done.stderr[-2000:])
         return read_png_rgb8(ours)[2], read_png_rgb8(theirs)[2]
 
     def test_seed_scenes(self):
+        self.assertIn("mesh_knot", SEED_SCENES)
         for name in SEED_SCENES:
             with self.subTest(scene=name):
                 ours, theirs = self.render_both(name)

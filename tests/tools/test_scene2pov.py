@@ -24,7 +24,7 @@ sys.path[:0] = [HERE, os.path.join(REPO, "tools")]
 
 import scene2pov  # noqa: E402
 from png_read import read_png_rgb8  # noqa: E402
-from reference_model import ReferenceScene, add, mul, srgb8_colour  # noqa: E402
+from reference_model import ReferenceScene, add, dot, mul, normalize, srgb8_colour, sub  # noqa: E402
 
 POVRAY = shutil.which("povray")
 W, H = 64, 48
@@ -58,12 +58,15 @@ class PovRayCase(unittest.TestCase):
         self.addCleanup(shutil.rmtree, self.workdir)
 
     def render(self, scene_json, max_depth=None):
-        """Export with scene2pov and render with its own povray_command; returns rows of (r, g, b)."""
+        """Export with scene2pov and render with its own povray_command; returns rows of (r, g, b).
+
+        Mesh files are read from the work directory.
+        """
         pov_path = os.path.join(self.workdir, "scene.pov")
         png_path = os.path.join(self.workdir, "scene.png")
         width, height = scene_json["render"]["width"], scene_json["render"]["height"]
         with open(pov_path, "w") as f:
-            f.write(scene2pov.scene_to_pov(scene_json, "test.json", max_depth=max_depth))
+            f.write(scene2pov.scene_to_pov(scene_json, "test.json", max_depth=max_depth, scene_dir=self.workdir))
         result = subprocess.run(scene2pov.povray_command(pov_path, png_path, width, height, threads=2),
                                 capture_output=True, text=True)
         self.assertEqual(result.returncode, 0, result.stderr[-2000:])
@@ -232,6 +235,69 @@ class Cylinders(PovRayCase):
                                                 background=[0.2, 0.2, 0.2]), 1)
 
 
+class Meshes(PovRayCase):
+    def write_obj(self, text):
+        with open(os.path.join(self.workdir, "model.obj"), "w") as f:
+            f.write(text)
+
+    def test_quad_placed_by_scale_then_rotations_then_translation(self):
+        # The unit square in z = 0, written as one quad. By hand: scale [2, 1, 1],
+        # then 180 deg about y ((x, y, z) -> (-x, y, -z)), then 90 deg about z
+        # ((x, y) -> (-y, x)), then + [0.7, 0.2, 0]: (1, 0, 0) -> (2, 0, 0) ->
+        # (-2, 0, 0) -> (0, -2, 0) -> (0.7, -1.8, 0), and so on for the others.
+        self.write_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
+        mesh = {"type": "mesh", "file": "model.obj", "material": "m", "scale": [2, 1, 1],
+                "rotate_deg": [0, 180, 90], "translate": [0.7, 0.2, 0]}
+        corners = [[0.7, 0.2, 0], [0.7, -1.8, 0], [-0.3, -1.8, 0], [-0.3, 0.2, 0]]
+        materials = {"m": {"ka": [0.1, 0.1, 0.1], "kd": [0.8, 0.6, 0.3]}}
+        lights = [{"type": "point", "position": [-2, 3, -4], "intensity": [1, 1, 1]}]
+        image = self.render(scene([mesh], materials, lights, background=[0.3, 0.3, 0.9]))
+        expected = ReferenceScene(scene(quad(*corners, "m"), materials, lights, background=[0.3, 0.3, 0.9])).render()
+        bad = [(i, j) for j in range(H) for i in range(W) if level_difference(image[j][i], expected[j][i]) > 1]
+        self.assertEqual(bad[:8], [], f"{len(bad)} pixels off by more than one level")
+
+    def test_smooth_normals_interpolated_after_the_inverse_transpose(self):
+        # One triangle in z = 0 facing the camera, three different vertex
+        # normals and a non-uniform scale: a normal n becomes normalize(n / s)
+        # (the inverse transpose of a scale), not normalize(n * s).
+        obj_normals = [[0.3, 0.0, -1.0], [-0.2, 0.3, -1.0], [0.0, -0.4, -1.0]]
+        obj_vertices = [[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]
+        scale = [2.0, 1.0, 1.0]
+        self.write_obj("".join(f"v {x} {y} {z}\n" for x, y, z in obj_vertices) +
+                       "".join(f"vn {x} {y} {z}\n" for x, y, z in obj_normals) + "f 1//1 2//2 3//3\n")
+        ka, kd = [0.05, 0.05, 0.05], [0.9, 0.7, 0.5]
+        light_position = [-3.0, 2.0, -4.0]
+        mesh = {"type": "mesh", "file": "model.obj", "material": "m", "scale": scale, "smooth": True}
+        image = self.render(scene([mesh], {"m": {"ka": ka, "kd": kd}},
+                                  [{"type": "point", "position": light_position, "intensity": [1, 1, 1]}]))
+        corners = [[c * s for c, s in zip(v, scale)] for v in obj_vertices]
+        normals = [normalize([c / s for c, s in zip(n, scale)]) for n in obj_normals]
+        camera = ReferenceScene(scene([], {})).camera
+        checked = 0
+        for j in range(H):
+            for i in range(W):
+                origin, direction = camera.ray(i, j)
+                p = add(origin, mul(direction, -origin[2] / direction[2]))  # the plane z = 0
+                b = barycentric_xy(p, corners)
+                if min(b) < 0.03:
+                    continue  # outside, or too near an edge for a pixel-centre comparison
+                n = normalize(add(add(mul(normals[0], b[0]), mul(normals[1], b[1])), mul(normals[2], b[2])))
+                lambert = max(0.0, dot(n, normalize(sub(light_position, p))))
+                expected = srgb8_colour([a + d * lambert for a, d in zip(ka, kd)])
+                self.assertLessEqual(level_difference(image[j][i], expected), 1, f"pixel ({i}, {j})")
+                checked += 1
+        self.assertGreater(checked, W * H // 8)
+
+
+def barycentric_xy(p, corners):
+    """Barycentric weights of p in a triangle of the plane z = 0 (Cramer's rule on x and y)."""
+    (x0, y0, _), (x1, y1, _), (x2, y2, _) = corners
+    det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    b1 = ((p[0] - x0) * (y2 - y0) - (x2 - x0) * (p[1] - y0)) / det
+    b2 = ((x1 - x0) * (p[1] - y0) - (p[0] - x0) * (y1 - y0)) / det
+    return [1.0 - b1 - b2, b1, b2]
+
+
 class ExampleScene(PovRayCase):
     def test_readme_scene(self):
         s = {"version": 1,
@@ -284,9 +350,36 @@ class UnexportableScenes(unittest.TestCase):
     def test_non_grey_specular(self):
         self.assert_rejected(scene([], {"shiny": {"ks": [0.5, 0.4, 0.5]}}), "materials.shiny.ks", "non-grey")
 
-    def test_mesh(self):
-        mesh = {"type": "mesh", "file": "models/x.obj", "material": "m"}
-        self.assert_rejected(scene([mesh], {"m": {}}), "objects[0].type", "mesh export not supported yet")
+    def assert_mesh_rejected(self, obj_text, *fragments, **mesh_keys):
+        with tempfile.TemporaryDirectory() as workdir:
+            with open(os.path.join(workdir, "x.obj"), "w") as f:
+                f.write(obj_text)
+            mesh = dict({"type": "mesh", "file": "x.obj", "material": "m"}, **mesh_keys)
+            with self.assertRaises(scene2pov.SceneError) as caught:
+                scene2pov.scene_to_pov(scene([mesh], {"m": {}}), "bad.json", scene_dir=workdir)
+        for fragment in ("bad.json", "objects[0]") + fragments:
+            self.assertIn(fragment, str(caught.exception))
+
+    def test_missing_mesh_file(self):
+        self.assert_rejected(scene([{"type": "mesh", "file": "nowhere.obj", "material": "m"}], {"m": {}}),
+                             "objects[0].file", "nowhere.obj")
+
+    def test_face_beyond_the_vertices(self):
+        self.assert_mesh_rejected("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "x.obj:4", "does not exist")
+
+    def test_non_finite_vertex(self):
+        self.assert_mesh_rejected("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "x.obj:2", "finite")
+
+    def test_polygon_beyond_a_quad(self):
+        self.assert_mesh_rejected("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 0 0\nf 1 2 3 4 5\n",
+                                  "x.obj:6", "5 corners")
+
+    def test_smooth_without_vertex_normals(self):
+        self.assert_mesh_rejected("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "objects[0].smooth", "vn",
+                                  smooth=True)
+
+    def test_non_positive_scale(self):
+        self.assert_mesh_rejected("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "objects[0].scale", scale=[1, 0, 1])
 
     def test_unknown_material(self):
         sphere = {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "nope"}

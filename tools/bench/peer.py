@@ -49,7 +49,7 @@ def peer_scene(raytrace, name, scene, args, accel_args, work_dir, out_dir):
     ours_png = os.path.join(work_dir, name + "_ours.png")
     pov_png = os.path.join(work_dir, name + "_povray.png")
     stats_path = os.path.join(work_dir, name + "_stats.json")
-    povray_export.export(scene, pov, args.width, args.height, args.max_depth)
+    povray_export.export_scene_file(scene, pov, args.width, args.height, args.max_depth)
     size = ["--width", str(args.width), "--height", str(args.height), "--max-depth", str(args.max_depth)]
     last_stats = {}
 

@@ -92,7 +92,7 @@ def measure_family(raytrace, family, args, series, notes, work_dir):
 def povray_contender(scene, args, work_dir):
     width, height = args.size
     pov, png = os.path.join(work_dir, "scene.pov"), os.path.join(work_dir, "povray.png")
-    povray_export.export(scene, pov, width, height, args.max_depth)
+    povray_export.export_scene_file(scene, pov, width, height, args.max_depth)
     return lambda: povray_export.render_timed(pov, png, width, height, args.povray_threads, work_dir)
 
 
