@@ -12,6 +12,7 @@ target_link_libraries(rt_temp_files PRIVATE rt_warnings)
 # Image files without OpenImageIO: channels, sRGB, PNG through libpng, the
 # checked all-or-none writer and the loader of the encoder module below.
 add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/encode_png.cpp
+                     image/source_date.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
 target_link_libraries(rt_image PUBLIC rt_temp_files PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)

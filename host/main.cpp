@@ -7,6 +7,7 @@
 #include <cmath>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -31,6 +32,7 @@
 #include "renderer.h"
 #include "scene_info.h"
 #include "scene_loader.h"
+#include "source_date.h"
 #include "temp_files.h"
 
 namespace {
@@ -152,6 +154,8 @@ int runRender(const RenderArgs& a) {
 
     // 1. Everything that can be checked before rendering: output path, scene, window, device name.
     if (auto problem = rt::checkOutputPath(a.output)) return fail(kExitUsage, *problem);
+    const rt::SourceDate sourceDate = rt::sourceDateEpoch();
+    if (!sourceDate.problem.empty()) return fail(kExitUsage, sourceDate.problem);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
         if (auto problem = rt::checkOutputPath(sidecar)) return fail(kExitUsage, *problem);
     // The device is created on a thread while the scene loads and packs.
@@ -233,7 +237,10 @@ int runRender(const RenderArgs& a) {
         writeOptions.jpegQuality = a.quality;
         writeOptions.exrHalf = a.exrHalf;
         writeOptions.software = kVersion;
-        writeOptions.description = rt::imageDescription(report, secondsSince(start));
+        // With $SOURCE_DATE_EPOCH nothing that varies from run to run goes into the metadata.
+        writeOptions.description = rt::imageDescription(
+            report, sourceDate.epoch ? std::nullopt : std::optional<double>(secondsSince(start)));
+        writeOptions.dateTime = rt::exifDateTime(sourceDate.epoch.value_or(std::time(nullptr)));
         std::optional<rt::ImageModule> module;
         if (imageModule.valid()) module = imageModule.get();
         rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, writeOptions), writeOptions,

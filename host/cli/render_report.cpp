@@ -34,9 +34,9 @@ std::string imageText(const RenderReport& r) {
 
 }  // namespace
 
-std::string imageDescription(const RenderReport& r, double renderSeconds) {
-    return "raytrace render of " + r.sceneFile + ", " + imageText(r) + ", " + format("%.3f", renderSeconds) +
-           " s on " + r.device->name;
+std::string imageDescription(const RenderReport& r, std::optional<double> renderSeconds) {
+    const std::string time = renderSeconds ? ", " + format("%.3f", *renderSeconds) + " s" : "";
+    return "raytrace render of " + r.sceneFile + ", " + imageText(r) + time + " on " + r.device->name;
 }
 
 std::string summaryLine(const RenderReport& r) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "context.h"
@@ -29,8 +30,9 @@ struct RenderReport {
 
 std::string summaryLine(const RenderReport& report);
 std::string statsText(const RenderReport& report);
-// The image's description metadata: scene, window, device and render time.
-std::string imageDescription(const RenderReport& report, double renderSeconds);
+// The image's description metadata: scene, window, device and render time
+// (left out when nullopt, so that the metadata is reproducible).
+std::string imageDescription(const RenderReport& report, std::optional<double> renderSeconds);
 // Replaces the file atomically like the images; throws ImageError "PATH: reason".
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
 

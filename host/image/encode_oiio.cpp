@@ -39,6 +39,7 @@ OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions
         for (Storage st : file.storage) spec.channelformats.push_back(typeOf(st));
     if (!options.software.empty()) spec.attribute("Software", options.software);
     if (!options.description.empty()) spec.attribute("ImageDescription", options.description);
+    if (!options.dateTime.empty()) spec.attribute("DateTime", options.dateTime);
     std::string ext = lowerExtension(file.path);
     if (ext == ".jpg" || ext == ".jpeg") spec.attribute("CompressionQuality", options.jpegQuality);
     // Through an IOProxy, OpenImageIO 2.4 points a TIFF's first directory at

@@ -58,6 +58,11 @@ bool writePng(PngWrite& w) {
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
     png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
+    // DateTime as OpenImageIO maps it: the tIME chunk, which libpng places itself.
+    png_time modified{};
+    if (std::sscanf(w.options->dateTime.c_str(), "%4hu:%2hhu:%2hhu %2hhu:%2hhu:%2hhu", &modified.year, &modified.month,
+                    &modified.day, &modified.hour, &modified.minute, &modified.second) == 6)
+        png_set_tIME(png, info, &modified);
     png_text text[3] = {};
     int count = 0;
     auto addText = [&](const char* key, const std::string& value) {

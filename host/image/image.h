@@ -37,6 +37,7 @@ struct WriteOptions {
     bool exrHalf = false;  // EXR colour channels as half instead of float32 (AOVs stay float32)
     std::string software;  // written as metadata where the format has a place for it
     std::string description;
+    std::string dateTime;  // EXIF DateTime "YYYY:MM:DD HH:MM:SS" (exifDateTime in source_date.h)
 };
 
 // How a channel is stored: 8-bit sRGB-encoded, or linear half / float32.

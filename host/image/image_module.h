@@ -30,7 +30,7 @@ struct ImageModuleApi {
     uint32_t version;
     EncodeImageFunction encode;
 };
-constexpr uint32_t kImageModuleVersion = 1;
+constexpr uint32_t kImageModuleVersion = 2;
 constexpr const char* kImageModuleEntry = "raytrace_image_module";
 constexpr const char* kImageModuleFile = "raytrace-image.so";
 

@@ -23,6 +23,7 @@ std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const std::vector
     spec.channelnames = file.channels;
     spec.attribute("Software", options.software);
     spec.attribute("ImageDescription", options.description);
+    if (!options.dateTime.empty()) spec.attribute("DateTime", options.dateTime);  // OpenImageIO: the tIME chunk
     spec.attribute("png:compressionLevel", 1);
     spec.attribute("oiio:ColorSpace", "sRGB");
     std::vector<unsigned char> bytes;
@@ -64,6 +65,8 @@ TEST(PngEncode, SameBytesAsOpenImageIO) {
     options.description = "raytrace render of scenes/showcase.json, 1920x1080, 1.234 s on llvmpipe";
     const std::vector<std::vector<std::string>> layouts = {{"Y"}, {"R", "G", "B"}};
     for (const auto& channels : layouts) {
+        // Without a date, and with one (the tIME chunk) on the RGB images.
+        options.dateTime = channels.size() == 3 ? "2000:02:29 23:59:58" : "";
         for (auto [width, height] : {std::pair{64u, 36u}, std::pair{1920u, 1080u}}) {
             std::vector<uint8_t> srgb8;
             rt::ImageFile file = testFile(width, height, channels, srgb8);

@@ -1,0 +1,40 @@
+#include "source_date.h"
+
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string_view>
+
+namespace rt {
+
+SourceDate parseSourceDateEpoch(const char* value) {
+    SourceDate date;
+    if (value == nullptr) return date;
+    const std::string_view text(value);
+    int64_t seconds = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seconds);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() || seconds < 0 ||
+        seconds > kMaxSourceDateEpoch) {
+        date.problem = std::string("$") + kSourceDateEpochVariable + " is \"" + std::string(text) +
+                       "\"; expected a whole number of seconds since 1970-01-01 UTC from 0 to " +
+                       std::to_string(kMaxSourceDateEpoch);
+        return date;
+    }
+    date.epoch = seconds;
+    return date;
+}
+
+SourceDate sourceDateEpoch() { return parseSourceDateEpoch(std::getenv(kSourceDateEpochVariable)); }
+
+std::string exifDateTime(int64_t secondsSinceEpoch) {
+    const std::time_t t = std::time_t(secondsSinceEpoch);
+    std::tm utc{};
+    gmtime_r(&t, &utc);
+    char text[32];
+    std::snprintf(text, sizeof text, "%04d:%02d:%02d %02d:%02d:%02d", utc.tm_year + 1900, utc.tm_mon + 1,
+                  utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
+    return text;
+}
+
+}  // namespace rt

@@ -1,0 +1,29 @@
+// The time images are stamped with. $SOURCE_DATE_EPOCH, the reproducible-builds
+// convention (https://reproducible-builds.org/specs/source-date-epoch/), fixes
+// it so that a render's files are byte-identical from run to run.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rt {
+
+constexpr const char* kSourceDateEpochVariable = "SOURCE_DATE_EPOCH";
+// 9999-12-31 23:59:59 UTC: DateTime has four digits for the year (GCC's limit too).
+constexpr int64_t kMaxSourceDateEpoch = 253402300799;
+
+struct SourceDate {
+    std::optional<int64_t> epoch;  // seconds since 1970-01-01 00:00:00 UTC; nullopt when unset
+    std::string problem;           // non-empty when set to anything but a whole number in [0, kMax...]
+};
+
+// $SOURCE_DATE_EPOCH as the convention defines it: a decimal whole number of
+// seconds. A malformed value is an error, never silently the current time.
+SourceDate sourceDateEpoch();
+SourceDate parseSourceDateEpoch(const char* value);
+
+// EXIF / TIFF DateTime, "YYYY:MM:DD HH:MM:SS", of a time in UTC.
+std::string exifDateTime(int64_t secondsSinceEpoch);
+
+}  // namespace rt
