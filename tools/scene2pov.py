@@ -47,9 +47,9 @@ Model differences that cannot be mapped:
   (SHADOW_TOLERANCE in trace.cpp).
 - On smooth meshes our kernel lights a point only from lights on the front of
   its geometric normal and turns the smooth normal to that side; POV-Ray
-  decides both with the smooth normal, so pixels near a terminator or a
-  silhouette can differ (5 of 32400 pixels by more than one level on
-  scenes/mesh_knot.json at 240x135).
+  decides both with the smooth normal. Where the geometric normal faces away
+  from a light that the smooth normal faces, POV-Ray lights the point and we
+  do not (on scenes/mesh_knot.json at 240x135: 2 pixels, 16-18 levels).
 """
 
 import argparse

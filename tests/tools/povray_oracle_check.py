@@ -3,11 +3,13 @@ shading model (scene2pov maps the scene; tests/tools/test_scene2pov.py proves
 that mapping against a Python model of the equations). Every seed scene
 (scenes/*.json, the mesh scene included), at a small size: the two 8-bit
 images must agree to one level almost everywhere. A pixel may differ more only
-where a ray grazes an edge or silhouette, or where a smooth normal's
-terminator falls between the two renderers' float arithmetic: at most 0.05 %
-of pixels (the open cylinder seen from inside once was 0.18 %: this catches it;
-a flat-shaded export of mesh_knot's smooth knot differed in 2785 pixels
-when the mesh export was written, the smooth one in 5).
+where a ray grazes an edge or silhouette and the two renderers' float
+arithmetic decides differently, or on a smooth mesh where the geometric normal
+faces away from a light that the interpolated normal faces (our kernel leaves
+that light out, POV-Ray lights the point): at most 0.05 % of pixels (the open
+cylinder seen from inside once was 0.18 %: this catches it). On mesh_knot, when
+the mesh export was written, 5 pixels differed by more than one level, two of
+them (by 16 and 18) of that second kind; a flat export differed in 2785.
 """
 import glob
 import os
