@@ -7,6 +7,7 @@
 #include <string_view>
 
 namespace rt {
+namespace {
 
 SourceDate parseSourceDateEpoch(const char* value) {
     SourceDate date;
@@ -25,13 +26,15 @@ SourceDate parseSourceDateEpoch(const char* value) {
     return date;
 }
 
+}  // namespace
+
 SourceDate sourceDateEpoch() { return parseSourceDateEpoch(std::getenv(kSourceDateEpochVariable)); }
 
 std::string exifDateTime(int64_t secondsSinceEpoch) {
     const std::time_t t = std::time_t(secondsSinceEpoch);
     std::tm utc{};
     gmtime_r(&t, &utc);
-    char text[32];
+    char text[80];  // room for any int fields, though a valid epoch gives 19 characters
     std::snprintf(text, sizeof text, "%04d:%02d:%02d %02d:%02d:%02d", utc.tm_year + 1900, utc.tm_mon + 1,
                   utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
     return text;

@@ -21,7 +21,6 @@ struct SourceDate {
 // $SOURCE_DATE_EPOCH as the convention defines it: a decimal whole number of
 // seconds. A malformed value is an error, never silently the current time.
 SourceDate sourceDateEpoch();
-SourceDate parseSourceDateEpoch(const char* value);
 
 // EXIF / TIFF DateTime, "YYYY:MM:DD HH:MM:SS", of a time in UTC.
 std::string exifDateTime(int64_t secondsSinceEpoch);
