@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
@@ -35,6 +36,7 @@
 #include "renderer.h"
 #include "scene_info.h"
 #include "scene_loader.h"
+#include "source_date.h"
 #include "temp_files.h"
 #include "version.h"
 
@@ -218,13 +220,14 @@ rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const 
 
 // The image and its AOV files, all or none.
 void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
-                  const rt::AovSelection& aovs, const std::string& description,
+                  const rt::AovSelection& aovs, const std::string& description, const std::string& dateTime,
                   std::future<rt::ImageModule>& imageModule) {
     rt::WriteOptions options;
     options.jpegQuality = a.quality;
     options.exrHalf = a.exrHalf;
     options.software = rt::kVersionText;
     options.description = description;
+    options.dateTime = dateTime;
     std::optional<rt::ImageModule> module;
     if (imageModule.valid()) module = imageModule.get();
     rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, options), options,
@@ -256,6 +259,7 @@ void runRender(const RenderArgs& a) {
 
     // Load: everything that can be checked before rendering, while the device starts on its thread.
     checkOutputs(a, aovs);
+    const std::optional<int64_t> sourceDate = rt::sourceDateEpoch();
     rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
     const rt::Scene scene = loadScene(a);
     const rt::vk::Region window = renderWindow(a, scene);
@@ -286,7 +290,11 @@ void runRender(const RenderArgs& a) {
 
     // Write, then report.
     phase = Clock::now();
-    writeOutputs(a, image, aovImages, aovs, rt::imageDescription(report, secondsSince(start)), imageModule);
+    // With $SOURCE_DATE_EPOCH nothing that varies from run to run goes into the metadata.
+    const std::string description =
+        rt::imageDescription(report, sourceDate ? std::nullopt : std::optional<double>(secondsSince(start)));
+    writeOutputs(a, image, aovImages, aovs, description, rt::exifDateTime(sourceDate.value_or(std::time(nullptr))),
+                 imageModule);
     report.times.write = secondsSince(phase);
     report.times.total = secondsSince(start);
     reportRender(a, report);
