@@ -186,6 +186,10 @@ def texture_block(reader, name, material):
     ks = reader.vector(material, "ks", path, [0, 0, 0])
     shininess = reader.number(material, "shininess", path, 32)
     reflectivity = reader.number(material, "reflectivity", path, 0)
+    if reader.number(material, "transparency", path, 0) > 0.0:
+        reader.fail(f"{path}.transparency", "transparent materials cannot be exported: POV-Ray's transmit lets "
+                    "shadow rays through and scales the local light by 1 - t, where ours keeps shadows opaque "
+                    "and adds kt times the refracted colour")
     if min(ka + kd + ks) < 0.0 or reflectivity < 0.0:
         reader.fail(path, "ka, kd, ks and reflectivity must not be negative")
     if not ks[0] == ks[1] == ks[2]:

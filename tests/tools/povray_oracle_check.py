@@ -10,8 +10,13 @@ that light out, POV-Ray lights the point): at most 0.05 % of pixels (the open
 cylinder seen from inside once was 0.18 %: this catches it). On mesh_knot, when
 the mesh export was written, 5 pixels differed by more than one level, two of
 them (by 16 and 18) of that second kind; a flat export differed in 2785.
+A scene with transparent materials (whitted1980's glass) is compared with
+their transparency set to 0 on both sides: POV-Ray's transmit is a different
+model (scene2pov refuses it); refraction is checked against geometry in
+tests/render/whitted_test.cpp and tests/stability/refraction_test.cpp.
 """
 import glob
+import json
 import os
 import shutil
 import subprocess
@@ -36,8 +41,27 @@ class RendererAgreesWithPovRay(unittest.TestCase):
         self.workdir = tempfile.mkdtemp(prefix="raytrace-vs-povray-")
         self.addCleanup(shutil.rmtree, self.workdir)
 
-    def render_both(self, name):
+    def opaque_scene(self, name):
+        """The seed scene, or a copy in the work directory with every material opaque."""
         scene_path = os.path.join(REPO, "scenes", name + ".json")
+        with open(scene_path, encoding="utf-8") as f:
+            scene = json.load(f)
+        materials = scene.get("materials", {}).values()
+        if not any(m.get("transparency", 0) > 0 for m in materials):
+            return scene_path
+        for m in materials:
+            m.pop("transparency", None)
+            m.pop("ior", None)
+        for obj in scene.get("objects", []):  # mesh files stay where the seed scene says
+            if obj.get("type") == "mesh" and not os.path.isabs(obj["file"]):
+                obj["file"] = os.path.join(REPO, "scenes", obj["file"])
+        path = os.path.join(self.workdir, name + ".opaque.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(scene, f)
+        return path
+
+    def render_both(self, name):
+        scene_path = self.opaque_scene(name)
         ours = os.path.join(self.workdir, name + ".ours.png")
         done = subprocess.run([RAYTRACE, "render", scene_path, "-o", ours, "--width", str(WIDTH),
                                "--height", str(HEIGHT), "-q"], capture_output=True, text=True)
