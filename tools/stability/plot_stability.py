@@ -19,7 +19,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # Case families and how many leading '/'-parts of the case name form one chart.
 FAMILY_DEPTH = {"mesh-crack": 3, "mesh-escape": 3, "mesh-double-hit": 3, "sphere-far": 1,
-                "sphere-tiny": 1, "cylinder": 3, "spawn-acne": 2, "spawn-leak": 2}
+                "sphere-tiny": 1, "cylinder": 3, "spawn-acne": 2, "spawn-leak": 2,
+                "refraction-acne": 2, "refraction-leak": 2, "refraction-internal": 3, "refraction-axial": 3}
 
 
 def family_of(case):
