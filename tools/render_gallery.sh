@@ -35,8 +35,13 @@ section=$out/README_SECTION.md
 n=0 row=""
 for scene in scenes/*.json; do
   name=$(basename "$scene" .json)
-  "$raytrace" render "$scene" -o "$out/$name.png" --width $width --height $height --quiet
-  row="$row ![$name]($name.png)<br>\`scenes/$name.json\` |"
+  # The glass scene keeps samples 1 in its file (peer comparisons stay like for
+  # like); the gallery shows it anti-aliased, adaptively.
+  extra="" note=""
+  if [ "$name" = whitted1980 ]; then extra="--samples 4 --aa-threshold 0.05" note=" $extra"; fi
+  # shellcheck disable=SC2086
+  "$raytrace" render "$scene" -o "$out/$name.png" --width $width --height $height --quiet $extra
+  row="$row ![$name]($name.png)<br>\`scenes/$name.json\`$note |"
   n=$((n + 1))
   if [ $((n % columns)) -eq 0 ]; then echo "|$row" >>"$section"; row=""; fi
 done
