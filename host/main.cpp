@@ -209,7 +209,7 @@ rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const 
     options.region = window;
     options.cancel = &gCancel;
     options.maxTilePixels = a.tilePixels;
-    options.minTiles = rt::progressTiles(progress);
+    options.countProgress = rt::progressCountsWithinTiles(progress);
     options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
     // An adaptive render's first pass, which plans the most pixels per tile, has one ray per pixel.
     rt::vk::RenderOptions planned = options;

@@ -64,8 +64,9 @@ using uint = uint32_t;
 #define RT_SPEC_SAMPLES 14         // N: each pixel is the mean of N x N camera rays
 #define RT_SPEC_LISTED 15          // 1: invocation k renders pixel k of RT_BINDING_PIXEL_LIST
 #define RT_SPEC_PRUNE_BY_WEIGHT 16 // 1: render.min_weight > 0, children below it are not traced
+#define RT_SPEC_COUNT_PROGRESS 17  // 1: count finished invocations, for a progress bar within a tile
 
-#define RT_SPEC_COUNT 17
+#define RT_SPEC_COUNT 18
 
 // Method enum values; rt::TriangleMethod etc. in host/scene/scene.h use the same numbers.
 #define RT_TRIANGLE_CRAMER 0
@@ -227,7 +228,7 @@ struct RayCounters {
     uint reflectionHigh;
     uint refractionHigh;
     uint truncated;  // invocations whose loops the device cut short (llvmpipe's limit); always written
-    uint pad0;
+    uint finished;   // invocations done so far, read while the tile renders (RT_SPEC_COUNT_PROGRESS)
     uint pad1;
     uint pad2;
 };

@@ -34,6 +34,7 @@ layout(constant_id = RT_SPEC_TRANSPARENT) const uint TRANSPARENT = 0;
 layout(constant_id = RT_SPEC_SAMPLES) const uint SAMPLES = 1;
 layout(constant_id = RT_SPEC_LISTED) const uint LISTED = 0;
 layout(constant_id = RT_SPEC_PRUNE_BY_WEIGHT) const uint PRUNE_BY_WEIGHT = 0;
+layout(constant_id = RT_SPEC_COUNT_PROGRESS) const uint COUNT_PROGRESS = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
 layout(binding = RT_BINDING_SPHERES) uniform samplerBuffer sphereTexels;
@@ -155,65 +156,57 @@ bool traceChild(float k, float w, uint depth) {
     return k > 0.0 && depth < maxDepth() && (PRUNE_BY_WEIGHT == 0 || w * k >= frame.treeParams.x);
 }
 
-// The colour a camera ray sees when no material transmits: a chain of mirror
-// reflections, as a loop carrying the path weight.
-vec3 mirrorChain(Ray ray, uint aovPixel) {
+// The colour a camera ray sees through its ray tree (Whitted 1980):
+// colour(ray) = local + kr·colour(reflected) + kt·colour(refracted), each
+// child traced only when traceChild allows it. One loop follows the mirror
+// child at once; a refracted child waits on the stack (lib/ray_stack.glsl)
+// until the branch it starts is the next to walk. Without a transparent
+// material (TRANSPARENT = 0) the stack code compiles away and this is the
+// plain mirror chain, with one copy of the traversal: llvmpipe inlines every
+// call site, dead or not, before it folds specialization constants, so each
+// extra call of traceScene costs pipeline-compile time.
+vec3 radiance(Ray ray, uint aovPixel) {
     vec3 color = vec3(0.0);
     float weight = 1.0;
-    for (uint depth = 0; depth <= maxDepth(); ++depth) {
-        SceneHit hit;
-        if (!traceScene(ray, real(0), REAL_MAX, hit)) {
-            color += weight * frame.background.rgb;
-            break;
-        }
-        Shaded sh = shadeHit(ray, hit, depth == 0 ? aovPixel : NO_AOV);
-        color += weight * sh.local;
-        float reflectivity = sh.m.kdReflectivity.w;
-        if (!traceChild(reflectivity, weight, depth)) break;
-        weight *= reflectivity;
-        ray = reflectedRay(OFFSET_METHOD, ray, sh.geometry, sh.n, rvec3(sh.nf), real(frame.offsetParams.x));
-        ++reflectionRays;
-    }
-    return color;
-}
-
-// The colour a camera ray sees through the whole ray tree:
-// colour(ray) = local + kr·colour(reflected) + kt·colour(refracted), each
-// child traced only when traceChild allows it, summed as the stack yields them.
-vec3 rayTree(Ray ray, uint aovPixel) {
-    vec3 color = vec3(0.0);
+    uint depth = 0;
     real epsilon = real(frame.offsetParams.x);
     rayStackSize = 0;
-    pushRay(ray, 1.0, 0);
-    while (rayStackSize > 0) {
-        PendingRay pending = popRay();
+    while (true) {
         SceneHit hit;
-        if (!traceScene(pending.ray, real(0), REAL_MAX, hit)) {
-            color += pending.weight * frame.background.rgb;
-            continue;
+        bool more;
+        if (!traceScene(ray, real(0), REAL_MAX, hit)) {
+            color += weight * frame.background.rgb;
+            more = false;
+        } else {
+            Shaded sh = shadeHit(ray, hit, depth == 0 ? aovPixel : NO_AOV);
+            color += weight * sh.local;
+            float kr = sh.m.kdReflectivity.w;
+            if (TRANSPARENT != 0) {
+                float kt = sh.m.transmission.x;
+                if (traceChild(kt, weight, depth)) {
+                    pushRay(refractedRay(OFFSET_METHOD, ray, sh.geometry, sh.n, rvec3(sh.nf), real(sh.m.transmission.y),
+                                         epsilon),
+                            weight * kt, depth + 1);
+                    ++refractionRays;
+                }
+            }
+            more = traceChild(kr, weight, depth);
+            if (more) {
+                weight *= kr;
+                ++depth;
+                ray = reflectedRay(OFFSET_METHOD, ray, sh.geometry, sh.n, rvec3(sh.nf), epsilon);
+                ++reflectionRays;
+            }
         }
-        Shaded sh = shadeHit(pending.ray, hit, pending.depth == 0 ? aovPixel : NO_AOV);
-        color += pending.weight * sh.local;
-        float kr = sh.m.kdReflectivity.w;
-        float kt = sh.m.transmission.x;
-        if (traceChild(kt, pending.weight, pending.depth)) {
-            pushRay(refractedRay(OFFSET_METHOD, pending.ray, sh.geometry, sh.n, rvec3(sh.nf),
-                                 real(sh.m.transmission.y), epsilon),
-                    pending.weight * kt, pending.depth + 1);
-            ++refractionRays;
-        }
-        if (traceChild(kr, pending.weight, pending.depth)) {
-            pushRay(reflectedRay(OFFSET_METHOD, pending.ray, sh.geometry, sh.n, rvec3(sh.nf), epsilon),
-                    pending.weight * kr, pending.depth + 1);
-            ++reflectionRays;
+        if (!more) {
+            if (TRANSPARENT == 0 || rayStackSize == 0) break;
+            PendingRay pending = popRay();
+            ray = pending.ray;
+            weight = pending.weight;
+            depth = pending.depth;
         }
     }
     return color;
-}
-
-vec3 radiance(Ray ray, uint aovPixel) {
-    if (TRANSPARENT != 0) return rayTree(ray, aovPixel);
-    return mirrorChain(ray, aovPixel);
 }
 
 // The camera ray through the centre of pixel `pixel` of an image of `size` pixels.
@@ -223,18 +216,6 @@ Ray cameraRay(uvec2 pixel, uvec2 size) {
     ray.dir = rvec3(primaryRayDirection(pixel, size, frame.forward.xyz, frame.rightScaled.xyz, frame.upScaled.xyz));
     ++primaryRays;
     return ray;
-}
-
-// The AOVs of a pixel's centre ray, for kernels whose invocations trace
-// anti-aliasing samples rather than centres.
-void writeCentreAovs(uvec2 pixel, uint aovPixel) {
-    SceneHit hit;
-    Ray centre = cameraRay(pixel, frame.imageSize.xy);
-    if (!traceScene(centre, real(0), REAL_MAX, hit)) return;
-    SurfacePoint surface = surfacePoint(centre, hit);
-    float eyeDistance = float(distance(surface.geometry.p, rvec3(frame.eye.xyz)));
-    aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(vec3(normalize(surface.geometry.n)), eyeDistance);
-    aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(material(surface.material).kdReflectivity.rgb, 0.0);
 }
 
 // Adds a count to a 64-bit counter of RayCounters: the low word, and one
@@ -291,14 +272,11 @@ void main() {
             aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_NORMAL_DEPTH] = vec4(0.0);
             aovs[RT_AOV_VEC4S * aovPixel + RT_AOV_ALBEDO] = vec4(0.0);
         }
-        vec3 color;
-        if (SAMPLES == 1) {
-            color = radiance(cameraRay(pixel, frame.imageSize.xy), aovPixel);
-        } else {
-            if (WRITE_AOVS != 0 && aovPixel != NO_AOV) writeCentreAovs(pixel, aovPixel);
-            color = radiance(cameraRay(pixel * SAMPLES + sampleOffset, frame.imageSize.xy * SAMPLES), NO_AOV);
-        }
-        pixels[outputIndex] = vec4(color, 1.0);
+        // AOVs come from centre rays only: a kernel with SAMPLES > 1 writes none
+        // (the host takes them from a pass of centre rays).
+        Ray ray = SAMPLES == 1 ? cameraRay(pixel, frame.imageSize.xy)
+                               : cameraRay(pixel * SAMPLES + sampleOffset, frame.imageSize.xy * SAMPLES);
+        pixels[outputIndex] = vec4(radiance(ray, aovPixel), 1.0);
     }
 
     // llvmpipe runs each loop of an invocation only while the iterations of all
@@ -312,6 +290,10 @@ void main() {
         [[dont_unroll]] for (uint k = 0; k < 2u + frame.treeDepth.y; ++k) ++passes;  // treeDepth.y is 0
         if (passes != 2u) atomicAdd(counters.truncated, 1u);
     }
+
+    // The host reads this while the tile renders, to move a progress bar in
+    // steps finer than a tile without cutting the image into more tiles.
+    if (COUNT_PROGRESS != 0 && subgroupElect()) atomicAdd(counters.finished, gl_SubgroupSize);
 
     if (COUNT_RAYS != 0) {
         // One atomic per subgroup rather than per invocation.

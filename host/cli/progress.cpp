@@ -53,7 +53,7 @@ void updateProgress(Progress& p, double fraction) {
     p.lastShown = now;
 }
 
-uint32_t progressTiles(const Progress& p) { return p.mode == Progress::Mode::Bar ? kBarMinTiles : 1; }
+bool progressCountsWithinTiles(const Progress& p) { return p.mode == Progress::Mode::Bar; }
 
 void finishProgress(Progress& p) {
     if (p.mode == Progress::Mode::Bar && p.shown) std::fputc('\n', p.out);

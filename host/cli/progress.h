@@ -1,9 +1,10 @@
 // Render progress on stderr, fed by the tiled dispatch's onProgress: a bar
 // redrawn in place on a terminal, an occasional plain line otherwise, nothing
-// for renders shorter than kProgressDelaySeconds or under --quiet. The bar
-// moves in steps of at most 1 / kBarMinTiles: a render it is shown for is cut
-// into at least that many tiles (progressTiles); the renderer reports every
-// 0.1 s while it waits for a tile, so the clock and ETA move between steps.
+// for renders shorter than kProgressDelaySeconds or under --quiet. For a bar
+// the kernel counts its finished invocations and the renderer reads the count
+// every 2 ms while it waits for a tile (progressCountsWithinTiles), so the bar
+// moves a percent at a time through tiles of any size; otherwise it reports
+// after each tile and every 0.1 s, so the clock and ETA keep moving.
 #pragma once
 
 #include <chrono>
@@ -17,7 +18,6 @@ namespace rt {
 constexpr double kProgressDelaySeconds = 0.5;   // quick renders stay silent
 constexpr double kBarRedrawSeconds = 0.1;       // the clock's redraw rate (each new percent is drawn at once)
 constexpr double kPlainLineSeconds = 10.0;      // log lines stay rare
-constexpr uint32_t kBarMinTiles = 50;           // bar steps of at most 2 %
 
 struct Progress {
     enum class Mode { Silent, Bar, Lines } mode = Mode::Silent;
@@ -32,9 +32,9 @@ struct Progress {
 // every kBarRedrawSeconds otherwise.
 Progress startProgress(bool quiet);
 void updateProgress(Progress& progress, double fraction);
-// The fewest tiles a render shown this way needs: kBarMinTiles for the bar,
-// else 1 (plain lines are rare, and fewer tiles cost less).
-uint32_t progressTiles(const Progress& progress);
+// Whether the display wants progress from within a tile: the bar does; plain
+// lines are rare enough that tile ends do.
+bool progressCountsWithinTiles(const Progress& progress);
 // Ends a drawn bar's line so later output starts on a fresh one.
 void finishProgress(Progress& progress);
 

@@ -145,7 +145,6 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     if (pass.listed) rowScaled.push_back({"pixel list", RT_BINDING_PIXEL_LIST, uint64_t(regionWidth) * sizeof(uint32_t)});
 
     uint64_t rows = std::clamp<uint64_t>(maxTilePixels / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
-    rows = std::max<uint64_t>(1, std::min<uint64_t>(rows, regionHeight / std::max(1u, pass.minTiles)));
     for (const RowScaled& r : rowScaled) {
         PlannedBuffer probe = perTileBuffer(r.name, r.binding, r.rowBytes);
         Limit limit = bindingLimit(probe, limits);

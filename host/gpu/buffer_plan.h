@@ -81,12 +81,10 @@ struct BufferPlan {
 // writeAovs follows the scene's specialization (RT_SPEC_WRITE_AOVS); a budget
 // of 0 means kDefaultTilePixels.
 // The work of one pass: camera rays per pixel (N x N when anti-aliasing),
-// whether it renders a list of pixels rather than a region, and how many
-// tiles it is cut into at least.
+// and whether it renders a list of pixels rather than a region.
 struct PassShape {
     uint32_t raysPerPixel = 1;
-    bool listed = false;    // the region is then listedPixels wide and 1 high
-    uint32_t minTiles = 1;  // a tile is at most regionHeight / minTiles rows (at least one): a progress bar's step
+    bool listed = false;  // the region is then listedPixels wide and 1 high
 };
 
 // maxTilePixels (0 = kDefaultTilePixels) bounds camera rays per dispatch:

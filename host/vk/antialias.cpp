@@ -40,9 +40,20 @@ Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptio
     const Region region = options.region.x1 == 0 ? Region{0, 0, scene.width, scene.height} : options.region;
     const uint64_t regionPixels = uint64_t(region.width()) * region.height();
     if (sampling.samples <= 1 || !sampling.threshold) {
+        // AOVs are the centre rays': a supersampled pass writes none, so a
+        // render that wants them takes them from a pass of centre rays first.
+        RenderStats centreStats;
+        const bool centreAovs = sampling.samples > 1 && aovs && scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+        if (centreAovs) {
+            RenderOptions centre = options;
+            centre.samples = 1;
+            if (options.onProgress) centre.onProgress = [&](double f) { options.onProgress(f / (1.0 + sampling.samples * sampling.samples)); };
+            render(ctx, scene, centre, centreStats, aovs);
+        }
         RenderOptions pass = options;
         pass.samples = sampling.samples;
-        Image image = render(ctx, scene, pass, stats, aovs);
+        Image image = render(ctx, scene, pass, stats, centreAovs ? nullptr : aovs);
+        if (centreAovs) addPass(stats, centreStats);
         stats.supersampledPixels = sampling.samples > 1 ? regionPixels : 0;
         return image;
     }

@@ -21,8 +21,10 @@ double secondsSince(Clock::time_point start) {
 }
 
 // How often a wait for a tile reports progress: a display's clock keeps
-// moving through a long tile.
+// moving through a long tile; counting finished invocations, often enough
+// that a bar moves by a percent at a time.
 constexpr double kWaitReportSeconds = 0.1;
+constexpr double kCountedWaitReportSeconds = 0.002;
 
 // A tile in flight: its own output, counter and AOV buffers, in plan order.
 struct Slot {
@@ -108,16 +110,27 @@ void averageSamples(const float* samples, size_t rowFloats, uint32_t n, float* p
 struct Pass {
     uint32_t samples = 1;
     std::span<const uint32_t> pixelList;  // y * width + x of the full image; empty: the region
+    bool countProgress = false;           // the kernel counts finished invocations
     bool listed() const { return !pixelList.empty(); }
 };
 
-// The scene's constants with the pass's own: samples per axis, a listed pass
-// (which writes no AOVs).
+// Invocations a dispatch of `tile` runs (every lane of every workgroup counts
+// itself, inside the tile or not).
+uint64_t invocationsOf(const gpu::TileParams& tile, const Pass& pass) {
+    const uint32_t group = RT_WORKGROUP_X * RT_WORKGROUP_Y;
+    if (pass.listed()) return uint64_t(groupCount(tile.size.x * pass.samples * pass.samples, group)) * group;
+    return uint64_t(groupCount(tile.size.x * pass.samples, RT_WORKGROUP_X)) *
+           groupCount(tile.size.y * pass.samples, RT_WORKGROUP_Y) * group;
+}
+
+// The scene's constants with the pass's own: samples per axis, a listed pass.
+// AOVs come from centre rays only: a listed or supersampled pass writes none.
 Specialization passSpecialization(const GpuScene& scene, const Pass& pass) {
     Specialization specialization = scene.specialization;
     specialization[RT_SPEC_SAMPLES] = pass.samples;
     specialization[RT_SPEC_LISTED] = pass.listed() ? 1u : 0u;
-    if (pass.listed()) specialization[RT_SPEC_WRITE_AOVS] = 0u;
+    specialization[RT_SPEC_COUNT_PROGRESS] = pass.countProgress ? 1u : 0u;
+    if (pass.listed() || pass.samples > 1) specialization[RT_SPEC_WRITE_AOVS] = 0u;
     return specialization;
 }
 
@@ -301,8 +314,9 @@ void dispatchTile(const Context& ctx, Resources& res, uint32_t slotIndex, const 
 // Waits for the slot's tile, calling whileWaiting (if set) every
 // kWaitReportSeconds, so that a progress display keeps its clock running
 // through a long tile.
-void waitForTile(const Context& ctx, Slot& s, const std::function<void()>& whileWaiting) {
-    const uint64_t timeout = whileWaiting ? uint64_t(kWaitReportSeconds * 1e9) : UINT64_MAX;
+void waitForTile(const Context& ctx, Slot& s, const std::function<void()>& whileWaiting, bool counted) {
+    const uint64_t timeout =
+        whileWaiting ? uint64_t((counted ? kCountedWaitReportSeconds : kWaitReportSeconds) * 1e9) : UINT64_MAX;
     VkResult result;
     while ((result = vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)) == VK_TIMEOUT) whileWaiting();
     check(result, "vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)");
@@ -381,12 +395,25 @@ void renderTiles(const Context& ctx, Resources& res, const std::vector<gpu::Tile
     const bool listed = out.pass.listed();
     const double totalWork = listed ? double(out.pass.pixelList.size()) : double(out.region.height());
     uint64_t workDone = 0;
+    // The work of the tiles still in flight, by the share of their invocations
+    // that have finished (read while the device writes it: only a display's hint).
+    auto inFlight = [&] {
+        double work = 0;
+        for (const Slot& s : res.slots) {
+            if (!s.pending || !out.pass.countProgress) continue;
+            invalidateForHost(ctx, *s.counters);
+            const auto* counters = static_cast<const volatile gpu::RayCounters*>(s.counters->mapped);
+            double share = std::min(1.0, double(counters->finished) / double(invocationsOf(s.tile, out.pass)));
+            work += share * (listed ? s.tile.size.x : s.tile.size.y);
+        }
+        return work;
+    };
     std::function<void()> report;
-    if (options.onProgress) report = [&] { options.onProgress(double(workDone) / totalWork); };
+    if (options.onProgress) report = [&] { options.onProgress((double(workDone) + inFlight()) / totalWork); };
     auto collect = [&](uint32_t slotIndex) {
         Slot& s = res.slots[slotIndex];
         if (!s.pending) return;
-        waitForTile(ctx, s, report);
+        waitForTile(ctx, s, report, out.pass.countProgress);
         collectTile(ctx, res, slotIndex, out, stats);
         workDone += listed ? s.tile.size.x : s.tile.size.y;
         if (report) report();
@@ -438,7 +465,7 @@ uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) 
 
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
     Region region = wholeImageOr(options.region, scene);
-    PassShape pass{options.samples * options.samples, !options.pixelList.empty(), options.minTiles};
+    PassShape pass{options.samples * options.samples, !options.pixelList.empty()};
     if (pass.listed)
         return planBuffers(scene, uint32_t(options.pixelList.size()), 1, options.maxTilePixels, deviceLimits(ctx),
                            pass);
@@ -461,7 +488,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     uploadSceneBuffers(ctx, plan, res);
     stats.uploadSeconds = secondsSince(start);
     start = Clock::now();
-    const Pass pass{options.samples, options.pixelList};
+    const Pass pass{options.samples, options.pixelList, options.countProgress && bool(options.onProgress)};
     const Specialization specialization = passSpecialization(scene, pass);
     res.kernel = buildPipeline(ctx, scene, plan, specialization);
     stats.pipelineSeconds = secondsSince(start);

@@ -28,9 +28,11 @@ struct Region {
 struct RenderOptions {
     Region region;                 // empty (x1 == 0) = the whole image
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
-    uint32_t minTiles = 1;         // at least this many tiles (where the region has the rows), see planBuffers
-    // Fraction of the region's rows done: after each tile, and every 0.1 s while waiting for one.
+    // Fraction done: after each tile and, while waiting for one, every 0.1 s
+    // or, with countProgress, every few milliseconds from the tile's own count
+    // of finished invocations (so a bar moves in fine steps through few tiles).
     std::function<void(double)> onProgress;
+    bool countProgress = false;
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles
     uint32_t samples = 1;          // N: each pixel the mean of N x N camera rays
     // A listed pass: renders only these pixels (y * width + x of the full

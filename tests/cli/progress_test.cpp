@@ -36,22 +36,16 @@ TEST(Progress, PlainLineHasNoControlCharacters) {
     EXPECT_EQ(progressLineText(0.75, 3.0), "progress  75%, elapsed 3.0s, ETA 1.0s");
 }
 
-// The renderer reports progress once per tile, as the fraction of rows done,
-// so the bar's step is the largest tile over the region's height.
-TEST(Progress, BarTilesAreAtMostTwoPercentOfTheRows) {
-    Progress bar;
+// A bar takes its progress from within tiles, plain lines from tile ends;
+// neither changes the tiles: 1080p stays four.
+TEST(Progress, OnlyTheBarCountsWithinTilesAndNeitherCutsMoreTiles) {
+    Progress bar, lines;
     bar.mode = Progress::Mode::Bar;
-    GpuScene scene;
-    for (uint32_t height : {50u, 99u, 720u, 1080u, 2160u, 4321u, 16384u})
-        for (uint32_t budget : {0u, 1u << 28}) {  // the default tile and the largest --tile-pixels
-            BufferPlan plan = planBuffers(scene, 1920, height, budget, kUnlimitedDevice, {1, false, progressTiles(bar)});
-            EXPECT_LE(double(plan.tileRows) / height, 0.02) << height << " rows, budget " << budget;
-            EXPECT_GE(plan.tileCount, 50u) << height;
-        }
-    // Without a bar the tiles stay as large as the budget allows: 1080p in four.
-    Progress lines;
     lines.mode = Progress::Mode::Lines;
-    EXPECT_EQ(planBuffers(scene, 1920, 1080, 0, kUnlimitedDevice, {1, false, progressTiles(lines)}).tileCount, 4u);
+    EXPECT_TRUE(progressCountsWithinTiles(bar));
+    EXPECT_FALSE(progressCountsWithinTiles(lines));
+    GpuScene scene;
+    EXPECT_EQ(planBuffers(scene, 1920, 1080, 0, kUnlimitedDevice).tileCount, 4u);
 }
 
 // What a bar wrote to its stream so far.
