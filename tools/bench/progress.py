@@ -1,18 +1,19 @@
 #!/usr/bin/python3
 """Progress steps against render time (issue 14): does a finer bar slow the render?
 
-On a terminal the renderer cuts the image into at least 50 tiles so that the
-bar moves in steps of at most 2 % (host/cli/progress.h); an old binary drew it
-from four 1080p tiles. This times, interleaved, the showcase at the benchmark
-size (1920x1080, depth 5) with stderr on a pseudo-terminal (script(1)), so
-both binaries draw their bar:
+On a terminal the bar moves a percent at a time: the kernel counts its
+finished invocations and the renderer reads the count every 2 ms while it
+waits for a tile (host/cli/progress.h). An old binary drew the bar from four
+1080p tiles; a first design cut the image into 50 tiles instead and cost 13 %.
+This times, interleaved, the showcase at the benchmark size (1920x1080, depth
+5) with stderr on a pseudo-terminal (script(1)), so both binaries draw a bar:
 
   old, bar      the binary before the change (four tiles)
-  new, bar      this build (at least 50 tiles)
-  new, quiet    this build without a bar (-q: the old four tiles)
-  new, quiet, bar's tiles
-                the same with --tile-pixels set to the bar's tile (height / 50
-                rows): the tile count alone, same binary, same stderr
+  new, bar      this build (four tiles, counted within each)
+  new, quiet    this build without a bar (-q)
+  new, quiet, 50 tiles
+                this build with --tile-pixels set to a 50th of the image: what
+                the first design's tile count alone costs
 
 and reads `time_s.render` (GPU time, the sum of the dispatches' timestamps)
 and `time_s.render_wall` (the tile loop's wall clock, readback included) from
@@ -77,16 +78,14 @@ def main():
         argv = ["render", SHOWCASE, *size_flags(args.width, args.height, args.max_depth),
                 "-o", os.path.join(out_dir, "out.png")]
         stats = os.path.join(out_dir, "stats.json")
-        # The rows of the tiles the new binary cuts for its bar, as its own stats report them.
-        bar_rows = run_with_stats(args.binary, argv, stats, True)["tile_rows"]
-        bar_tile = ["--tile-pixels", str(args.width * bar_rows)]
-        names = ["old, bar", "new, bar", "new, quiet", "new, quiet, bar's tiles"]
+        fiftieth = ["--tile-pixels", str(args.width * max(1, args.height // 50))]
+        names = ["old, bar", "new, bar", "new, quiet", "new, quiet, 50 tiles"]
         tiles = {name: set() for name in names}
         results = interleave({
             names[0]: contender(args.old, argv, stats, True, tiles[names[0]]),
             names[1]: contender(args.binary, argv, stats, True, tiles[names[1]]),
             names[2]: contender(args.binary, [*argv, "-q"], stats, False, tiles[names[2]]),
-            names[3]: contender(args.binary, [*argv, "-q", *bar_tile], stats, False, tiles[names[3]]),
+            names[3]: contender(args.binary, [*argv, "-q", *fiftieth], stats, False, tiles[names[3]]),
         }, rounds=args.rounds, warmup=args.warmup)
     load = f"1-minute load average {load_before:.1f} at the start, {os.getloadavg()[0]:.1f} at the end " \
            f"({os.cpu_count()} CPUs)."
