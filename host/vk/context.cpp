@@ -5,6 +5,9 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#if RT_SANITIZE
+#include <dlfcn.h>
+#endif
 
 #include "check.h"
 
@@ -180,6 +183,13 @@ std::vector<DeviceInfo> listDevices(VkInstance instance) {
 }
 
 Context createContext(const ContextOptions& options, const std::function<void()>& onDeviceChosen) {
+#if RT_SANITIZE
+    // Sanitizer builds only: keep lavapipe mapped after the loader unloads it,
+    // so LeakSanitizer names it in the stacks of the driver's own leaks (its JIT
+    // leaks a module's allocations when a process compiles some kernels; see
+    // .ci/lsan.supp) instead of "<unknown module>". No-op where it is absent.
+    dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+#endif
     Context ctx;
     ctx.instance = createInstance(options.validation, &ctx.messenger);
     try {
