@@ -128,8 +128,14 @@ struct GpuSphere {
     uint pad2;
 };
 
+// GpuTriangle v0.w: the host's verdict (host/scene/zero_area.h) that the
+// triangle has no interior in the float32 / float64 kernel's arithmetic, so
+// the kernel skips it without computing its edge cross product.
+#define RT_TRIANGLE_ZERO_AREA_F32 1u
+#define RT_TRIANGLE_ZERO_AREA_F64 2u
+
 struct GpuTriangle {
-    vec4 v0;  // xyz; w unused
+    vec4 v0;  // xyz; w RT_TRIANGLE_ZERO_AREA_* flags, as a float
     vec4 v1;
     vec4 v2;
     uint material;

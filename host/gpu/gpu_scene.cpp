@@ -10,6 +10,7 @@
 #include "bvh.h"
 #include "bvh_wide.h"
 #include "methods.h"
+#include "zero_area.h"
 
 namespace rt {
 namespace {
@@ -89,8 +90,12 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     out.cylinders.reserve(scene.cylinders.size());
     for (const Sphere& s : scene.spheres)
         out.spheres.push_back({point4(s.center, s.radius), s.material, 0, 0, 0});
-    for (const Triangle& t : scene.triangles)
-        out.triangles.push_back({point4(t.v0), point4(t.v1), point4(t.v2), t.material, uint32_t(t.normals + 1), 0, 0});
+    for (const Triangle& t : scene.triangles) {
+        const uint32_t zeroArea = (zeroAreaInFloat32(t) ? RT_TRIANGLE_ZERO_AREA_F32 : 0u) |
+                                  (zeroAreaInFloat64(t) ? RT_TRIANGLE_ZERO_AREA_F64 : 0u);
+        out.triangles.push_back({point4(t.v0, float(zeroArea)), point4(t.v1), point4(t.v2), t.material,
+                                 uint32_t(t.normals + 1), 0, 0});
+    }
     for (const VertexNormals& n : scene.vertexNormals)
         out.normals.push_back({point4(n.n0), point4(n.n1), point4(n.n2)});
     for (const Cylinder& c : scene.cylinders)

@@ -14,6 +14,7 @@ add_library(rt_scene STATIC
   scene_loader.cpp
   scene_location.cpp
   text_position.cpp
+  zero_area.cpp
 )
 target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
@@ -21,3 +22,5 @@ target_link_libraries(rt_scene
   PUBLIC glm::glm rt_error
   PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_warnings
 )
+# zero_area.cpp reproduces the kernel's float arithmetic operation by operation.
+set_source_files_properties(zero_area.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -13,6 +13,7 @@
 #include "mesh_loader.h"
 #include "scene_sections.h"
 #include "duplicate_spheres.h"
+#include "zero_area.h"
 
 namespace rt {
 
@@ -80,8 +81,7 @@ void parseTriangle(const Json& entry, const Location& where, ObjectContext& cont
 
     // In double the edge cross product of float vertices is zero only for
     // (numerically) collinear vertices, not because a tiny area underflowed.
-    const glm::dvec3 v0(triangle.v0);
-    if (glm::cross(glm::dvec3(triangle.v1) - v0, glm::dvec3(triangle.v2) - v0) == glm::dvec3(0.0)) {
+    if (zeroAreaInFloat64(triangle)) {
         context.warn(where, "triangle has zero area (its vertices are collinear or repeated); it is kept");
     }
     context.scene.triangles.push_back(triangle);
@@ -132,11 +132,8 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     const size_t before = context.scene.triangles.size();
     appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene);
     size_t degenerate = 0;
-    for (size_t i = before; i < context.scene.triangles.size(); ++i) {
-        const Triangle& t = context.scene.triangles[i];
-        const glm::dvec3 v0(t.v0);
-        degenerate += glm::cross(glm::dvec3(t.v1) - v0, glm::dvec3(t.v2) - v0) == glm::dvec3(0.0);
-    }
+    for (size_t i = before; i < context.scene.triangles.size(); ++i)
+        degenerate += zeroAreaInFloat64(context.scene.triangles[i]);
     if (degenerate)
         context.warn(where, std::to_string(degenerate) + " zero-area triangle(s) in " + file + "; they are kept");
 }

@@ -111,10 +111,6 @@ bool intersectTriangleWatertight(Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, 
                                  real tMin, real tMax, out real t, out rvec2 bary) {
     t = tMax;
     bary = rvec2(0);
-    // A zero-area triangle (exactly collinear vertices) has no interior to hit;
-    // without this pbrt-v4's sliver case reports a hit (JCGT §4.3 assumes a
-    // non-degenerate triangle).
-    if (cross(v1 - v0, v2 - v0) == rvec3(0)) return false;
     rvec3 A = v0 - ray.origin;
     rvec3 B = v1 - ray.origin;
     rvec3 C = v2 - ray.origin;
@@ -149,6 +145,13 @@ rvec3 triangleHitPoint(rvec3 v0, rvec3 v1, rvec3 v2, rvec2 bary) {
 
 // Unnormalized geometric normal; its orientation follows the vertex order.
 rvec3 triangleNormal(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0); }
+
+// A zero-area triangle (exactly collinear vertices) has no interior to hit;
+// the watertight test assumes a non-degenerate triangle (JCGT §4.3) and would
+// report pbrt-v4's sliver case as a hit, so its callers skip these first. The
+// renderer takes the verdict from the host (GpuTriangle v0.w, computed by
+// host/scene/zero_area.cpp with exactly this arithmetic); test kernels call this.
+bool triangleHasZeroArea(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0) == rvec3(0); }
 
 // The test a method value selects (RT_TRIANGLE_*); wr is used by the watertight test only.
 bool intersectTriangle(uint method, Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2, real tMin, real tMax,

@@ -67,9 +67,16 @@ bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
 bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
     real t;
     rvec2 bary;
-    bool found = intersectTriangle(TRIANGLE_METHOD, ray, wr, rvec3(triangleVertex(i, 0).xyz),
-                                   rvec3(triangleVertex(i, 1).xyz), rvec3(triangleVertex(i, 2).xyz), tMin, tMax, t,
-                                   bary);
+    vec4 v0 = triangleVertex(i, 0);
+    bool found = intersectTriangle(TRIANGLE_METHOD, ray, wr, rvec3(v0.xyz), rvec3(triangleVertex(i, 1).xyz),
+                                   rvec3(triangleVertex(i, 2).xyz), tMin, tMax, t, bary);
+    // The watertight test skips zero-area triangles by the host's verdict (v0.w).
+#if RT_REAL_DOUBLE
+    const uint zeroArea = RT_TRIANGLE_ZERO_AREA_F64;
+#else
+    const uint zeroArea = RT_TRIANGLE_ZERO_AREA_F32;
+#endif
+    if (TRIANGLE_METHOD == RT_TRIANGLE_WATERTIGHT) found = found && (uint(v0.w) & zeroArea) == 0u;
     if (found) {
         hit.t = t;
         hit.kind = RT_PRIM_TRIANGLE;

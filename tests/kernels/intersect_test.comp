@@ -41,7 +41,9 @@ void main() {
     } else if (q.select.x == RT_PRIM_TRIANGLE) {
         rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
         rvec2 bary;
-        found = intersectTriangle(method, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary);
+        // As the renderer: the watertight test skips zero-area triangles.
+        bool zeroArea = method == RT_TRIANGLE_WATERTIGHT && triangleHasZeroArea(v0, v1, v2);
+        found = intersectTriangle(method, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t, bary) && !zeroArea;
         hit.yz = vec2(bary);
         if (found) n = triangleNormal(v0, v1, v2);
     } else if (q.select.x == RT_PRIM_CYLINDER) {

@@ -39,7 +39,8 @@ bool hitPrimitive(SpawnQuery q, Ray ray, real tMin, real tMax, out real t, out S
     if (q.select.x == RT_PRIM_TRIANGLE) {
         rvec3 v0 = rvec3(q.a.xyz), v1 = rvec3(q.b.xyz), v2 = rvec3(q.c.xyz);
         rvec2 bary;
-        if (!intersectTriangle(RT_TRIANGLE_WATERTIGHT, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t,
+        if (triangleHasZeroArea(v0, v1, v2) ||
+            !intersectTriangle(RT_TRIANGLE_WATERTIGHT, ray, makeWatertightRay(ray.dir), v0, v1, v2, tMin, tMax, t,
                                bary))
             return false;
         surface = triangleSurface(ray, v0, v1, v2, bary);

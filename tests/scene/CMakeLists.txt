@@ -8,6 +8,7 @@ add_executable(test_scene
   scene_parse_test.cpp
   scene_validation_test.cpp
   text_position_test.cpp
+  zero_area_test.cpp
 )
 target_link_libraries(test_scene PRIVATE rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_scene PRIVATE RT_SCENE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"

@@ -165,9 +165,10 @@ dvec3 placed(double m) { return m * glm::normalize(dvec3(0.6, -0.48, 0.64)); }
 // One failure count per offset method; the default offset must have none.
 void recordAndCheck(SweepRow row, uint32_t offset) {
     record(row);
-    if (offset == RT_OFFSET_ERROR_BOUNDS)
+    if (offset == RT_OFFSET_ERROR_BOUNDS) {
         EXPECT_EQ(row.failures, 0u) << row.caseName << " " << row.difficulty << ": " << row.failures << " of "
                                     << row.rays;
+    }
 }
 
 TEST(RefractionSweep, ThinSlabIsNeitherLeakedThroughNorReentered) {
