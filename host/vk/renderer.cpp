@@ -374,7 +374,8 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
     if (counters->truncated != 0)
         throw FailureError(std::to_string(counters->truncated) +
                            " camera rays needed more loop iterations than the device runs in one invocation "
-                           "(llvmpipe stops them after 65535), so the image would be wrong; lower max_depth or set "
+                           "(llvmpipe stops them after " + std::to_string(kLlvmpipeLoopIterations) +
+                           "), so the image would be wrong; lower max_depth or set "
                            "render.min_weight");
     stats.readbackSeconds += secondsSince(copyStart);
     if (res.queries) {

@@ -24,7 +24,8 @@ import scene_gen
 from raytrace_cli import REPO, Raytrace, add_benchmark_arguments, size_flags
 from timing import Summary, interleave
 
-SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
+SEED_SCENES = ["showcase", "triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder",
+               "mesh_knot"]  # whitted1980 is left out: scene2pov cannot export glass
 COLUMNS = ["scene", "width", "height", "max_depth", "ours_s", "ours_min_s", "ours_max_s", "povray_s",
            "povray_min_s", "povray_max_s", "povray_parse_s", "povray_trace_s", "ratio", "ours_render_s",
            "rays_total", "mrays_per_s", "max_level_diff", "fraction_over_1_level"]

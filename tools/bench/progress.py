@@ -69,8 +69,7 @@ def run_with_stats(binary, argv, stats_path, on_terminal):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_benchmark_arguments(parser, rounds=7)
-    parser.add_argument("--old", required=True, help="the binary before the change")
+    add_benchmark_arguments(parser, rounds=7, old_binary=True)
     args = parser.parse_args()
     os.environ.pop("RAYTRACE_VALIDATION", None)
     load_before = os.getloadavg()[0]

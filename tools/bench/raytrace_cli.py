@@ -113,10 +113,12 @@ def size_flags(width, height, max_depth):
     return ["--width", str(width), "--height", str(height), "--max-depth", str(max_depth)]
 
 
-def add_benchmark_arguments(parser, rounds):
+def add_benchmark_arguments(parser, rounds, old_binary=False):
     """Every flag the A/B benchmarks share, each declared once above."""
     add_binary_argument(parser)
     add_rounds_arguments(parser, rounds)
     add_size_arguments(parser)
     add_max_depth_argument(parser)
     add_out_dir_argument(parser)
+    if old_binary:  # the before-and-after benchmarks
+        parser.add_argument("--old", required=True, help="the binary before the change")

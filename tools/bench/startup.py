@@ -62,8 +62,7 @@ def phase_medians(binaries, rounds, out_dir):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_benchmark_arguments(parser, rounds=7)
-    parser.add_argument("--old", required=True, help="the binary before the change")
+    add_benchmark_arguments(parser, rounds=7, old_binary=True)
     args = parser.parse_args()
     # Timing runs go without the validation layer, like a user's.
     os.environ.pop("RAYTRACE_VALIDATION", None)
