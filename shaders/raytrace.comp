@@ -8,6 +8,7 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_EXT_control_flow_attributes : require
+#extension GL_EXT_samplerless_texture_functions : require
 
 #include "host_device.h"
 #include "lib/real.glsl"
@@ -37,25 +38,25 @@ layout(constant_id = RT_SPEC_PRUNE_BY_WEIGHT) const uint PRUNE_BY_WEIGHT = 0;
 layout(constant_id = RT_SPEC_COUNT_PROGRESS) const uint COUNT_PROGRESS = 0;
 
 layout(std140, binding = RT_BINDING_FRAME) uniform FrameBlock { FrameParams frame; };
-layout(binding = RT_BINDING_SPHERES) uniform samplerBuffer sphereTexels;
-layout(binding = RT_BINDING_TRIANGLES) uniform samplerBuffer triangleTexels;
-layout(binding = RT_BINDING_CYLINDERS) uniform samplerBuffer cylinderTexels;
-layout(binding = RT_BINDING_MATERIALS) uniform samplerBuffer materialTexels;
-layout(binding = RT_BINDING_LIGHTS) uniform samplerBuffer lightTexels;
+layout(binding = RT_BINDING_SPHERES) uniform textureBuffer sphereTexels;
+layout(binding = RT_BINDING_TRIANGLES) uniform textureBuffer triangleTexels;
+layout(binding = RT_BINDING_CYLINDERS) uniform textureBuffer cylinderTexels;
+layout(binding = RT_BINDING_MATERIALS) uniform textureBuffer materialTexels;
+layout(binding = RT_BINDING_LIGHTS) uniform textureBuffer lightTexels;
 layout(std430, binding = RT_BINDING_OUTPUT) writeonly buffer OutputBlock { vec4 pixels[]; };
 layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters counters; };
-layout(binding = RT_BINDING_BVH_NODES) uniform samplerBuffer bvhNodeTexels;
-layout(binding = RT_BINDING_BVH_PRIMS) uniform usamplerBuffer bvhPrimitiveTexels;
-layout(binding = RT_BINDING_NORMALS) uniform samplerBuffer normalTexels;
+layout(binding = RT_BINDING_BVH_NODES) uniform textureBuffer bvhNodeTexels;
+layout(binding = RT_BINDING_BVH_PRIMS) uniform utextureBuffer bvhPrimitiveTexels;
+layout(binding = RT_BINDING_NORMALS) uniform textureBuffer normalTexels;
 layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
 layout(std430, binding = RT_BINDING_PIXEL_LIST) readonly buffer PixelListBlock { uint pixelList[]; };
 layout(push_constant) uniform TileBlock { TileParams tile; };
 
 // Texel k of element i of a scene array (host_device.h, RT_TEXELS_*).
-vec4 texel(samplerBuffer array, uint texelsPerElement, uint i, uint k) {
+vec4 texel(textureBuffer array, uint texelsPerElement, uint i, uint k) {
     return texelFetch(array, int(texelsPerElement * i + k));
 }
-uint texelUint(samplerBuffer array, uint texelsPerElement, uint i, uint k) {
+uint texelUint(textureBuffer array, uint texelsPerElement, uint i, uint k) {
     return floatBitsToUint(texel(array, texelsPerElement, i, k).x);
 }
 
