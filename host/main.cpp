@@ -23,6 +23,7 @@
 
 #include "aov_files.h"
 #include "context.h"
+#include "driver_facts.h"
 #include "error.h"
 #include "gpu_scene.h"
 #include "image.h"
@@ -330,6 +331,10 @@ void runDevices() {
                   << "   driver:  " << d.driver << "\n"
                   << "   vulkan:  " << rt::vk::versionString(d.apiVersion) << "\n"
                   << "   float64: " << (d.hasFloat64 ? "yes" : "no") << "\n"
+                  << "   subgroup: " << d.subgroupSize << " lanes\n"
+                  << "   rayquery: " << (d.hasRayQuery ? "yes (unused: the renderer traces its own BVH)" : "no") << "\n"
+                  << "   memory:  " << (rt::vk::backsMemoryWithFiles(d) ? "in a file (ulimit -f bounds it)" : "on the heap")
+                  << "\n"
                   << "   usable:  " << (d.unsuitableReason.empty() ? "yes" : "no: " + d.unsuitableReason)
                   << (chosen && *chosen == d.index ? " (default)" : "") << "\n";
     }

@@ -69,6 +69,14 @@ std::string statsText(const RenderReport& r) {
     return os.str();
 }
 
+// The device's measured loop limit: a count, "none", or "not measured" when the
+// run needed no flat loop past it (vk/driver_facts.h).
+static nlohmann::ordered_json loopLimitJson(const vk::DeviceInfo& d) {
+    if (!d.maxLoopIterations) return "not measured";
+    if (*d.maxLoopIterations == UINT64_MAX) return "none";
+    return *d.maxLoopIterations;
+}
+
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     const vk::RenderStats& s = r.stats;
     nlohmann::ordered_json j;
@@ -78,6 +86,13 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["height"] = r.height;
     j["region"] = {r.region.x0, r.region.y0, r.region.x1, r.region.y1};
     j["device"] = r.device->name;
+    const vk::DeviceInfo& d = *r.device;
+    j["driver"] = {{"name", d.driverName},
+                   {"info", d.driverInfo},
+                   {"version", vk::driverVersionString(d)},
+                   {"subgroup_size", d.subgroupSize},
+                   {"ray_query", d.hasRayQuery},
+                   {"loop_iteration_limit", loopLimitJson(d)}};
     j["specialization"] = r.specialization;
     j["rays"] = {{"primary", s.primaryRays},
                  {"shadow", s.shadowRays},

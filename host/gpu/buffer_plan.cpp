@@ -102,7 +102,7 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
                        " of them, --accel none) needs up to " + std::to_string(iterations) +
                        " loop iterations per camera ray, but this device stops the loops of an invocation after " +
                        std::to_string(limits.maxLoopIterations) +
-                       " (llvmpipe); use the BVH (--accel bvh or auto), or fewer lights or a smaller max_depth";
+                       "; use the BVH (--accel bvh or auto), or fewer lights or a smaller max_depth";
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
 

@@ -30,13 +30,15 @@ struct DeviceLimits {
     uint64_t maxMemoryAllocationSize = 0;
     uint64_t hostVisibleHeapBytes = 0;  // the largest heap holding a host-visible memory type
     uint64_t maxTexelBufferElements = 0;  // texels per texel-buffer view: the scene arrays' limit
-    // Loop iterations one invocation may run, all its loops together: llvmpipe
-    // (Mesa's gallivm) stops every loop of an invocation, silently, once they
-    // have iterated 65535 times; other devices have no such limit.
+    // Loop iterations one invocation may run, all its loops together, as the
+    // device was measured to run them (vk/driver_facts.h): llvmpipe of Mesa
+    // 22.3 stops every loop of an invocation, silently, once they have
+    // iterated kLlvmpipeLoopIterations times; Mesa 25.0 and GPUs have no limit.
     uint64_t maxLoopIterations = UINT64_MAX;
 };
 
-constexpr uint64_t kLlvmpipeLoopIterations = 65535;  // LP_MAX_TGSI_LOOP_ITERATIONS
+// gallivm's LP_MAX_TGSI_LOOP_ITERATIONS (Mesa 22.3): the limit the device probe tests for.
+constexpr uint64_t kLlvmpipeLoopIterations = 65535;
 
 // Before a device is chosen: no limit lowers the tiles, so the plan's totals
 // bound those of the plan for any device (the host memory preflight uses it).

@@ -41,6 +41,15 @@ std::string lower(std::string s) {
     return s;
 }
 
+bool hasDeviceExtension(VkPhysicalDevice device, const char* name) {
+    uint32_t count = 0;
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> extensions(count);
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, extensions.data());
+    return std::any_of(extensions.begin(), extensions.end(),
+                       [&](const VkExtensionProperties& e) { return std::string(e.extensionName) == name; });
+}
+
 bool isRealGpu(VkPhysicalDeviceType type) {
     return type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU || type == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ||
            type == VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU;
@@ -58,6 +67,20 @@ const char* deviceTypeName(VkPhysicalDeviceType type) {
         case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
         default: return "other";
     }
+}
+
+std::string driverVersionString(const DeviceInfo& d) {
+    const uint32_t v = d.driverVersion;
+    if (d.driverId == VK_DRIVER_ID_NVIDIA_PROPRIETARY)
+        return std::to_string(v >> 22) + "." + std::to_string((v >> 14) & 0xff) + "." +
+               std::to_string((v >> 6) & 0xff) + "." + std::to_string(v & 0x3f);
+    // Mesa's drivers report their own version in driverInfo ("Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"),
+    // and lavapipe's driverVersion is a constant.
+    if (d.driverInfo.rfind("Mesa ", 0) == 0) {
+        const std::string rest = d.driverInfo.substr(5);
+        return rest.substr(0, rest.find_first_not_of("0123456789."));
+    }
+    return std::to_string(v);
 }
 
 std::string versionString(uint32_t v) {
@@ -100,6 +123,15 @@ size_t chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& p
 }
 
 VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger) {
+#if RT_SANITIZE
+    // Sanitizer builds only: keep lavapipe mapped after the loader unloads it,
+    // so LeakSanitizer names it in the stacks of the driver's own leaks (its JIT
+    // leaks a module's allocations when a process compiles some kernels; see
+    // .ci/lsan.supp) instead of "<unknown module>". Here, where every path that
+    // loads the driver passes (render, devices, the tests' own contexts).
+    // No-op where it is absent.
+    dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+#endif
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "raytrace";
     app.apiVersion = VK_API_VERSION_1_1;
@@ -161,6 +193,12 @@ std::vector<DeviceInfo> listDevices(VkInstance instance) {
         d.name = props.properties.deviceName;
         d.type = props.properties.deviceType;
         d.driver = std::string(driver.driverName) + " " + driver.driverInfo;
+        d.driverId = driver.driverID;
+        d.driverName = driver.driverName;
+        d.driverInfo = driver.driverInfo;
+        d.driverVersion = props.properties.driverVersion;
+        d.subgroupSize = subgroup.subgroupSize;
+        d.hasRayQuery = hasDeviceExtension(handles[i], VK_KHR_RAY_QUERY_EXTENSION_NAME);
         d.apiVersion = props.properties.apiVersion;
         d.hasFloat64 = features.shaderFloat64 == VK_TRUE;
         d.hasSubgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
@@ -183,13 +221,6 @@ std::vector<DeviceInfo> listDevices(VkInstance instance) {
 }
 
 Context createContext(const ContextOptions& options, const std::function<void()>& onDeviceChosen) {
-#if RT_SANITIZE
-    // Sanitizer builds only: keep lavapipe mapped after the loader unloads it,
-    // so LeakSanitizer names it in the stacks of the driver's own leaks (its JIT
-    // leaks a module's allocations when a process compiles some kernels; see
-    // .ci/lsan.supp) instead of "<unknown module>". No-op where it is absent.
-    dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
-#endif
     Context ctx;
     ctx.instance = createInstance(options.validation, &ctx.messenger);
     try {

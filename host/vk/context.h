@@ -19,10 +19,21 @@ struct DeviceInfo {
     std::string name;
     VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
     std::string driver;  // driver name and info, e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"
+    VkDriverId driverId = VkDriverId(0);
+    std::string driverName;     // e.g. "llvmpipe"
+    std::string driverInfo;     // e.g. "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"
+    uint32_t driverVersion = 0;  // VkPhysicalDeviceProperties::driverVersion, encoded as the vendor chooses
     uint32_t apiVersion = 0;
     bool hasComputeQueue = false;
     bool hasFloat64 = false;
     bool hasSubgroupArithmetic = false;
+    uint32_t subgroupSize = 0;  // lanes per subgroup: 8 on llvmpipe with AVX2, 16 with AVX-512
+    bool hasRayQuery = false;   // VK_KHR_ray_query (a real GPU's ray-tracing hardware; unused here)
+    // Loop iterations one invocation may run before the device ends its loops
+    // silently (UINT64_MAX: no limit), once loopIterationLimit (driver_facts.h)
+    // has measured them on a created device: a kernel compile (~10 ms on
+    // lavapipe), so only runs that need the fact pay for it.
+    mutable std::optional<uint64_t> maxLoopIterations;
     // Empty when the renderer can use the device, else why not.
     std::string unsuitableReason;
 };
@@ -56,6 +67,10 @@ struct Context {
     bool float64Enabled = false;
     uint32_t timestampValidBits = 0;
 };
+
+// The driver's own version where its encoding is known (Mesa: "25.0.7", read
+// from driverInfo; NVIDIA: its 10.8.8.6-bit driverVersion), else the raw number.
+std::string driverVersionString(const DeviceInfo& device);
 
 VkInstance createInstance(bool validation, VkDebugUtilsMessengerEXT* messenger);
 std::vector<DeviceInfo> listDevices(VkInstance instance);

@@ -9,6 +9,7 @@
 
 #include "buffer.h"
 #include "check.h"
+#include "driver_facts.h"
 #include "embedded_shaders.h"
 #include "kernel.h"
 
@@ -374,7 +375,7 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
     if (counters->truncated != 0)
         throw FailureError(std::to_string(counters->truncated) +
                            " camera rays needed more loop iterations than the device runs in one invocation "
-                           "(llvmpipe stops them after " + std::to_string(kLlvmpipeLoopIterations) +
+                           "(" + ctx.info.name + " stops them after " + std::to_string(loopIterationLimit(ctx)) +
                            "), so the image would be wrong; lower max_depth or set "
                            "render.min_weight");
     stats.readbackSeconds += secondsSince(copyStart);
@@ -451,8 +452,6 @@ DeviceLimits deviceLimits(const Context& ctx) {
     limits.maxTexelBufferElements = ctx.properties.limits.maxTexelBufferElements;
     limits.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
     limits.hostVisibleHeapBytes = largestHostVisibleHeap(ctx.memoryProperties);
-    if (ctx.info.name.find("llvmpipe") != std::string::npos)  // lavapipe names its device after llvmpipe
-        limits.maxLoopIterations = kLlvmpipeLoopIterations;
     return limits;
 }
 
@@ -467,10 +466,12 @@ uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) 
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
     Region region = wholeImageOr(options.region, scene);
     PassShape pass{options.samples * options.samples, !options.pixelList.empty()};
+    DeviceLimits limits = deviceLimits(ctx);
+    // Only a flat loop past the limit the probe tests for needs the device measured.
+    if (flatLoopIterations(scene) > kLlvmpipeLoopIterations) limits.maxLoopIterations = loopIterationLimit(ctx);
     if (pass.listed)
-        return planBuffers(scene, uint32_t(options.pixelList.size()), 1, options.maxTilePixels, deviceLimits(ctx),
-                           pass);
-    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx), pass);
+        return planBuffers(scene, uint32_t(options.pixelList.size()), 1, options.maxTilePixels, limits, pass);
+    return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, limits, pass);
 }
 
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
@@ -480,6 +481,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
         throw std::invalid_argument("render region outside the image");
     const BufferPlan plan = planRender(ctx, scene, options);
     if (plan.problem) throw FailureError(*plan.problem);
+    checkFileSizeLimit(ctx, plan);
     stats.tileRows = plan.tileRows;
     stats.sceneBufferBytes = plan.sceneBytes;
     stats.tileBufferBytes = plan.tileBytes;

@@ -33,8 +33,20 @@ def render(args, file_limit=None, binary=None, cwd=None):
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (file_limit, file_limit))
 
-    return subprocess.run([binary or RAYTRACE, "render", scene(), "--quiet", *args], capture_output=True, text=True,
+    # Tiles of 16 pixels keep every device buffer (256 bytes of pixels; the
+    # showcase's scene arrays are smaller) below the limits these tests set,
+    # which the image files pass: a driver that keeps device memory in files
+    # (lavapipe of Mesa 25) needs each buffer to fit RLIMIT_FSIZE too, and
+    # refuses the render otherwise (test_limit_below_device_memory).
+    return subprocess.run([binary or RAYTRACE, "render", scene(), "--quiet", "--tile-pixels", "16", *args],
+                          capture_output=True, text=True,
                           timeout=300, cwd=cwd, preexec_fn=limit if file_limit is not None else None)
+
+
+def memory_in_a_file():
+    """Whether the device keeps its memory in a file, as `raytrace devices` says."""
+    listing = subprocess.run([RAYTRACE, "devices"], capture_output=True, text=True, timeout=60, check=True).stdout
+    return "memory:  in a file" in listing
 
 
 def plant(path):
@@ -65,12 +77,15 @@ class WriteFailures(unittest.TestCase):
             with self.subTest(format=ext), tempfile.TemporaryDirectory() as out:
                 name = "y." + ext
                 plant(os.path.join(out, name))
-                # 160x90 encodes to more than 1 KiB in every format (even JPEG).
-                done = render(["-o", name, "--width", "160", "--height", "90"], file_limit=1024, cwd=out)
+                # 1920x1080 encodes to more than 192 KiB in every format (the
+                # least, JPEG at quality 100: 275 KiB), and its device memory
+                # (tiles of one 30 KiB row: 136 KiB on Mesa 25) fits.
+                done = render(["-o", name, "--width", "1920", "--height", "1080", "--quality", "100"],
+                              file_limit=192 << 10, cwd=out)
                 self.assertFailedCleanly(done, out, name, "File too large", [name])
 
     def test_sidecars_all_or_none(self):
-        args = ["-o", "y.png", "--width", "64", "--height", "36", "--aov", "normal"]
+        args = ["-o", "y.png", "--width", "1920", "--height", "1080", "--aov", "normal"]
         planted = ["y.png", "y.normal.exr"]
         size = sizes_of(args, planted)
         # Room for the 8-bit colour file, not for the sidecar's three float
@@ -84,19 +99,50 @@ class WriteFailures(unittest.TestCase):
             self.assertFailedCleanly(done, out, "y.normal.exr", "File too large", planted)
 
     def test_stats_file_is_written_atomically(self):
-        args = ["-o", "y.ppm", "--width", "8", "--height", "8", "--stats-json", "stats.json"]
+        # A 16x16 PPM (783 bytes) is smaller than the stats and larger than any device buffer.
+        args = ["-o", "y.ppm", "--width", "16", "--height", "16", "--stats-json", "stats.json"]
         size = sizes_of(args, ["y.ppm", "stats.json"])
         self.assertLess(size["y.ppm"], size["stats.json"])
         with tempfile.TemporaryDirectory() as out:
             plant(os.path.join(out, "stats.json"))
             done = render(args, file_limit=size["y.ppm"] + 1, cwd=out)
             self.assertEqual(done.returncode, 1, done.stderr)
+            if memory_in_a_file():
+                # No limit passes the device memory and not an image smaller
+                # than the stats: refused before rendering, nothing written
+                # (CI runs this test on Mesa 22.3 as well, see .ci/run).
+                self.assertIn("error: the file-size limit (ulimit -f) is", done.stderr)
+                self.assertEqual(os.listdir(out), ["stats.json"])
+                return
             self.assertIn("error: stats.json: File too large\n", done.stderr)
             with open(os.path.join(out, "stats.json"), "rb") as f:
                 self.assertEqual(f.read(), OLD)
             # The image was complete before the stats were written, and stays.
             self.assertEqual(sorted(os.listdir(out)), ["stats.json", "y.ppm"])
             self.assertEqual(os.path.getsize(os.path.join(out, "y.ppm")), size["y.ppm"])
+
+    def test_limit_below_device_memory(self):
+        # A 1 KiB file-size limit: the device memory of any render passes it.
+        # lavapipe of Mesa 25 keeps device memory in a memfd file, whose
+        # ftruncate then fails; the driver maps the memory anyway and the
+        # render died of SIGBUS. It must be a
+        # clear error before anything is allocated; on a driver that mallocs
+        # device memory (Mesa 22.3) the render runs and the image write fails.
+        with tempfile.TemporaryDirectory() as out:
+            plant(os.path.join(out, "y.png"))
+            done = subprocess.run([RAYTRACE, "render", scene(), "--quiet", "-o", "y.png", "--width", "160",
+                                   "--height", "90"], capture_output=True, text=True, timeout=300, cwd=out,
+                                  preexec_fn=lambda: (signal.signal(signal.SIGXFSZ, signal.SIG_IGN),
+                                                      resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))))
+            if memory_in_a_file():
+                self.assertEqual(done.returncode, 1, done.stderr)
+                self.assertRegex(done.stderr, r"error: the file-size limit \(ulimit -f\) is 1024 bytes, but the "
+                                 r"render needs \d+ bytes of device memory, which its driver \(llvmpipe")
+                self.assertEqual(sorted(os.listdir(out)), ["y.png"])
+                with open(os.path.join(out, "y.png"), "rb") as f:
+                    self.assertEqual(f.read(), OLD)
+            else:
+                self.assertFailedCleanly(done, out, "y.png", "File too large", ["y.png"])
 
     def test_full_disk_reports_no_space(self):
         with tempfile.TemporaryDirectory() as mnt:

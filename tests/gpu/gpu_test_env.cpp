@@ -6,7 +6,6 @@
 #include <memory>
 #include <string>
 
-#include <dlfcn.h>
 
 #include <gtest/gtest.h>
 
@@ -26,12 +25,6 @@ struct SharedContext {
     std::map<const uint32_t*, vk::Kernel> queryKernels;
     size_t queryKernelCompilations = 0;
     SharedContext() {
-#if RT_SANITIZE
-        // Keep lavapipe mapped after the loader unloads it, so LeakSanitizer
-        // can name it in the stacks of the driver's own leaks (.ci/lsan.supp);
-        // no-op where the library is absent.
-        dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
-#endif
         const char* device = std::getenv("RAYTRACE_DEVICE");
         const char* validation = std::getenv("RAYTRACE_VALIDATION");
         ctx = vk::createContext({device ? device : "", validation && std::string(validation) == "1"});

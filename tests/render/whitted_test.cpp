@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_scene.h"
+#include "driver_facts.h"
 #include "gpu_test_env.h"
 #include "image.h"
 #include "renderer.h"
@@ -140,8 +141,9 @@ TEST(RayTree, DeepBranchingTreeIsRefusedUnlessBoundedByWeight) {
 TEST(RayTree, TreeTooBigForTheDevicesLoopLimitIsAnErrorNotAWrongImage) {
     // Twenty overlapping spheres that reflect and transmit half each, depth 12:
     // thousands of nodes per camera ray. llvmpipe cuts an invocation's loops
-    // short after 65535 iterations; the kernel detects it and the render fails
-    // rather than returning the truncated trees. Other devices render it.
+    // short after 65535 iterations on Mesa 22.3 (the device probe measures it);
+    // the kernel detects it and the render fails rather than returning the
+    // truncated trees. Devices without the limit render it.
     std::string objects;
     for (int z = 0; z < 20; ++z)
         objects += R"(, {"type": "sphere", "center": [)" + std::to_string(0.1 * (z % 3)) + ", " +
@@ -153,7 +155,7 @@ TEST(RayTree, TreeTooBigForTheDevicesLoopLimitIsAnErrorNotAWrongImage) {
       "materials": {"bush": {"kd": [0.1, 0.1, 0.1], "reflectivity": 0.5, "transparency": 0.5, "ior": 1.3}},
       "objects": [{"type": "sphere", "center": [0, 0, 40], "radius": 1, "material": "bush"})" +
                             objects + "]}");
-    if (gpuContext().info.name.find("llvmpipe") == std::string::npos) {
+    if (vk::loopIterationLimit(gpuContext()) == UINT64_MAX) {
         EXPECT_NO_THROW(renderScene(scene));
         return;
     }
