@@ -28,13 +28,14 @@ add_executable(test_gpu
   gpu/layout_test.cpp
   gpu/query_kernel_test.cpp)
 target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
-gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
+# Label "device": the tests CI runs on the second driver too (.ci/run).
+gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60 PROPERTIES LABELS device)
 
 # Whole renders checked against colours computed from the geometry.
 add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp render/antialias_test.cpp)
 target_link_libraries(test_render PRIVATE rt_gpu_test_env rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_render PRIVATE RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60 PROPERTIES LABELS device)
 
 # The POV-Ray exporter, checked against an independent Python model of the
 # shading equations (standard library only).

@@ -10,10 +10,13 @@
 # - Enables bookworm-backports if no apt source names it; backports' default
 #   priority (100) means nothing else is ever taken from it unasked.
 # - Pins mesa-vulkan-drivers to 25.0.* so that upgrades stay in the series.
+# RAYTRACE_ETC (default /etc) is where os-release and apt's folders are read
+# and written: the tests point it at a scratch tree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 series=25.0
+etc=${RAYTRACE_ETC:-/etc}
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
 apt_get() { "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get -q "$@"; }
@@ -25,19 +28,19 @@ keep_debian() {
 }
 
 [ "${RAYTRACE_DEBIAN_MESA:-0}" = 1 ] && keep_debian "RAYTRACE_DEBIAN_MESA=1"
-codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
+codename=$(. "$etc/os-release" && echo "${VERSION_CODENAME:-}")
 [ "$codename" = bookworm ] || keep_debian "not Debian 12 (bookworm) but '${codename:-unknown}'"
 case "$(installed)" in "$series".*) exit 0 ;; esac
 
-if ! grep -rqs -- "bookworm-backports" /etc/apt/sources.list /etc/apt/sources.list.d/; then
-  echo "install_mesa: enabling bookworm-backports (/etc/apt/sources.list.d/bookworm-backports.sources)"
+if ! grep -rqs -- "bookworm-backports" "$etc/apt/sources.list" "$etc/apt/sources.list.d/"; then
+  echo "install_mesa: enabling bookworm-backports ($etc/apt/sources.list.d/bookworm-backports.sources)"
   printf '%s\n' "Types: deb" "URIs: http://deb.debian.org/debian" "Suites: bookworm-backports" "Components: main" \
     "Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg" |
-    "${as_root[@]}" tee /etc/apt/sources.list.d/bookworm-backports.sources >/dev/null
+    "${as_root[@]}" tee "$etc/apt/sources.list.d/bookworm-backports.sources" >/dev/null
 fi
 printf '%s\n' "# tools/install_mesa.sh (raytrace): lavapipe stays in the Mesa $series series." \
   "Package: mesa-vulkan-drivers" "Pin: version $series.*" "Pin-Priority: 990" |
-  "${as_root[@]}" tee /etc/apt/preferences.d/raytrace-mesa >/dev/null
+  "${as_root[@]}" tee "$etc/apt/preferences.d/raytrace-mesa" >/dev/null
 apt_get update
 
 version=$(apt-cache madison mesa-vulkan-drivers | awk -v s="$series." 'index($3, s) == 1 && $0 ~ /backports/ { print $3; exit }')

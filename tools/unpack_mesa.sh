@@ -14,7 +14,8 @@ if [ -z "$version" ]; then
 fi
 if [ ! -f "$dir/version" ] || [ "$(cat "$dir/version")" != "$version" ]; then
   rm -rf "$dir/root" "$dir"/*.deb
-  (cd "$dir" && apt-get download -q "mesa-vulkan-drivers=$version" >/dev/null 2>&1)
+  # apt-get download as root warns that its sandbox user cannot write here; harmless.
+  (cd "$dir" && apt-get download -qq "mesa-vulkan-drivers=$version" 2>&1 | grep -v "unsandboxed" >&2 || true)
   dpkg-deb -x "$dir"/mesa-vulkan-drivers_*.deb "$dir/root"
   echo "$version" >"$dir/version"
 fi

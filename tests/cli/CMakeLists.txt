@@ -35,7 +35,7 @@ target_compile_definitions(test_cli PRIVATE
   RT_OIIOTOOL="${RT_TOOL_OIIOTOOL}"
   RT_GNU_PARALLEL="${RT_TOOL_PARALLEL}")
 add_dependencies(test_cli raytrace)
-gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS device)
 
 # The installed binary, run from another directory.
 add_test(NAME cli_install

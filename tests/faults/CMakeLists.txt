@@ -24,7 +24,12 @@ foreach(name write_failures image_module)
             "${PROJECT_SOURCE_DIR}/scenes" ${name})
   set_tests_properties(faults.${name} PROPERTIES TIMEOUT 600)
 endforeach()
+set_tests_properties(faults.write_failures PROPERTIES LABELS device)
 
 # The CI scripts' package installs, as root and as a sudo user, with fake apt-get and sudo.
 add_test(NAME faults.install_packages
   COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_install_packages.py" "${PROJECT_SOURCE_DIR}")
+
+# The current lavapipe from bookworm-backports (tools/install_mesa.sh), with fake apt tools and a scratch /etc.
+add_test(NAME faults.install_mesa
+  COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_install_mesa.py" "${PROJECT_SOURCE_DIR}")
