@@ -8,18 +8,20 @@ add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buf
 target_include_directories(rt_gpu PUBLIC gpu)
 target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
-# Temporary files a signal handler can unlink; the image writer registers its own.
-add_library(rt_temp_files STATIC cli/temp_files.cpp)
-target_include_directories(rt_temp_files PUBLIC cli)
-target_link_libraries(rt_temp_files PRIVATE rt_warnings)
+# Files and temporaries, the lowest room that writes: the all-or-none writer
+# and the table of temporaries a signal handler can unlink. Image files, the
+# stats JSON and the command line all stand on it.
+add_library(rt_io STATIC io/atomic_write.cpp io/file_extension.cpp io/temp_files.cpp)
+target_include_directories(rt_io PUBLIC io)
+target_link_libraries(rt_io PUBLIC rt_error PRIVATE rt_warnings)
 
-# Image files without OpenImageIO: channels, sRGB, PNG through libpng, the
-# checked all-or-none writer and the loader of the encoder module below.
-add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_write.cpp image/encode_png.cpp
+# Image files without OpenImageIO: channels, sRGB, PNG through libpng and the
+# loader of the encoder module below; the bytes are written through rt_io.
+add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/encode_png.cpp
                      image/source_date.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PUBLIC rt_temp_files rt_error PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_io rt_error PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
 
 # The encoder for every other format, the only code linked to OpenImageIO: a
 # module loaded with dlopen when a render writes such a file, so that nothing
@@ -39,12 +41,12 @@ target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVA
 add_library(rt_cli STATIC cli/render_report.cpp cli/progress.cpp cli/render_window.cpp cli/scene_info.cpp
                    cli/preflight.cpp)
 target_include_directories(rt_cli PUBLIC cli)
-target_link_libraries(rt_cli PUBLIC rt_vk rt_scene PRIVATE nlohmann_json::nlohmann_json rt_warnings)
+target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE nlohmann_json::nlohmann_json rt_warnings)
 
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
 add_executable(raytrace main.cpp)
 target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
+target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene rt_io CLI11::CLI11 rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 # Anything that builds or tests the binary gets the module it loads.
 add_dependencies(raytrace raytrace_image_module)

@@ -33,7 +33,7 @@ std::string statsText(const RenderReport& report);
 // The image's description metadata: scene, window, device and render time
 // (left out when nullopt, so that the metadata is reproducible).
 std::string imageDescription(const RenderReport& report, std::optional<double> renderSeconds);
-// Replaces the file atomically like the images; throws ImageError "PATH: reason".
+// Replaces the file atomically like the images; throws FileError "PATH: <strerror text>".
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
 
 }  // namespace rt

@@ -1,5 +1,7 @@
 #include "aov_files.h"
 
+#include "file_extension.h"
+
 namespace rt {
 namespace {
 

@@ -6,6 +6,8 @@
 
 #include <png.h>
 
+#include "file_extension.h"
+
 namespace rt {
 namespace {
 

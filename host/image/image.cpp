@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cctype>
 #include <cmath>
 #include <system_error>
 
@@ -11,14 +10,10 @@
 
 #include "atomic_write.h"
 #include "encode_png.h"
+#include "file_extension.h"
 #include "image_module.h"
 
 namespace rt {
-std::string lowerExtension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 uint8_t encodeSrgb8(float linear) {
     if (!(linear > 0.0f)) return 0;  // also NaN

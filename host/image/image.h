@@ -62,9 +62,6 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage);
 
-// ".png" for "out.PNG": formats are chosen by extension, in any case.
-std::string lowerExtension(const std::filesystem::path& path);
-
 // The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
 // linear float for exr/hdr.
 bool isSupportedOutputExtension(const std::filesystem::path& path);
@@ -80,8 +77,8 @@ struct ImageModule;
 // Encodes every file in memory (PNG with libpng, the rest with the image
 // writer module, which may be null when every file is a PNG), then writes
 // them all or none (writeFilesAtomically): each target is either its old file
-// or the whole new image. Throws ImageError "PATH: reason", where an I/O
-// failure's reason is strerror's text.
+// or the whole new image. Throws ImageError "PATH: reason" when a file cannot
+// be encoded, FileError "PATH: <strerror text>" when it cannot be written.
 void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module);
 
 }  // namespace rt

@@ -85,7 +85,7 @@ TEST(AtomicWrite, FileTooLargeKeepsTheOldFileAndNamesThePath) {
         std::string message = "no error";
         try {
             rt::writeFilesAtomically({{target, std::vector<uint8_t>(4096, 7)}});
-        } catch (const rt::ImageError& e) {
+        } catch (const rt::FileError& e) {
             message = e.what();
         }
         ssize_t written = ::write(pipeFds[1], message.data(), message.size());
@@ -117,7 +117,7 @@ TEST(AtomicWrite, FailedLaterRenameRestoresEarlierFiles) {
         rt::writeFilesAtomically({{existing, bytesOf("new colour")}, {fresh, bytesOf("new normal")},
                                   {blocked, bytesOf("new depth")}});
         FAIL() << "the rename over a directory succeeded";
-    } catch (const rt::ImageError& e) {
+    } catch (const rt::FileError& e) {
         EXPECT_EQ(std::string(e.what()), blocked.string() + ": Is a directory");
     }
     EXPECT_EQ(readFile(existing), "old colour");

@@ -3,7 +3,7 @@
 # refusal, a missing driver, Ctrl-C and the other stop signals.
 add_executable(test_faults preflight_test.cpp buffer_plan_test.cpp mapped_range_test.cpp temp_files_test.cpp
                            vulkan_error_test.cpp)
-target_link_libraries(test_faults PRIVATE rt_cli rt_temp_files GTest::gtest_main rt_warnings)
+target_link_libraries(test_faults PRIVATE rt_cli rt_io GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_faults)
 
 foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt stop_signals aov_tiles_within_range

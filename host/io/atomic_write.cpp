@@ -1,7 +1,5 @@
 #include "atomic_write.h"
 
-#include "temp_files.h"
-
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -10,14 +8,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "image.h"
+#include "file_extension.h"
 #include "temp_files.h"
 
 namespace rt {
 namespace {
 
 [[noreturn]] void throwErrno(const std::filesystem::path& path, int error) {
-    throw ImageError(path.string() + ": " + std::strerror(error));
+    throw FileError(path.string() + ": " + std::strerror(error));
 }
 
 // write() until done: a short write is not an error, the next call reports it.

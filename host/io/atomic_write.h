@@ -1,7 +1,7 @@
 // Files replaced all or none, with every system call checked: the bytes go to
 // a temporary beside each target with write(), fsync() and close() checked,
 // and only then are the temporaries renamed over the targets. A failure ends
-// in ImageError "PATH: <strerror text>" (PATH as the caller gave it), every
+// in FileError "PATH: <strerror text>" (PATH as the caller gave it), every
 // target as it was and no temporary left.
 #pragma once
 
@@ -9,14 +9,22 @@
 #include <filesystem>
 #include <vector>
 
+#include "error.h"
+
 namespace rt {
+
+// A file that cannot be written: "PATH: <strerror text>".
+class FileError : public FailureError {
+public:
+    using FailureError::FailureError;
+};
 
 struct FileBytes {
     std::filesystem::path path;
     std::vector<uint8_t> bytes;
 };
 
-// The temporary that `path` is staged in: ".STEM.<tag><pid>.EXT" in the same
+// The temporary that `path` is staged in: ".STEM.<tag><pid>.ext" in the same
 // directory (so the rename stays within one filesystem, and a glob for the
 // extension still finds it when cleaning up by hand).
 std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag);
