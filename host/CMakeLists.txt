@@ -38,15 +38,15 @@ add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp
 target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVATE rt_shaders rt_warnings)
 
-add_library(rt_cli STATIC cli/render_report.cpp cli/progress.cpp cli/render_window.cpp cli/scene_info.cpp
-                   cli/preflight.cpp)
-target_include_directories(rt_cli PUBLIC cli)
-target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE nlohmann_json::nlohmann_json rt_warnings)
-
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
+add_library(rt_cli STATIC cli/cli_options.cpp cli/render_report.cpp cli/progress.cpp cli/render_window.cpp
+                   cli/scene_info.cpp cli/preflight.cpp)
+target_include_directories(rt_cli PUBLIC cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json rt_warnings)
+
 add_executable(raytrace main.cpp)
 target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene rt_io CLI11::CLI11 rt_warnings)
+target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene rt_io rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 # Anything that builds or tests the binary gets the module it loads.
 add_dependencies(raytrace raytrace_image_module)

@@ -4,10 +4,8 @@
 // starts (usage, scene, output path), 1 for failures during or after rendering
 // (device, memory, write), 128 + the signal when stopped by SIGHUP (129),
 // SIGINT (130) or SIGTERM (143).
-#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <cstdio>
@@ -19,9 +17,8 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-
 #include "aov_files.h"
+#include "cli_options.h"
 #include "context.h"
 #include "error.h"
 #include "gpu_scene.h"
@@ -87,26 +84,6 @@ int fail(int code, const std::string& message) {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct RenderArgs {
-    std::string scene;
-    std::string output;
-    std::optional<int> width, height, maxDepth, samples;
-    std::optional<float> aaThreshold;
-    std::string device;
-    std::optional<std::string> triangle, sphere, cylinder, offset, precision;
-    std::optional<float> epsilon;
-    int quality = 95;
-    uint32_t tilePixels = 0;  // 0 = the renderer's default
-    bool exrHalf = false;
-    bool quiet = false;
-    bool stats = false;
-    std::string statsJson;
-    std::string accel = "auto";
-    bool noSpecialize = false;
-    std::vector<std::string> aovs;
-    std::string region, tile;
-};
-
 // The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
 std::string devicePreference(const std::string& flag) {
     if (!flag.empty()) return flag;
@@ -123,7 +100,7 @@ bool validationRequested() {
 std::string sceneName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // Command-line values override the scene's after the scene itself validated.
-void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
+void applyOverrides(const rt::RenderArgs& a, rt::Scene& scene) {
     if (a.width) scene.render.width = *a.width;
     if (a.height) scene.render.height = *a.height;
     if (a.maxDepth) scene.render.maxDepth = *a.maxDepth;
@@ -140,13 +117,13 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
 // The render command's steps, in the order runRender takes them.
 
 // Every file the render will write must be writable before any work starts.
-void checkOutputs(const RenderArgs& a, const rt::AovSelection& aovs) {
+void checkOutputs(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     rt::checkOutputPath(a.output);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs)) rt::checkOutputPath(sidecar);
 }
 
 // The scene file, validated, with the command line's overrides applied.
-rt::Scene loadScene(const RenderArgs& a) {
+rt::Scene loadScene(const rt::RenderArgs& a) {
     rt::LoadedScene loaded = rt::loadSceneFile(a.scene);
     for (const std::string& w : loaded.warnings)
         if (!a.quiet) std::cerr << "warning: " << w << "\n";
@@ -159,7 +136,7 @@ rt::Scene loadScene(const RenderArgs& a) {
 }
 
 // The window to render: --region, --tile or the whole image.
-rt::vk::Region renderWindow(const RenderArgs& a, const rt::Scene& scene) {
+rt::vk::Region renderWindow(const rt::RenderArgs& a, const rt::Scene& scene) {
     uint32_t width = uint32_t(scene.render.width), height = uint32_t(scene.render.height);
     if (!a.region.empty()) return rt::parseRegion(a.region, width, height);
     if (!a.tile.empty()) return rt::parseTile(a.tile, width, height);
@@ -167,7 +144,7 @@ rt::vk::Region renderWindow(const RenderArgs& a, const rt::Scene& scene) {
 }
 
 // Scene -> GPU arrays and specialization constants, as the flags ask.
-rt::GpuScene packForGpu(const RenderArgs& a, const rt::Scene& scene, bool writeAovs) {
+rt::GpuScene packForGpu(const rt::RenderArgs& a, const rt::Scene& scene, bool writeAovs) {
     rt::PackOptions options;
     options.countRays = a.stats || !a.statsJson.empty();
     options.accel = a.accel == "bvh" ? rt::Accel::Bvh : a.accel == "none" ? rt::Accel::None : rt::Accel::Auto;
@@ -177,7 +154,7 @@ rt::GpuScene packForGpu(const RenderArgs& a, const rt::Scene& scene, bool writeA
 }
 
 // Host memory before any device exists: no device's limits can make the plan bigger.
-void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, const rt::vk::Region& window,
+void preflightHostMemory(const rt::RenderArgs& a, const rt::GpuScene& gpuScene, const rt::vk::Region& window,
                          bool writeAovs) {
     rt::BufferPlan unlimited =
         rt::planBuffers(gpuScene, window.width(), window.height(), a.tilePixels, rt::kUnlimitedDevice);
@@ -188,7 +165,7 @@ void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, cons
 // OpenImageIO's encoder module, when a file needs it, loading while the
 // device renders. Only now: dlopen holds the dynamic linker's lock, so loading
 // it earlier would hold up the Vulkan driver's own load.
-std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const rt::AovSelection& aovs) {
+std::future<rt::ImageModule> loadImageModuleIfNeeded(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
     outputs.push_back(a.output);
     return rt::needsImageModule(outputs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
@@ -197,7 +174,7 @@ std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const 
 // The render on the device, feeding the progress display. The plan is checked
 // against this device's limits first: what it cannot hold is refused before
 // anything renders.
-rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
+rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
                          const rt::vk::Region& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
                          rt::AovImages& aovImages) {
     rt::Progress progress = rt::startProgress(a.quiet);
@@ -219,7 +196,7 @@ rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const 
 }
 
 // The image and its AOV files, all or none.
-void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
+void writeOutputs(const rt::RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
                   const rt::AovSelection& aovs, const std::string& description, const std::string& dateTime,
                   std::future<rt::ImageModule>& imageModule) {
     rt::WriteOptions options;
@@ -235,7 +212,7 @@ void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImag
 }
 
 // The summary line, --stats and --stats-json.
-void reportRender(const RenderArgs& a, const rt::RenderReport& report) {
+void reportRender(const rt::RenderArgs& a, const rt::RenderReport& report) {
     if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
     if (a.stats) std::cout << rt::statsText(report);
     if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
@@ -247,7 +224,7 @@ void checkValidationMessages() {
     if (count > 0) throw rt::FailureError("Vulkan validation reported " + std::to_string(count) + " message(s)");
 }
 
-void runRender(const RenderArgs& a) {
+void runRender(const rt::RenderArgs& a) {
     const auto start = Clock::now();
     // Installed first, so a signal during loading or device start-up also ends
     // cleanly at the first tile instead of killing the process.
@@ -336,100 +313,23 @@ void runDevices() {
     if (devices.empty()) std::cout << "no Vulkan devices found\n";
 }
 
+// The command the line names, run.
+void runCommand(const rt::CommandLine& line) {
+    switch (line.command) {
+        case rt::Command::Render: return runRender(line.render);
+        case rt::Command::Validate: return runSceneCommand(line.sceneFile, false);
+        case rt::Command::Info: return runSceneCommand(line.sceneFile, true);
+        case rt::Command::Devices: return runDevices();
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    // A fixed name, so help (and the man page made from it) does not show the build path.
-    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)",
-                 "raytrace"};
-    app.set_version_flag("--version", rt::kVersionText);
-    app.require_subcommand(1, 1);
-
-    RenderArgs r;
-    CLI::App* render = app.add_subcommand("render", "Render a scene file to an image");
-    render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
-    render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
-        ->required();
-    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")
-        ->check(CLI::Range(1, rt::kMaxImageSide));
-    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")
-        ->check(CLI::Range(1, rt::kMaxImageSide));
-    render->add_option("--max-depth", r.maxDepth,
-                       "Depth of the ray tree below the camera ray (reflected and refracted rays)")
-        ->check(CLI::Range(0, rt::kMaxReflectionDepth));
-    render->add_option("--samples", r.samples,
-                       "Anti-aliasing: each pixel the mean of N x N camera rays (1-" + std::to_string(rt::kMaxSamples) + ")")
-        ->check(CLI::Range(1, rt::kMaxSamples));
-    render->add_option("--aa-threshold", r.aaThreshold,
-                       "Adaptive anti-aliasing: N x N rays only where a pixel differs from a neighbour by more "
-                       "than T in a channel (needs --samples > 1)")
-        ->check(CLI::NonNegativeNumber);
-    render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
-    render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
-    render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));
-    render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(rt::cylinderMethodNames()));
-    render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(rt::offsetMethodNames()));
-    render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
-        ->check(CLI::Validator(
-            [](const std::string& text) {
-                float value = 0.0f;
-                return CLI::detail::lexical_cast(text, value) && value > 0.0f && std::isfinite(value)
-                           ? std::string()
-                           : "expected a number > 0, found " + text;
-            },
-            "> 0", "positive"));
-    render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
-    render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
-    render->add_option("--tile-pixels", r.tilePixels,
-                       "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
-                           "); smaller tiles react to Ctrl-C sooner")
-        ->check(CLI::Range(1u, rt::kMaxPixels));
-    render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
-    render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
-                                           std::to_string(rt::kBvhCrossoverPrimitives) +
-                                           " primitives), none (test every primitive), bvh")
-        ->check(CLI::IsMember({"auto", "none", "bvh"}));
-    render->add_flag("--no-specialize", r.noSpecialize,
-                     "Use the general kernel (counts and depth read at run time) instead of one specialized to the scene");
-    render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
-    render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
-    render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");
-    render->add_option("--aov", r.aovs, "Extra float32 passes: depth,normal,albedo (EXR channels, else NAME.<aov>.exr)")
-        ->delimiter(',')
-        ->check(CLI::IsMember(rt::aovNames()));
-    CLI::Option* region = render->add_option("--region", r.region, "Render only pixels x0,y0,x1,y1 (x1, y1 exclusive)");
-    render->add_option("--tile", r.tile, "Render band i of n horizontal bands, i/n with i from 0 (top)")
-        ->excludes(region);
-
-    app.add_subcommand("devices", "List Vulkan devices and whether the renderer can use them");
-    std::string sceneFile;
-    CLI::App* validate = app.add_subcommand("validate", "Check a scene file without rendering (exit 0 and \"ok\", or 2)");
-    validate->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
-    CLI::App* info = app.add_subcommand("info", "Print a scene's primitive, light and material counts and bounds");
-    info->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
-
     try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        // CLI11 reports a misspelt command as a missing one; name it instead.
-        const std::vector<std::string> commands{"render", "validate", "info", "devices"};
-        if (argc > 1 && argv[1][0] != '-' &&
-            std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
-            return fail(kExitUsage, std::string("unknown command \"") + argv[1] +
-                                        "\"; expected render, validate, info or devices (see raytrace --help)");
-        return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
-    }
-    try {
-        if (render->parsed()) runRender(r);
-        else if (validate->parsed()) runSceneCommand(sceneFile, false);
-        else if (info->parsed()) runSceneCommand(sceneFile, true);
-        else runDevices();
+        const rt::CommandLine line = rt::parseCommandLine(argc, argv);
+        if (line.printedExitCode) return *line.printedExitCode;
+        runCommand(line);
         return kExitOk;
     } catch (const rt::Error& e) {
         return fail(exitCodeOf(e), e.kind() == rt::ErrorKind::Cancelled ? "interrupted; no image written" : e.what());

@@ -1,0 +1,144 @@
+#include "cli_options.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include <CLI/CLI.hpp>
+
+#include "aov_files.h"
+#include "buffer_plan.h"
+#include "error.h"
+#include "gpu_scene.h"
+#include "image.h"
+#include "methods.h"
+#include "scene.h"
+#include "version.h"
+
+namespace rt {
+namespace {
+
+struct Subcommand {
+    Command command;
+    const char* name;
+    const char* description;
+};
+
+// Every subcommand, in the order help lists them.
+constexpr Subcommand kSubcommands[] = {
+    {Command::Render, "render", "Render a scene file to an image"},
+    {Command::Validate, "validate", "Check a scene file without rendering (exit 0 and \"ok\", or 2)"},
+    {Command::Info, "info", "Print a scene's primitive, light and material counts and bounds"},
+    {Command::Devices, "devices", "List Vulkan devices and whether the renderer can use them"},
+};
+
+// "render, validate, info or devices".
+std::string subcommandList() {
+    std::string list;
+    for (size_t i = 0; i < std::size(kSubcommands); ++i) {
+        if (i > 0) list += i + 1 == std::size(kSubcommands) ? " or " : ", ";
+        list += kSubcommands[i].name;
+    }
+    return list;
+}
+
+bool isSubcommand(const std::string& word) {
+    return std::any_of(std::begin(kSubcommands), std::end(kSubcommands),
+                       [&](const Subcommand& s) { return word == s.name; });
+}
+
+void addRenderOptions(CLI::App* render, RenderArgs& r) {
+    render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
+    render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
+        ->required();
+    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")
+        ->check(CLI::Range(1, kMaxImageSide));
+    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")
+        ->check(CLI::Range(1, kMaxImageSide));
+    render->add_option("--max-depth", r.maxDepth,
+                       "Depth of the ray tree below the camera ray (reflected and refracted rays)")
+        ->check(CLI::Range(0, kMaxReflectionDepth));
+    render->add_option("--samples", r.samples,
+                       "Anti-aliasing: each pixel the mean of N x N camera rays (1-" + std::to_string(kMaxSamples) + ")")
+        ->check(CLI::Range(1, kMaxSamples));
+    render->add_option("--aa-threshold", r.aaThreshold,
+                       "Adaptive anti-aliasing: N x N rays only where a pixel differs from a neighbour by more "
+                       "than T in a channel (needs --samples > 1)")
+        ->check(CLI::NonNegativeNumber);
+    render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
+    render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(triangleMethodNames()));
+    render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(sphereMethodNames()));
+    render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(cylinderMethodNames()));
+    render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(offsetMethodNames()));
+    render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+                float value = 0.0f;
+                return CLI::detail::lexical_cast(text, value) && value > 0.0f && std::isfinite(value)
+                           ? std::string()
+                           : "expected a number > 0, found " + text;
+            },
+            "> 0", "positive"));
+    render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(precisionNames()));
+    r.quality = WriteOptions{}.jpegQuality;
+    render->add_option("--quality", r.quality, "JPEG quality (default " + std::to_string(r.quality) + ")")
+        ->check(CLI::Range(1, 100));
+    render->add_option("--tile-pixels", r.tilePixels,
+                       "Most pixels per dispatch (whole rows; default " + std::to_string(kDefaultTilePixels) +
+                           "); smaller tiles react to Ctrl-C sooner")
+        ->check(CLI::Range(1u, kMaxPixels));
+    render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
+    render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
+                                           std::to_string(kBvhCrossoverPrimitives) +
+                                           " primitives), none (test every primitive), bvh")
+        ->check(CLI::IsMember({"auto", "none", "bvh"}));
+    render->add_flag("--no-specialize", r.noSpecialize,
+                     "Use the general kernel (counts and depth read at run time) instead of one specialized to the scene");
+    render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
+    render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
+    render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");
+    render->add_option("--aov", r.aovs, "Extra float32 passes: depth,normal,albedo (EXR channels, else NAME.<aov>.exr)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(aovNames()));
+    CLI::Option* region = render->add_option("--region", r.region, "Render only pixels x0,y0,x1,y1 (x1, y1 exclusive)");
+    render->add_option("--tile", r.tile, "Render band i of n horizontal bands, i/n with i from 0 (top)")
+        ->excludes(region);
+}
+
+}  // namespace
+
+CommandLine parseCommandLine(int argc, char** argv) {
+    // A fixed name, so help (and the man page made from it) does not show the build path.
+    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)",
+                 "raytrace"};
+    app.set_version_flag("--version", kVersionText);
+    app.require_subcommand(1, 1);
+
+    CommandLine line;
+    std::vector<std::pair<Command, CLI::App*>> parsers;
+    for (const Subcommand& s : kSubcommands) {
+        CLI::App* sub = app.add_subcommand(s.name, s.description);
+        parsers.emplace_back(s.command, sub);
+        if (s.command == Command::Render) addRenderOptions(sub, line.render);
+        if (s.command == Command::Validate || s.command == Command::Info)
+            sub->add_option("scene", line.sceneFile, "Scene file; - reads standard input")->required();
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {  // --help, --help-all, --version
+        line.printedExitCode = app.exit(e);
+        return line;
+    } catch (const CLI::ParseError& e) {
+        // CLI11 reports a misspelt command as a missing one; name it instead.
+        if (argc > 1 && argv[1][0] != '-' && !isSubcommand(argv[1]))
+            throw InputError(std::string("unknown command \"") + argv[1] + "\"; expected " + subcommandList() +
+                             " (see raytrace --help)");
+        throw InputError(std::string(e.what()) + " (see raytrace --help)");
+    }
+    for (const auto& [command, parser] : parsers)
+        if (parser->parsed()) line.command = command;
+    return line;
+}
+
+}  // namespace rt

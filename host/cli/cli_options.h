@@ -1,0 +1,47 @@
+// The command line's table: the subcommands, each named once, and the render
+// command's options, as CLI11 parses them. main runs what parseCommandLine
+// returns.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rt {
+
+// The render command's options; an empty optional leaves the scene's value.
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    std::optional<int> width, height, maxDepth, samples;
+    std::optional<float> aaThreshold;
+    std::string device;
+    std::optional<std::string> triangle, sphere, cylinder, offset, precision;
+    std::optional<float> epsilon;
+    int quality;              // JPEG quality; defaults to WriteOptions' (image.h)
+    uint32_t tilePixels = 0;  // 0 = the renderer's default
+    bool exrHalf = false;
+    bool quiet = false;
+    bool stats = false;
+    std::string statsJson;
+    std::string accel = "auto";
+    bool noSpecialize = false;
+    std::vector<std::string> aovs;
+    std::string region, tile;
+};
+
+enum class Command { Render, Validate, Info, Devices };
+
+struct CommandLine {
+    Command command = Command::Devices;
+    RenderArgs render;      // Command::Render
+    std::string sceneFile;  // Command::Validate and Command::Info
+    // --help or --version: the text is printed, exit with this code.
+    std::optional<int> printedExitCode;
+};
+
+// Throws InputError "<what is wrong> (see raytrace --help)" for a usage error.
+CommandLine parseCommandLine(int argc, char** argv);
+
+}  // namespace rt
