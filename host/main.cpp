@@ -136,11 +136,11 @@ rt::Scene loadScene(const rt::RenderArgs& a) {
 }
 
 // The window to render: --region, --tile or the whole image.
-rt::vk::Region renderWindow(const rt::RenderArgs& a, const rt::Scene& scene) {
+rt::PixelRect renderWindow(const rt::RenderArgs& a, const rt::Scene& scene) {
     uint32_t width = uint32_t(scene.render.width), height = uint32_t(scene.render.height);
     if (!a.region.empty()) return rt::parseRegion(a.region, width, height);
     if (!a.tile.empty()) return rt::parseTile(a.tile, width, height);
-    return rt::vk::Region{0, 0, width, height};
+    return rt::PixelRect{0, 0, width, height};
 }
 
 // Scene -> GPU arrays and specialization constants, as the flags ask.
@@ -154,7 +154,7 @@ rt::GpuScene packForGpu(const rt::RenderArgs& a, const rt::Scene& scene, bool wr
 }
 
 // Host memory before any device exists: no device's limits can make the plan bigger.
-void preflightHostMemory(const rt::RenderArgs& a, const rt::GpuScene& gpuScene, const rt::vk::Region& window,
+void preflightHostMemory(const rt::RenderArgs& a, const rt::GpuScene& gpuScene, const rt::PixelRect& window,
                          bool writeAovs) {
     rt::BufferPlan unlimited =
         rt::planBuffers(gpuScene, window.width(), window.height(), a.tilePixels, rt::kUnlimitedDevice);
@@ -171,11 +171,11 @@ std::future<rt::ImageModule> loadImageModuleIfNeeded(const rt::RenderArgs& a, co
     return rt::needsImageModule(outputs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
 }
 
-// The render on the device, feeding the progress display. The plan is checked
-// against this device's limits first: what it cannot hold is refused before
-// anything renders.
+// The render on the device, feeding the progress display. Its passes' plans
+// are checked against this device's limits first: what it cannot hold is
+// refused (exit 2) before anything renders.
 rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
-                         const rt::vk::Region& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
+                         const rt::PixelRect& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
                          rt::AovImages& aovImages) {
     rt::Progress progress = rt::startProgress(a.quiet);
     struct FinishProgress {  // on every way out, so that an error starts on a fresh line
@@ -188,10 +188,6 @@ rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, co
     options.maxTilePixels = a.tilePixels;
     options.countProgress = rt::progressCountsWithinTiles(progress);
     options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
-    // An adaptive render's first pass, which plans the most pixels per tile, has one ray per pixel.
-    rt::vk::RenderOptions planned = options;
-    planned.samples = sampling.threshold ? 1 : sampling.samples;
-    if (auto problem = rt::vk::planRender(ctx, gpuScene, planned).problem) throw rt::InputError(*problem);
     return rt::vk::renderSampled(ctx, gpuScene, options, sampling, stats, &aovImages);
 }
 
@@ -239,7 +235,7 @@ void runRender(const rt::RenderArgs& a) {
     const std::optional<int64_t> sourceDate = rt::sourceDateEpoch();
     rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
     const rt::Scene scene = loadScene(a);
-    const rt::vk::Region window = renderWindow(a, scene);
+    const rt::PixelRect window = renderWindow(a, scene);
     report.times.load = secondsSince(start);
     device.waitForDeviceChoice();
 

@@ -21,7 +21,7 @@ struct RenderReport {
     std::string outputFile;
     uint32_t width = 0, height = 0;          // of the rendered window
     uint32_t fullWidth = 0, fullHeight = 0;  // of the whole image
-    vk::Region region;
+    PixelRect region;
     const vk::DeviceInfo* device = nullptr;
     std::string specialization;
     vk::RenderStats stats;

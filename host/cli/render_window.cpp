@@ -28,7 +28,7 @@ std::string sizeText(uint32_t width, uint32_t height) {
 
 }  // namespace
 
-vk::Region parseRegion(const std::string& text, uint32_t width, uint32_t height) {
+PixelRect parseRegion(const std::string& text, uint32_t width, uint32_t height) {
     std::vector<uint64_t> v;
     if (!parseUnsignedList(text, ',', v) || v.size() != 4)
         throw InputError("--region \"" + text + "\": expected x0,y0,x1,y1 (four non-negative integers)");
@@ -36,17 +36,17 @@ vk::Region parseRegion(const std::string& text, uint32_t width, uint32_t height)
         throw InputError("--region " + text + ": needs 0 <= x0 < x1 <= " + std::to_string(width) +
                          " and 0 <= y0 < y1 <= " + std::to_string(height) + " for a " + sizeText(width, height) +
                          " image (x1, y1 exclusive)");
-    return vk::Region{uint32_t(v[0]), uint32_t(v[1]), uint32_t(v[2]), uint32_t(v[3])};
+    return PixelRect{uint32_t(v[0]), uint32_t(v[1]), uint32_t(v[2]), uint32_t(v[3])};
 }
 
-vk::Region parseTile(const std::string& text, uint32_t width, uint32_t height) {
+PixelRect parseTile(const std::string& text, uint32_t width, uint32_t height) {
     std::vector<uint64_t> v;
     if (!parseUnsignedList(text, '/', v) || v.size() != 2)
         throw InputError("--tile \"" + text + "\": expected i/n, e.g. 0/4 for the top of four bands");
     uint64_t i = v[0], n = v[1];
     if (!(n >= 1 && n <= height && i < n))
         throw InputError("--tile " + text + ": needs 0 <= i < n <= " + std::to_string(height) + " (the image height)");
-    return vk::Region{0, uint32_t(i * height / n), width, uint32_t((i + 1) * height / n)};
+    return PixelRect{0, uint32_t(i * height / n), width, uint32_t((i + 1) * height / n)};
 }
 
 }  // namespace rt

@@ -72,6 +72,25 @@ std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const Devic
 
 }  // namespace
 
+std::vector<PlannedBuffer> planSceneBuffers(const GpuScene& scene) {
+    PlannedBuffer frame;
+    frame.name = "frame parameters";
+    frame.binding = RT_BINDING_FRAME;
+    frame.kind = BufferKind::Uniform;
+    frame.elementBytes = frame.bytes = sizeof(scene.frame);
+    frame.elements = 1;
+    frame.contents = std::as_bytes(std::span(&scene.frame, 1));
+    return {frame,
+            sceneArray("spheres", RT_BINDING_SPHERES, scene.spheres),
+            sceneArray("triangles", RT_BINDING_TRIANGLES, scene.triangles),
+            sceneArray("cylinders", RT_BINDING_CYLINDERS, scene.cylinders),
+            sceneArray("materials", RT_BINDING_MATERIALS, scene.materials),
+            sceneArray("lights", RT_BINDING_LIGHTS, scene.lights),
+            sceneArray("BVH nodes", RT_BINDING_BVH_NODES, scene.bvh4Nodes),
+            sceneArray("BVH primitive indices", RT_BINDING_BVH_PRIMS, scene.bvhPrimitives),
+            sceneArray("vertex normals", RT_BINDING_NORMALS, scene.normals)};
+}
+
 uint64_t flatLoopIterations(const GpuScene& scene) {
     if (scene.specialization[RT_SPEC_USE_BVH] != 0) return 0;
     const uint64_t primitives = scene.spheres.size() + scene.triangles.size() + scene.cylinders.size();
@@ -106,23 +125,7 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
 
-    // Scene buffers, one line per array the kernel reads.
-    PlannedBuffer frame;
-    frame.name = "frame parameters";
-    frame.binding = RT_BINDING_FRAME;
-    frame.kind = BufferKind::Uniform;
-    frame.elementBytes = frame.bytes = sizeof(scene.frame);
-    frame.elements = 1;
-    frame.contents = std::as_bytes(std::span(&scene.frame, 1));
-    plan.buffers.push_back(frame);
-    plan.buffers.push_back(sceneArray("spheres", RT_BINDING_SPHERES, scene.spheres));
-    plan.buffers.push_back(sceneArray("triangles", RT_BINDING_TRIANGLES, scene.triangles));
-    plan.buffers.push_back(sceneArray("cylinders", RT_BINDING_CYLINDERS, scene.cylinders));
-    plan.buffers.push_back(sceneArray("materials", RT_BINDING_MATERIALS, scene.materials));
-    plan.buffers.push_back(sceneArray("lights", RT_BINDING_LIGHTS, scene.lights));
-    plan.buffers.push_back(sceneArray("BVH nodes", RT_BINDING_BVH_NODES, scene.bvh4Nodes));
-    plan.buffers.push_back(sceneArray("BVH primitive indices", RT_BINDING_BVH_PRIMS, scene.bvhPrimitives));
-    plan.buffers.push_back(sceneArray("vertex normals", RT_BINDING_NORMALS, scene.normals));
+    plan.buffers = planSceneBuffers(scene);
     for (const PlannedBuffer& b : plan.buffers) {
         plan.sceneBytes += b.bytes;
         if (!plan.problem) plan.problem = sceneArrayProblem(b, limits);

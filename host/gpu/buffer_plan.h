@@ -78,6 +78,10 @@ struct BufferPlan {
     std::optional<std::string> problem;
 };
 
+// The scene buffers alone, one per array the kernel reads, in the order
+// planBuffers lists them: the same for every pass of a render, so uploaded once.
+std::vector<PlannedBuffer> planSceneBuffers(const GpuScene& scene);
+
 // writeAovs follows the scene's specialization (RT_SPEC_WRITE_AOVS); a budget
 // of 0 means kDefaultTilePixels.
 // The work of one pass: camera rays per pixel (N x N when anti-aliasing),

@@ -6,14 +6,9 @@
 #include <span>
 #include <vector>
 
-namespace rt {
+#include "pixel_rect.h"
 
-// A window of the full image, x1 and y1 exclusive.
-struct PixelRect {
-    uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    uint32_t width() const { return x1 - x0; }
-    uint32_t height() const { return y1 - y0; }
-};
+namespace rt {
 
 // `rect` grown by one pixel on every side, clipped to the image: the first
 // pass must cover it so every pixel of `rect` sees all its neighbours.

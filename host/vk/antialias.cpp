@@ -37,54 +37,64 @@ Image crop(const Image& image, PixelRect outer, PixelRect inner) {
 
 Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptions& options, const Sampling& sampling,
                     RenderStats& stats, AovImages* aovs) {
-    const Region region = options.region.x1 == 0 ? Region{0, 0, scene.width, scene.height} : options.region;
+    const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);
     const uint64_t regionPixels = uint64_t(region.width()) * region.height();
-    if (sampling.samples <= 1 || !sampling.threshold) {
-        // AOVs are the centre rays': a supersampled pass writes none, so a
-        // render that wants them takes them from a pass of centre rays first.
+    const bool adaptive = sampling.samples > 1 && sampling.threshold;
+    // AOVs are the centre rays': a supersampled pass writes none, so a render
+    // that wants them takes them from a pass of centre rays first.
+    const bool centreAovs =
+        !adaptive && sampling.samples > 1 && aovs && scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const PixelRect covered = withNeighbours(region, scene.width, scene.height);
+
+    // The passes, each planned before any renders, so that what the device
+    // cannot hold is refused before anything is uploaded. An adaptive
+    // render's listed pass is planned for the worst case, every pixel of the
+    // region, and rendered under the plan of the pixels it lists.
+    RenderOptions centre = options;  // the pass of centre rays: AOVs, or an adaptive render's first pass
+    centre.samples = 1;
+    if (adaptive) centre.region = covered;
+    RenderOptions sampled = options;  // N x N rays per pixel: of the region, or of the listed pixels
+    sampled.samples = sampling.samples;
+    const BufferPlan centrePlan = planRender(ctx, scene, centre);
+    const BufferPlan sampledPlan =
+        planRender(ctx, scene, sampled, adaptive ? std::optional<uint32_t>(uint32_t(regionPixels)) : std::nullopt);
+    if (adaptive || centreAovs) refuseProblem(centrePlan);
+    refuseProblem(sampledPlan);
+
+    const UploadedScene uploaded(ctx, scene);
+    stats.uploadSeconds = uploaded.uploadSeconds();
+    if (!adaptive) {
         RenderStats centreStats;
-        const bool centreAovs = sampling.samples > 1 && aovs && scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
         if (centreAovs) {
-            RenderOptions centre = options;
-            centre.samples = 1;
             if (options.onProgress) centre.onProgress = [&](double f) { options.onProgress(f / (1.0 + sampling.samples * sampling.samples)); };
-            render(ctx, scene, centre, centreStats, aovs);
+            renderPass(ctx, uploaded, centrePlan, centre, centreStats, aovs);
         }
-        RenderOptions pass = options;
-        pass.samples = sampling.samples;
-        Image image = render(ctx, scene, pass, stats, centreAovs ? nullptr : aovs);
+        Image image = renderPass(ctx, uploaded, sampledPlan, sampled, stats, centreAovs ? nullptr : aovs);
         if (centreAovs) addPass(stats, centreStats);
         stats.supersampledPixels = sampling.samples > 1 ? regionPixels : 0;
         return image;
     }
 
     // First pass: centre rays over the region and its neighbours.
-    const PixelRect rect{region.x0, region.y0, region.x1, region.y1};
-    const PixelRect covered = withNeighbours(rect, scene.width, scene.height);
-    RenderOptions first = options;
-    first.region = {covered.x0, covered.y0, covered.x1, covered.y1};
-    first.samples = 1;
-    if (options.onProgress) first.onProgress = [&](double f) { options.onProgress(0.5 * f); };
+    if (options.onProgress) centre.onProgress = [&](double f) { options.onProgress(0.5 * f); };
     AovImages coveredAovs;
-    Image firstPass = render(ctx, scene, first, stats, aovs ? &coveredAovs : nullptr);
-    Image image = crop(firstPass, covered, rect);
+    Image firstPass = renderPass(ctx, uploaded, centrePlan, centre, stats, aovs ? &coveredAovs : nullptr);
+    Image image = crop(firstPass, covered, region);
     if (aovs && !coveredAovs.normalDepth.rgba.empty()) {
-        aovs->normalDepth = crop(coveredAovs.normalDepth, covered, rect);
-        aovs->albedo = crop(coveredAovs.albedo, covered, rect);
+        aovs->normalDepth = crop(coveredAovs.normalDepth, covered, region);
+        aovs->albedo = crop(coveredAovs.albedo, covered, region);
     }
 
     // Second pass: N x N rays for the pixels at an edge, into the same image.
     std::vector<uint32_t> chosen =
-        pixelsToSupersample(firstPass.rgba, covered, rect, scene.width, scene.height, *sampling.threshold);
+        pixelsToSupersample(firstPass.rgba, covered, region, scene.width, scene.height, *sampling.threshold);
     stats.supersampledPixels = chosen.size();
     if (!chosen.empty()) {
-        RenderOptions second = options;
-        second.samples = sampling.samples;
-        second.pixelList = chosen;
-        second.listTarget = &image;
-        if (options.onProgress) second.onProgress = [&](double f) { options.onProgress(0.5 + 0.5 * f); };
+        sampled.pixelList = chosen;
+        sampled.listTarget = &image;
+        if (options.onProgress) sampled.onProgress = [&](double f) { options.onProgress(0.5 + 0.5 * f); };
         RenderStats passStats;
-        render(ctx, scene, second, passStats);
+        renderPass(ctx, uploaded, planRender(ctx, scene, sampled), sampled, passStats);
         addPass(stats, passStats);
     }
     if (options.onProgress) options.onProgress(1.0);

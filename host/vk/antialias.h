@@ -13,8 +13,9 @@ struct Sampling {
     std::optional<float> threshold;   // adaptive when set (needs samples > 1)
 };
 
-// Renders options.region with the given sampling; with samples 1 this is
-// render() itself. Adaptive: a first pass of one centre ray per pixel over the
+// Renders options.region with the given sampling: plans every pass first
+// (InputError with a plan's problem, before anything is uploaded), uploads the
+// scene once and runs the passes on it; with samples 1 this is render() itself. Adaptive: a first pass of one centre ray per pixel over the
 // region and its one-pixel border (clipped to the image), so pixels at a tile
 // or region edge see the same neighbours as in the whole image; then one
 // listed pass gives the chosen pixels exactly the N x N value a non-adaptive

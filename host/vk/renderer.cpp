@@ -39,10 +39,9 @@ struct Slot {
     const Buffer* pixelList = nullptr;
 };
 
-// Everything render() creates, destroyed in one place on every exit path.
+// Everything one pass creates, destroyed in one place on every exit path.
 struct Resources {
     const Context& ctx;
-    std::vector<Buffer> buffers;
     Kernel kernel;
     VkCommandPool pool = VK_NULL_HANDLE;
     VkQueryPool queries = VK_NULL_HANDLE;
@@ -60,13 +59,8 @@ struct Resources {
         if (queries) vkDestroyQueryPool(ctx.device, queries, nullptr);
         if (pool) vkDestroyCommandPool(ctx.device, pool, nullptr);
         destroyKernel(ctx, kernel);
-        for (Buffer& b : buffers) destroyBuffer(ctx, b);
     }
 };
-
-Region wholeImageOr(const Region& region, const GpuScene& scene) {
-    return region.x1 == 0 ? Region{0, 0, scene.width, scene.height} : region;
-}
 
 VkDescriptorType descriptorType(BufferKind kind) {
     switch (kind) {
@@ -143,19 +137,6 @@ VkBufferUsageFlags usageOf(BufferKind kind) {
     return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 }
 
-// The plan's scene buffers, in plan order, holding the packed arrays (zeros
-// past their data: an empty array still gets one element).
-void uploadSceneBuffers(const Context& ctx, const BufferPlan& plan, Resources& res) {
-    for (const PlannedBuffer& planned : plan.buffers) {
-        if (planned.perTile) continue;
-        res.buffers.push_back(createBuffer(ctx, planned.bytes, usageOf(planned.kind), BufferUse::Upload));
-        Buffer& b = res.buffers.back();
-        std::memset(b.mapped, 0, planned.bytes);
-        if (!planned.contents.empty()) std::memcpy(b.mapped, planned.contents.data(), planned.contents.size());
-        flushForDevice(ctx, b, 0, planned.bytes);
-    }
-}
-
 // The render kernel specialized to the scene and pass, with one descriptor set per tile in flight.
 Kernel buildPipeline(const Context& ctx, const GpuScene& scene, const BufferPlan& plan,
                      const Specialization& specialization) {
@@ -171,7 +152,7 @@ Kernel buildPipeline(const Context& ctx, const GpuScene& scene, const BufferPlan
 
 // Per tile in flight: the scene buffers and its own per-tile buffers bound to
 // its descriptor set, a command buffer and a fence; timestamp queries for all.
-void createTileSlots(const Context& ctx, const BufferPlan& plan, Resources& res) {
+void createTileSlots(const Context& ctx, const BufferPlan& plan, const UploadedScene& scene, Resources& res) {
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     poolInfo.queueFamilyIndex = ctx.queueFamily;
@@ -186,7 +167,7 @@ void createTileSlots(const Context& ctx, const BufferPlan& plan, Resources& res)
         uint32_t set = uint32_t(&s - res.slots);
         size_t sceneIndex = 0;
         for (const PlannedBuffer& planned : plan.buffers)
-            if (!planned.perTile) bindPlanned(ctx, res.kernel, set, planned, res.buffers[sceneIndex++]);
+            if (!planned.perTile) bindPlanned(ctx, res.kernel, set, planned, scene.buffers()[sceneIndex++]);
         s.buffers.reserve(plan.buffers.size());  // the pointers below stay valid
         for (const PlannedBuffer& planned : plan.buffers) {
             if (!planned.perTile) continue;
@@ -212,7 +193,7 @@ void createTileSlots(const Context& ctx, const BufferPlan& plan, Resources& res)
 // writes them and the caller asked, its AOV images; a listed pass writes its
 // pixels into the caller's image of the region instead.
 struct Readback {
-    Region region;
+    PixelRect region;
     uint32_t imageWidth = 0;  // of the full image, for listed pixel indices
     Pass pass;
     Image image;
@@ -221,7 +202,7 @@ struct Readback {
     Image& target() { return listTarget ? *listTarget : image; }
 };
 
-Readback allocateReadback(const Region& region, uint32_t imageWidth, const Pass& pass, Image* listTarget,
+Readback allocateReadback(const PixelRect& region, uint32_t imageWidth, const Pass& pass, Image* listTarget,
                           bool writeAovs, AovImages* aovs) {
     Readback out;
     out.region = region;
@@ -248,7 +229,7 @@ Readback allocateReadback(const Region& region, uint32_t imageWidth, const Pass&
 
 // One pass over the region: bands of tileRows whole rows, top first; over a
 // list: runs of the plan's row width, origin.x where each run starts.
-std::vector<gpu::TileParams> tilesOf(const Region& region, const BufferPlan& plan, const Pass& pass) {
+std::vector<gpu::TileParams> tilesOf(const PixelRect& region, const BufferPlan& plan, const Pass& pass) {
     std::vector<gpu::TileParams> tiles;
     if (pass.listed()) {
         const uint32_t count = uint32_t(pass.pixelList.size());
@@ -464,36 +445,70 @@ uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) 
     return largest;
 }
 
-BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options) {
-    Region region = wholeImageOr(options.region, scene);
-    PassShape pass{options.samples * options.samples, !options.pixelList.empty()};
-    if (pass.listed)
-        return planBuffers(scene, uint32_t(options.pixelList.size()), 1, options.maxTilePixels, deviceLimits(ctx),
-                           pass);
+BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options,
+                      std::optional<uint32_t> listedPixels) {
+    const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);
+    const uint32_t listed = listedPixels.value_or(uint32_t(options.pixelList.size()));
+    PassShape pass{options.samples * options.samples, listed > 0};
+    if (pass.listed) return planBuffers(scene, listed, 1, options.maxTilePixels, deviceLimits(ctx), pass);
     return planBuffers(scene, region.width(), region.height(), options.maxTilePixels, deviceLimits(ctx), pass);
+}
+
+// The scene buffers in plan order, holding the packed arrays (zeros past their
+// data: an empty array still gets one element).
+UploadedScene::UploadedScene(const Context& ctx, const GpuScene& scene) : ctx_(ctx), scene_(scene) {
+    const auto start = Clock::now();
+    const std::vector<PlannedBuffer> planned = planSceneBuffers(scene);
+    buffers_.reserve(planned.size());
+    try {
+        for (const PlannedBuffer& p : planned) {
+            buffers_.push_back(createBuffer(ctx, p.bytes, usageOf(p.kind), BufferUse::Upload));
+            Buffer& b = buffers_.back();
+            std::memset(b.mapped, 0, p.bytes);
+            if (!p.contents.empty()) std::memcpy(b.mapped, p.contents.data(), p.contents.size());
+            flushForDevice(ctx, b, 0, p.bytes);
+        }
+    } catch (...) {
+        for (Buffer& b : buffers_) destroyBuffer(ctx, b);
+        throw;
+    }
+    uploadSeconds_ = secondsSince(start);
+}
+
+UploadedScene::~UploadedScene() {
+    for (Buffer& b : buffers_) destroyBuffer(ctx_, b);
+}
+
+void refuseProblem(const BufferPlan& plan) {
+    if (plan.problem) throw InputError(*plan.problem);
 }
 
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
              AovImages* aovs) {
-    const Region region = wholeImageOr(options.region, scene);
+    const BufferPlan plan = planRender(ctx, scene, options);
+    refuseProblem(plan);
+    const UploadedScene uploaded(ctx, scene);
+    stats.uploadSeconds = uploaded.uploadSeconds();
+    return renderPass(ctx, uploaded, plan, options, stats, aovs);
+}
+
+Image renderPass(const Context& ctx, const UploadedScene& uploaded, const BufferPlan& plan,
+                 const RenderOptions& options, RenderStats& stats, AovImages* aovs) {
+    const GpuScene& scene = uploaded.scene();
+    const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);
     if (region.x0 >= region.x1 || region.y0 >= region.y1 || region.x1 > scene.width || region.y1 > scene.height)
         throw std::invalid_argument("render region outside the image");
-    const BufferPlan plan = planRender(ctx, scene, options);
-    if (plan.problem) throw FailureError(*plan.problem);
     stats.tileRows = plan.tileRows;
     stats.sceneBufferBytes = plan.sceneBytes;
     stats.tileBufferBytes = plan.tileBytes;
 
     Resources res(ctx);
     auto start = Clock::now();
-    uploadSceneBuffers(ctx, plan, res);
-    stats.uploadSeconds = secondsSince(start);
-    start = Clock::now();
     const Pass pass{options.samples, options.pixelList, options.countProgress && bool(options.onProgress)};
     const Specialization specialization = passSpecialization(scene, pass);
     res.kernel = buildPipeline(ctx, scene, plan, specialization);
     stats.pipelineSeconds = secondsSince(start);
-    createTileSlots(ctx, plan, res);
+    createTileSlots(ctx, plan, uploaded, res);
     Readback out = allocateReadback(region, scene.width, pass, options.listTarget,
                                     specialization[RT_SPEC_WRITE_AOVS] != 0, aovs);
 

@@ -1,32 +1,28 @@
 // Renders a packed scene on a Vulkan context, one step per function in
-// renderer.cpp: upload the buffer plan's scene buffers, build the specialized
-// pipeline, create the tiles in flight, then the tile loop (dispatch one tile,
-// wait, read it back) over bands of rows.
+// renderer.cpp: upload the scene buffers (once per run, UploadedScene), then
+// per pass build the specialized pipeline, create the tiles in flight, and run
+// the tile loop (dispatch one tile, wait, read it back) over bands of rows.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 
 #include "buffer_plan.h"
 #include "aov_files.h"
+#include "buffer.h"
 #include "context.h"
 #include "error.h"
 #include "gpu_scene.h"
 #include "image.h"
+#include "pixel_rect.h"
 
 namespace rt::vk {
 
-// A window of the full image, in pixels; x1 and y1 exclusive.
-struct Region {
-    uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    uint32_t width() const { return x1 - x0; }
-    uint32_t height() const { return y1 - y0; }
-};
-
 struct RenderOptions {
-    Region region;                 // empty (x1 == 0) = the whole image
+    PixelRect region;              // default = the whole image (windowOrWholeImage)
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
     // Fraction done: after each tile and, while waiting for one, every 0.1 s
     // or, with countProgress, every few milliseconds from the tile's own count
@@ -70,15 +66,46 @@ std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precis
 DeviceLimits deviceLimits(const Context& ctx);
 uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory);
 
-// The buffer plan render() executes for these options; check its problem
-// before rendering to refuse a scene or image the device cannot hold.
-BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options);
+// The buffer plan of one pass with these options on this device; its problem,
+// when set, says what the device cannot hold (refuseProblem). listedPixels,
+// when set, plans a listed pass of that many pixels instead of options'.
+BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options,
+                      std::optional<uint32_t> listedPixels = std::nullopt);
 
-// Renders options.region (default: the whole image). When the scene was packed
-// with writeAovs, `aovs` (if given) receives the region's AOVs as well.
-// Throws FailureError with the plan's problem when the device cannot hold its
-// buffers (callers that refuse before rendering check planRender first).
+// The packed scene's buffers (planSceneBuffers) on the device: uploaded once
+// per run and bound by every pass of it (a supersampled render with AOVs, or
+// an adaptive one, runs two).
+class UploadedScene {
+public:
+    UploadedScene(const Context& ctx, const GpuScene& scene);
+    ~UploadedScene();
+    UploadedScene(const UploadedScene&) = delete;
+    UploadedScene& operator=(const UploadedScene&) = delete;
+
+    const GpuScene& scene() const { return scene_; }
+    const std::vector<Buffer>& buffers() const { return buffers_; }  // in planSceneBuffers' order
+    double uploadSeconds() const { return uploadSeconds_; }
+
+private:
+    const Context& ctx_;
+    const GpuScene& scene_;
+    std::vector<Buffer> buffers_;
+    double uploadSeconds_ = 0;
+};
+
+// One pass over options.region (default: the whole image) under `plan`, the
+// pass's planRender (whose problem the caller has refused). When the scene was
+// packed with writeAovs, `aovs` (if given) receives the region's AOVs as well.
+Image renderPass(const Context& ctx, const UploadedScene& scene, const BufferPlan& plan, const RenderOptions& options,
+                 RenderStats& stats, AovImages* aovs = nullptr);
+
+// A render of one pass: plans it (InputError with the plan's problem, before
+// anything is uploaded), uploads the scene and renders the pass.
 Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& options, RenderStats& stats,
              AovImages* aovs = nullptr);
+
+// The plan's problem, if any, as the error it is: the device cannot hold what
+// was asked, found before anything renders.
+void refuseProblem(const BufferPlan& plan);
 
 }  // namespace rt::vk

@@ -7,7 +7,7 @@ namespace rt {
 namespace {
 
 TEST(RenderWindow, RegionIsTakenAsWritten) {
-    vk::Region r = parseRegion("3,4,10,20", 64, 48);
+    PixelRect r = parseRegion("3,4,10,20", 64, 48);
     EXPECT_EQ(r.x0, 3u);
     EXPECT_EQ(r.y0, 4u);
     EXPECT_EQ(r.width(), 7u);
@@ -26,7 +26,7 @@ TEST(RenderWindow, TilesPartitionTheRowsIntoNearlyEqualBands) {
         for (uint32_t n = 1; n <= std::min(height, 9u); ++n) {
             uint32_t next = 0;
             for (uint32_t i = 0; i < n; ++i) {
-                vk::Region band = parseTile(std::to_string(i) + "/" + std::to_string(n), 32, height);
+                PixelRect band = parseTile(std::to_string(i) + "/" + std::to_string(n), 32, height);
                 EXPECT_EQ(band.y0, next) << "gap or overlap before band " << i;
                 EXPECT_EQ(band.x0, 0u);
                 EXPECT_EQ(band.x1, 32u);
