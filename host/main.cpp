@@ -1,9 +1,6 @@
 // raytrace: the command line. main parses the arguments, runs one command and
-// turns the error kinds every layer throws (error.h) into the exit code, in one
-// place (exitCodeOf): 0 success, 2 for every problem found before rendering
-// starts (usage, scene, output path), 1 for failures during or after rendering
-// (device, memory, write), 128 + the signal when stopped by SIGHUP (129),
-// SIGINT (130) or SIGTERM (143).
+// turns the error kinds every layer throws into the exit code with error.h's
+// exitCodeOf (the codes: docs/cli.md, "Exit codes").
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -39,9 +36,6 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
 
 std::atomic<bool> gCancel{false};
 std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
@@ -65,15 +59,6 @@ void installStopSignalHandlers() {
     action.sa_handler = onStopSignal;
     sigemptyset(&action.sa_mask);
     for (int signal : {SIGHUP, SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
-}
-
-int exitCodeOf(const rt::Error& error) {
-    switch (error.kind()) {
-        case rt::ErrorKind::Input: return kExitUsage;
-        case rt::ErrorKind::Failure: return kExitFailure;
-        case rt::ErrorKind::Cancelled: return 128 + gStopSignal.load();
-    }
-    return kExitFailure;
 }
 
 int fail(int code, const std::string& message) {
@@ -309,6 +294,13 @@ void runDevices() {
     if (devices.empty()) std::cout << "no Vulkan devices found\n";
 }
 
+// The line after "error: ".
+std::string messageOf(const rt::Error& e) {
+    if (e.kind() == rt::ErrorKind::Cancelled) return "interrupted; no image written";
+    if (e.kind() == rt::ErrorKind::Bug) return std::string("internal error: ") + e.what();
+    return e.what();
+}
+
 // The command the line names, run.
 void runCommand(const rt::CommandLine& line) {
     switch (line.command) {
@@ -326,12 +318,12 @@ int main(int argc, char** argv) {
         const rt::CommandLine line = rt::parseCommandLine(argc, argv);
         if (line.printedExitCode) return *line.printedExitCode;
         runCommand(line);
-        return kExitOk;
+        return rt::kExitOk;
     } catch (const rt::Error& e) {
-        return fail(exitCodeOf(e), e.kind() == rt::ErrorKind::Cancelled ? "interrupted; no image written" : e.what());
+        return fail(rt::exitCodeOf(e.kind(), gStopSignal.load()), messageOf(e));
     } catch (const std::bad_alloc&) {  // running out of memory anywhere is a failure with a message, not an abort
-        return fail(kExitFailure, "out of memory");
-    } catch (const std::exception& e) {
-        return fail(kExitFailure, e.what());
+        return fail(rt::kExitFailure, "out of memory");
+    } catch (const std::exception& e) {  // a library's own (std::filesystem, std::thread): a failure
+        return fail(rt::kExitFailure, e.what());
     }
 }

@@ -6,11 +6,12 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+
+#include "error.h"
 
 namespace rt {
 namespace {
@@ -256,7 +257,7 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
 
     Bvh bvh;
     if (prims.empty()) return bvh;
-    if (options.bins < 2 || options.bins > kMaxBins) throw std::invalid_argument("BVH bins must be in [2, 64]");
+    if (options.bins < 2 || options.bins > kMaxBins) throw BugError("BVH bins must be in [2, 64]");
     Splitter splitter{options, prims};
     std::vector<TopNode> top;
     std::vector<Subtree> subtrees;

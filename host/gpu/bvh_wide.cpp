@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <limits>
-#include <stdexcept>
 #include <string>
+
+#include "error.h"
 
 namespace rt {
 namespace {
@@ -36,9 +37,11 @@ struct Collapser {
     uint32_t link(uint32_t node, uint32_t depth) {
         const gpu::GpuBvhNode& n = binary[node];
         if (n.count == 0) return collapse(node, depth + 1);
-        if (n.count > RT_BVH4_COUNT_MASK || n.childOrFirst > RT_BVH4_FIRST_MASK)
-            throw std::length_error("BVH leaf of " + std::to_string(n.count) + " primitives from entry " +
-                                    std::to_string(n.childOrFirst) + " does not fit a wide-BVH link");
+        if (n.count > RT_BVH4_COUNT_MASK)  // the builder's leaves are smaller
+            throw BugError("BVH leaf of " + std::to_string(n.count) + " primitives does not fit a wide-BVH link");
+        if (n.childOrFirst > RT_BVH4_FIRST_MASK)
+            throw InputError("the scene's BVH lists more than " + std::to_string(RT_BVH4_FIRST_MASK) +
+                             " primitives, more than a wide-BVH link can address; render a smaller scene");
         return RT_BVH4_LEAF | (n.count << RT_BVH4_COUNT_SHIFT) | n.childOrFirst;
     }
 

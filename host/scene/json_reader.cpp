@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <stdexcept>
 
+#include "error.h"
 #include "key_suggestion.h"
 
 namespace rt {
@@ -115,7 +115,7 @@ void requireArray(const Json& value, const Location& where) {
 
 ObjectReader::ObjectReader(const Json& object, Location where, std::initializer_list<std::string_view> allowedKeys)
     : object_(object), where_(std::move(where)) {
-    if (allowedKeys.size() > kMaxKeys) throw std::logic_error("ObjectReader: raise kMaxKeys");
+    if (allowedKeys.size() > kMaxKeys) throw BugError("ObjectReader: raise kMaxKeys");
     std::copy(allowedKeys.begin(), allowedKeys.end(), allowedKeyStore_.begin());
     allowedKeyCount_ = allowedKeys.size();
     const auto allowed = allowedKeyList();
@@ -136,8 +136,8 @@ const Json* ObjectReader::find(std::string_view key) const {
     // Reading a key that is not declared allowed would make it unreachable
     // (construction rejects it), so this is a parser bug, caught by any test.
     if (std::ranges::find(allowedKeyList(), key) == allowedKeyList().end()) {
-        throw std::logic_error("scene parser reads undeclared key \"" + std::string(key) + "\" at " +
-                               displayPath(where_.path()));
+        throw BugError("scene parser reads undeclared key \"" + std::string(key) + "\" at " +
+                       displayPath(where_.path()));
     }
     const auto it = object_.find(key);
     return it == object_.end() ? nullptr : &*it;

@@ -1,7 +1,8 @@
 #include "methods.h"
 
 #include <span>
-#include <stdexcept>
+
+#include "error.h"
 
 namespace rt {
 namespace {
@@ -52,7 +53,7 @@ std::string_view lookupName(std::span<const Named<Enum>> table, Enum value) {
     for (const auto& entry : table) {
         if (entry.value == value) return entry.name;
     }
-    throw std::logic_error("toString: enum value missing from its name table");
+    throw BugError("toString: enum value missing from its name table");
 }
 
 template <class Enum>

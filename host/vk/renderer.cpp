@@ -5,7 +5,6 @@
 #include <cstring>
 #include <iterator>
 #include <numeric>
-#include <stdexcept>
 
 #include "buffer.h"
 #include "check.h"
@@ -209,7 +208,7 @@ Readback allocateReadback(const PixelRect& region, uint32_t imageWidth, const Pa
     out.imageWidth = imageWidth;
     out.pass = pass;
     if (pass.listed()) {
-        if (!listTarget) throw std::invalid_argument("a listed pass needs a target image");
+        if (!listTarget) throw BugError("a listed pass needs a target image");
         out.listTarget = listTarget;
         return out;
     }
@@ -497,7 +496,7 @@ Image renderPass(const Context& ctx, const UploadedScene& uploaded, const Buffer
     const GpuScene& scene = uploaded.scene();
     const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);
     if (region.x0 >= region.x1 || region.y0 >= region.y1 || region.x1 > scene.width || region.y1 > scene.height)
-        throw std::invalid_argument("render region outside the image");
+        throw BugError("render region outside the image");
     stats.tileRows = plan.tileRows;
     stats.sceneBufferBytes = plan.sceneBytes;
     stats.tileBufferBytes = plan.tileBytes;

@@ -1,7 +1,7 @@
 # Faults and limits: pure preflight, buffer plan, flush range and error-mapping
 # tests, and CLI tests of tiling, buffer limits, reproducibility, memory
 # refusal, a missing driver, Ctrl-C and the other stop signals.
-add_executable(test_faults preflight_test.cpp buffer_plan_test.cpp mapped_range_test.cpp temp_files_test.cpp
+add_executable(test_faults preflight_test.cpp buffer_plan_test.cpp mapped_range_test.cpp temp_files_test.cpp error_kinds_test.cpp
                            vulkan_error_test.cpp)
 target_link_libraries(test_faults PRIVATE rt_cli rt_io GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_faults)
