@@ -47,6 +47,11 @@ add_test(NAME renderer_matches_povray
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/povray_oracle_check.py -v)
 set_tests_properties(renderer_matches_povray PROPERTIES ENVIRONMENT "RT_RAYTRACE_BINARY=$<TARGET_FILE:raytrace>")
 
+# The host's rooms include only from the rooms below them (main -> cli -> vk ->
+# gpu/image -> scene/io -> error): no host/cli header outside host/cli and main.cpp.
+add_test(NAME layering_includes
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py ${PROJECT_SOURCE_DIR})
+
 # The README and docs/: relative links resolve, the README's commands run.
 add_test(NAME docs_links_and_readme_commands
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR}
