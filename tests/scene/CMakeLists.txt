@@ -1,5 +1,6 @@
 add_executable(test_scene
   corpus_test.cpp
+  documented_defaults_test.cpp
   endless_input_test.cpp
   key_suggestion_test.cpp
   mesh_test.cpp
@@ -12,7 +13,8 @@ add_executable(test_scene
 )
 target_link_libraries(test_scene PRIVATE rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_scene PRIVATE RT_SCENE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
-                                              RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+                                              RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                                              RT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 include(GoogleTest)
 # A reader that ignores the end-of-input checks hangs on the endless inputs: time out instead.
