@@ -12,6 +12,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "buffer_plan.h"
+
 namespace rt::vk {
 
 struct DeviceInfo {
@@ -95,5 +97,9 @@ private:
 
 // Validation messages (errors and warnings) reported since start-up.
 uint32_t validationMessageCount();
+
+// What the plan is checked against, from the device's properties.
+DeviceLimits deviceLimits(const Context& ctx);
+uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory);
 
 }  // namespace rt::vk

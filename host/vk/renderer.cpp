@@ -420,30 +420,6 @@ std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precis
     return spirv::raytrace_f32();
 }
 
-DeviceLimits deviceLimits(const Context& ctx) {
-    VkPhysicalDeviceMaintenance3Properties maintenance3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
-    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-    props.pNext = &maintenance3;
-    vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props);
-    DeviceLimits limits;
-    limits.maxStorageBufferRange = ctx.properties.limits.maxStorageBufferRange;
-    limits.maxUniformBufferRange = ctx.properties.limits.maxUniformBufferRange;
-    limits.maxTexelBufferElements = ctx.properties.limits.maxTexelBufferElements;
-    limits.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
-    limits.hostVisibleHeapBytes = largestHostVisibleHeap(ctx.memoryProperties);
-    if (ctx.info.name.find("llvmpipe") != std::string::npos)  // lavapipe names its device after llvmpipe
-        limits.maxLoopIterations = kLlvmpipeLoopIterations;
-    return limits;
-}
-
-uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory) {
-    uint64_t largest = 0;
-    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t)
-        if (memory.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
-            largest = std::max<uint64_t>(largest, memory.memoryHeaps[memory.memoryTypes[t].heapIndex].size);
-    return largest;
-}
-
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options,
                       std::optional<uint32_t> listedPixels) {
     const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);

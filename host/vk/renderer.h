@@ -62,10 +62,6 @@ public:
 // The SPIR-V variant for a precision on this device; FailureError if unavailable.
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
 
-// What the plan is checked against, from the device's properties.
-DeviceLimits deviceLimits(const Context& ctx);
-uint64_t largestHostVisibleHeap(const VkPhysicalDeviceMemoryProperties& memory);
-
 // The buffer plan of one pass with these options on this device; its problem,
 // when set, says what the device cannot hold (refuseProblem). listedPixels,
 // when set, plans a listed pass of that many pixels instead of options'.
