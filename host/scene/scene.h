@@ -84,7 +84,7 @@ struct Cylinder {
     uint32_t material = 0;
 };
 
-// Numerical method selection (see the accuracy issue). Each family keeps the
+// Numerical method selection (docs/methods.md, "Numerical methods"). Each family keeps the
 // assignment's baseline selectable; the defaults are the robust methods.
 enum class TriangleMethod : uint32_t { Cramer = 0, MollerTrumbore = 1, Watertight = 2 };
 enum class SphereMethod : uint32_t { Naive = 0, Stable = 1 };

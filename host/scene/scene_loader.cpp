@@ -17,14 +17,15 @@ namespace {
 constexpr int kFormatVersion = 1;
 constexpr InputKind kSceneInput{"scene file", "a scene file (.json)"};
 
-// Top level: version (1 if present), camera and objects (required), render,
-// methods, lights, materials (optional; empty or default when absent).
-// baseDir resolves the relative paths of mesh files. `capacity` bytes may be
-// read from text.data() (see parseJsonDocument).
+// A ray tree that branches without bound (unboundedRayTree), refused at render.max_depth.
 void checkRayTreeBound(const Scene& scene, const ObjectReader& reader) {
     if (auto problem = unboundedRayTree(scene)) reader.at("render").key("max_depth").fail(*problem);
 }
 
+// Top level: version (1 if present), camera and objects (required), render,
+// methods, lights, materials (optional; empty or default when absent).
+// baseDir resolves the relative paths of mesh files. `capacity` bytes may be
+// read from text.data() (see parseJsonDocument).
 LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const std::string& displayName,
                            const std::filesystem::path& baseDir) {
     LoadedScene loaded;
