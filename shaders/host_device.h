@@ -208,7 +208,7 @@ struct FrameParams {
     vec4 offsetParams; // x epsilon of the fixed/normal/scaled ray offsets; yzw unused
     vec4 treeParams;   // x min_weight: no child ray whose path weight is below it; yzw unused
     uvec4 imageSize;   // x width, y height of the full image; zw unused
-    uvec4 treeDepth;   // x max depth of the ray tree (general kernel); y 0, read as a loop bound the compiler cannot fold; zw unused
+    uvec4 treeDepth;   // x max depth of the ray tree (general kernel); y 0, the BVH check's loop bound; zw unused
     uvec4 sceneCounts; // spheres, triangles, cylinders, lights (general kernel)
 };
 
