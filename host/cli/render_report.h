@@ -21,7 +21,7 @@ struct RenderReport {
     std::string outputFile;
     uint32_t width = 0, height = 0;          // of the rendered window
     uint32_t fullWidth = 0, fullHeight = 0;  // of the whole image
-    vk::Region region;
+    PixelRect region;
     const vk::DeviceInfo* device = nullptr;
     std::string specialization;
     vk::RenderStats stats;
@@ -33,7 +33,7 @@ std::string statsText(const RenderReport& report);
 // The image's description metadata: scene, window, device and render time
 // (left out when nullopt, so that the metadata is reproducible).
 std::string imageDescription(const RenderReport& report, std::optional<double> renderSeconds);
-// Replaces the file atomically like the images; throws ImageError "PATH: reason".
+// Replaces the file atomically like the images; throws FileError "PATH: <strerror text>".
 void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
 
 }  // namespace rt
