@@ -32,7 +32,8 @@ set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-imag
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}" CXX_VISIBILITY_PRESET hidden)
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
-add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp vk/antialias.cpp)
+add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp vk/antialias.cpp
+                   vk/work_tally.cpp vk/cpu_threads.cpp)
 target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVATE rt_shaders rt_warnings)
 

@@ -22,7 +22,9 @@
 #include <CLI/CLI.hpp>
 
 #include "aov_files.h"
+#include "atomic_write.h"
 #include "context.h"
+#include "cpu_threads.h"
 #include "error.h"
 #include "gpu_scene.h"
 #include "image.h"
@@ -97,6 +99,7 @@ struct RenderArgs {
     std::optional<float> epsilon;
     int quality = 95;
     uint32_t tilePixels = 0;  // 0 = the renderer's default
+    std::optional<unsigned> threads;  // a CPU device's threads; none = every core
     bool exrHalf = false;
     bool quiet = false;
     bool stats = false;
@@ -199,18 +202,13 @@ std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const 
 // anything renders.
 rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
                          const rt::vk::Region& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
-                         rt::AovImages& aovImages) {
-    rt::Progress progress = rt::startProgress(a.quiet);
-    struct FinishProgress {  // on every way out, so that an error starts on a fresh line
-        rt::Progress& progress;
-        ~FinishProgress() { rt::finishProgress(progress); }
-    } finish{progress};
+                         rt::AovImages& aovImages, rt::ProgressDisplay& progress) {
     rt::vk::RenderOptions options;
     options.region = window;
     options.cancel = &gCancel;
     options.maxTilePixels = a.tilePixels;
-    options.countProgress = rt::progressCountsWithinTiles(progress);
-    options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
+    options.countProgress = progress.countsWithinTiles();
+    options.onProgress = [&](double fraction) { progress.update(fraction); };
     // An adaptive render's first pass, which plans the most pixels per tile, has one ray per pixel.
     rt::vk::RenderOptions planned = options;
     planned.samples = sampling.threshold ? 1 : sampling.samples;
@@ -218,10 +216,10 @@ rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const 
     return rt::vk::renderSampled(ctx, gpuScene, options, sampling, stats, &aovImages);
 }
 
-// The image and its AOV files, all or none.
-void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
-                  const rt::AovSelection& aovs, const std::string& description, const std::string& dateTime,
-                  std::future<rt::ImageModule>& imageModule) {
+// The image and its AOV files, encoded in memory.
+std::vector<rt::FileBytes> encodeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
+                                         const rt::AovSelection& aovs, const std::string& description,
+                                         const std::string& dateTime, std::future<rt::ImageModule>& imageModule) {
     rt::WriteOptions options;
     options.jpegQuality = a.quality;
     options.exrHalf = a.exrHalf;
@@ -230,15 +228,14 @@ void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImag
     options.dateTime = dateTime;
     std::optional<rt::ImageModule> module;
     if (imageModule.valid()) module = imageModule.get();
-    rt::writeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, options), options,
-                        module ? &*module : nullptr);
+    return rt::encodeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, options), options,
+                                module ? &*module : nullptr);
 }
 
-// The summary line, --stats and --stats-json.
+// The summary line and --stats, once the files are written.
 void reportRender(const RenderArgs& a, const rt::RenderReport& report) {
     if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
     if (a.stats) std::cout << rt::statsText(report);
-    if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
 }
 
 // Validation messages are counted until the device is gone; any is a failure.
@@ -260,6 +257,8 @@ void runRender(const RenderArgs& a) {
     // Load: everything that can be checked before rendering, while the device starts on its thread.
     checkOutputs(a, aovs);
     const std::optional<int64_t> sourceDate = rt::sourceDateEpoch();
+    // Before the device starts on its thread: lavapipe reads the count when it is created.
+    const unsigned cpuThreads = rt::vk::setCpuDeviceThreads(a.threads);
     rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
     const rt::Scene scene = loadScene(a);
     const rt::vk::Region window = renderWindow(a, scene);
@@ -283,23 +282,38 @@ void runRender(const RenderArgs& a) {
     const rt::vk::Context& ctx = device.get();
     report.times.device = device.creationSeconds();
     report.device = &ctx.info;
+    if (ctx.info.type == VK_PHYSICAL_DEVICE_TYPE_CPU) report.cpuThreads = cpuThreads;
+    else if (a.threads && !a.quiet)
+        std::cerr << "note: --threads sets a CPU device's threads; " << ctx.info.name << " is a "
+                  << rt::vk::deviceTypeName(ctx.info.type) << ", so it is ignored\n";
     std::future<rt::ImageModule> imageModule = loadImageModuleIfNeeded(a, aovs);
     rt::AovImages aovImages;
     const rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
-    const rt::Image image = renderOnDevice(a, ctx, gpuScene, window, sampling, report.stats, aovImages);
+    rt::ProgressDisplay progress(rt::ProgressDisplay::modeFor(a.quiet));
+    const rt::Image image = renderOnDevice(a, ctx, gpuScene, window, sampling, report.stats, aovImages, progress);
+    // The device's work is over: a validation message from any of it fails
+    // the run before a file is touched.
+    const rt::vk::DeviceInfo deviceInfo = ctx.info;
+    report.device = &deviceInfo;
+    device.destroy();
+    checkValidationMessages();
 
-    // Write, then report.
+    // Encode, then write every file (the statistics too) all or none, then report.
     phase = Clock::now();
+    progress.setPhase(rt::RenderPhase::Encoding);
     // With $SOURCE_DATE_EPOCH nothing that varies from run to run goes into the metadata.
     const std::string description =
         rt::imageDescription(report, sourceDate ? std::nullopt : std::optional<double>(secondsSince(start)));
-    writeOutputs(a, image, aovImages, aovs, description, rt::exifDateTime(sourceDate.value_or(std::time(nullptr))),
-                 imageModule);
+    std::vector<rt::FileBytes> files = encodeOutputs(
+        a, image, aovImages, aovs, description, rt::exifDateTime(sourceDate.value_or(std::time(nullptr))), imageModule);
+    // The statistics are written with the images, so their write time is the encoding's.
     report.times.write = secondsSince(phase);
     report.times.total = secondsSince(start);
+    if (!a.statsJson.empty()) files.push_back({a.statsJson, rt::statsJsonBytes(report)});
+    progress.setPhase(rt::RenderPhase::Writing);
+    rt::writeFilesAtomically(files);
+    progress.finish();
     reportRender(a, report);
-    device.destroy();
-    checkValidationMessages();
 }
 
 // validate and info: load and check a scene, no device needed.

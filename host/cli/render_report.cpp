@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atomic_write.h"
 
 namespace rt {
 namespace {
@@ -51,6 +50,7 @@ std::string statsText(const RenderReport& r) {
        << "image          " << imageText(r) << " -> " << r.outputFile << "\n"
        << "device         " << r.device->name << " (" << vk::deviceTypeName(r.device->type) << ", "
        << r.device->driver << ")\n"
+       << "threads        " << (r.cpuThreads ? std::to_string(*r.cpuThreads) : "none (not a CPU device)") << "\n"
        << "specialized    " << r.specialization << "\n"
        << "rays           primary " << s.primaryRays << ", shadow " << s.shadowRays << ", reflection "
        << s.reflectionRays << ", refraction " << s.refractionRays << ", total " << s.totalRays() << "\n"
@@ -69,7 +69,7 @@ std::string statsText(const RenderReport& r) {
     return os.str();
 }
 
-void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
+std::vector<uint8_t> statsJsonBytes(const RenderReport& r) {
     const vk::RenderStats& s = r.stats;
     nlohmann::ordered_json j;
     j["scene"] = r.sceneFile;
@@ -78,6 +78,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["height"] = r.height;
     j["region"] = {r.region.x0, r.region.y0, r.region.x1, r.region.y1};
     j["device"] = r.device->name;
+    j["threads"] = r.cpuThreads ? nlohmann::ordered_json(*r.cpuThreads) : nlohmann::ordered_json(nullptr);
     j["specialization"] = r.specialization;
     j["rays"] = {{"primary", s.primaryRays},
                  {"shadow", s.shadowRays},
@@ -96,7 +97,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["buffer_bytes"] = {{"scene", s.sceneBufferBytes}, {"tiles", s.tileBufferBytes}};
     j["mrays_per_s"] = mraysPerSecond(s);
     std::string text = j.dump(2) + "\n";
-    writeFilesAtomically({{path, std::vector<uint8_t>(text.begin(), text.end())}});
+    return std::vector<uint8_t>(text.begin(), text.end());
 }
 
 }  // namespace rt

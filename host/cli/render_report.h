@@ -3,8 +3,10 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "context.h"
 #include "gpu_scene.h"
@@ -23,6 +25,7 @@ struct RenderReport {
     uint32_t fullWidth = 0, fullHeight = 0;  // of the whole image
     vk::Region region;
     const vk::DeviceInfo* device = nullptr;
+    std::optional<unsigned> cpuThreads;      // the threads of a CPU device; none on a GPU
     std::string specialization;
     vk::RenderStats stats;
     PhaseTimes times;
@@ -33,7 +36,7 @@ std::string statsText(const RenderReport& report);
 // The image's description metadata: scene, window, device and render time
 // (left out when nullopt, so that the metadata is reproducible).
 std::string imageDescription(const RenderReport& report, std::optional<double> renderSeconds);
-// Replaces the file atomically like the images; throws ImageError "PATH: reason".
-void writeStatsJson(const std::filesystem::path& path, const RenderReport& report);
+// The --stats-json file's bytes, written in one set with the images.
+std::vector<uint8_t> statsJsonBytes(const RenderReport& report);
 
 }  // namespace rt

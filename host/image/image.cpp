@@ -130,7 +130,8 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
     file.storage.insert(file.storage.end(), names.size(), storage);
 }
 
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module) {
+std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options,
+                                        const ImageModule* module) {
     std::vector<FileBytes> encoded;
     for (const ImageFile& file : files) {
         if (!isSupportedOutputExtension(file.path)) throw ImageError(file.path.string() + ": unsupported output extension");
@@ -150,7 +151,7 @@ void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& op
         }
         encoded.push_back(std::move(out));
     }
-    writeFilesAtomically(encoded);
+    return encoded;
 }
 
 }  // namespace rt

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "atomic_write.h"
 #include "error.h"
 
 namespace rt {
@@ -78,10 +79,9 @@ void checkOutputPath(const std::filesystem::path& path);
 struct ImageModule;
 
 // Encodes every file in memory (PNG with libpng, the rest with the image
-// writer module, which may be null when every file is a PNG), then writes
-// them all or none (writeFilesAtomically): each target is either its old file
-// or the whole new image. Throws ImageError "PATH: reason", where an I/O
-// failure's reason is strerror's text.
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module);
+// writer module, which may be null when every file is a PNG), for
+// writeFilesAtomically to write all or none. Throws ImageError "PATH: reason".
+std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options,
+                                        const ImageModule* module);
 
 }  // namespace rt

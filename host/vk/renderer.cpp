@@ -11,6 +11,7 @@
 #include "check.h"
 #include "embedded_shaders.h"
 #include "kernel.h"
+#include "work_tally.h"
 
 namespace rt::vk {
 namespace {
@@ -20,11 +21,9 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// How often a wait for a tile reports progress: a display's clock keeps
-// moving through a long tile; counting finished invocations, often enough
-// that a bar moves by a percent at a time.
-constexpr double kWaitReportSeconds = 0.1;
-constexpr double kCountedWaitReportSeconds = 0.002;
+// How often a watcher reads the kernel's count of finished invocations: often
+// enough that a bar moves by at most a percent at a time.
+constexpr double kWorkWatchSeconds = 0.002;
 
 // A tile in flight: its own output, counter and AOV buffers, in plan order.
 struct Slot {
@@ -274,7 +273,7 @@ std::vector<gpu::TileParams> tilesOf(const Region& region, const BufferPlan& pla
 // Records and submits one dispatch of `tile` on a free slot, with its ray
 // counters zeroed and timestamps around it.
 void dispatchTile(const Context& ctx, Resources& res, uint32_t slotIndex, const gpu::TileParams& tile,
-                  const Pass& pass) {
+                  const Pass& pass, WorkTally& tally) {
     Slot& s = res.slots[slotIndex];
     s.tile = tile;
     if (pass.listed()) {
@@ -307,19 +306,14 @@ void dispatchTile(const Context& ctx, Resources& res, uint32_t slotIndex, const 
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &s.cmd;
+    tally.started(slotIndex, pass.countProgress ? s.counters : nullptr, invocationsOf(tile, pass),
+                  pass.listed() ? tile.size.x : tile.size.y);
     RT_VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, s.fence));
     s.pending = true;
 }
 
-// Waits for the slot's tile, calling whileWaiting (if set) every
-// kWaitReportSeconds, so that a progress display keeps its clock running
-// through a long tile.
-void waitForTile(const Context& ctx, Slot& s, const std::function<void()>& whileWaiting, bool counted) {
-    const uint64_t timeout =
-        whileWaiting ? uint64_t((counted ? kCountedWaitReportSeconds : kWaitReportSeconds) * 1e9) : UINT64_MAX;
-    VkResult result;
-    while ((result = vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)) == VK_TIMEOUT) whileWaiting();
-    check(result, "vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, timeout)");
+void waitForTile(const Context& ctx, Slot& s) {
+    RT_VK_CHECK(vkWaitForFences(ctx.device, 1, &s.fence, VK_TRUE, UINT64_MAX));
     s.pending = false;
 }
 
@@ -389,41 +383,27 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
 // Every tile dispatched in order with kTilesInFlight in flight: a slot's
 // previous tile is collected just before the slot is reused, so one tile
 // renders while the other is read back. Progress is the fraction of the
-// region's rows (a list's pixels) collected; a stop request is honoured
-// before each dispatch.
+// region's rows (a list's pixels) collected, after each tile and, while the
+// kernel counts, from a watcher thread every kWorkWatchSeconds; a stop request
+// is honoured before each dispatch.
 void renderTiles(const Context& ctx, Resources& res, const std::vector<gpu::TileParams>& tiles,
                  const RenderOptions& options, Readback& out, RenderStats& stats) {
-    const bool listed = out.pass.listed();
-    const double totalWork = listed ? double(out.pass.pixelList.size()) : double(out.region.height());
-    uint64_t workDone = 0;
-    // The work of the tiles still in flight, by the share of their invocations
-    // that have finished (read while the device writes it: only a display's hint).
-    auto inFlight = [&] {
-        double work = 0;
-        for (const Slot& s : res.slots) {
-            if (!s.pending || !out.pass.countProgress) continue;
-            invalidateForHost(ctx, *s.counters);
-            const auto* counters = static_cast<const volatile gpu::RayCounters*>(s.counters->mapped);
-            double share = std::min(1.0, double(counters->finished) / double(invocationsOf(s.tile, out.pass)));
-            work += share * (listed ? s.tile.size.x : s.tile.size.y);
-        }
-        return work;
-    };
-    std::function<void()> report;
-    if (options.onProgress) report = [&] { options.onProgress((double(workDone) + inFlight()) / totalWork); };
+    WorkTally tally(ctx, out.pass.listed() ? double(out.pass.pixelList.size()) : double(out.region.height()));
+    std::jthread watcher;
+    if (options.onProgress && out.pass.countProgress) watcher = watchWork(tally, kWorkWatchSeconds, options.onProgress);
     auto collect = [&](uint32_t slotIndex) {
         Slot& s = res.slots[slotIndex];
         if (!s.pending) return;
-        waitForTile(ctx, s, report, out.pass.countProgress);
+        waitForTile(ctx, s);
         collectTile(ctx, res, slotIndex, out, stats);
-        workDone += listed ? s.tile.size.x : s.tile.size.y;
-        if (report) report();
+        tally.collected(slotIndex);
+        if (options.onProgress) options.onProgress(tally.fraction());
     };
     for (size_t t = 0; t < tiles.size(); ++t) {
         if (options.cancel && options.cancel->load()) throw RenderCancelled();
         const uint32_t slotIndex = uint32_t(t % kTilesInFlight);
         collect(slotIndex);
-        dispatchTile(ctx, res, slotIndex, tiles[t], out.pass);
+        dispatchTile(ctx, res, slotIndex, tiles[t], out.pass, tally);
         ++stats.tiles;
     }
     for (size_t t = tiles.size(); t < tiles.size() + kTilesInFlight; ++t) collect(uint32_t(t % kTilesInFlight));

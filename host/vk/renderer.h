@@ -28,9 +28,11 @@ struct Region {
 struct RenderOptions {
     Region region;                 // empty (x1 == 0) = the whole image
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
-    // Fraction done: after each tile and, while waiting for one, every 0.1 s
-    // or, with countProgress, every few milliseconds from the tile's own count
-    // of finished invocations (so a bar moves in fine steps through few tiles).
+    // Fraction done: after each tile and, with countProgress, every few
+    // milliseconds from the tiles' own count of finished invocations, on a
+    // watcher thread (so a bar moves in fine steps through few tiles, while
+    // lavapipe holds the render thread inside vkQueueSubmit for a whole tile).
+    // May be called from either thread.
     std::function<void(double)> onProgress;
     bool countProgress = false;
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles

@@ -155,33 +155,86 @@ TEST(CliCommands, TerminalGetsABarWithPercentElapsedAndEta) {
     EXPECT_NE(r.out.find("ETA "), std::string::npos) << r.out;
 }
 
-// The percentages a transcript's bar showed, in order.
-std::vector<int> barPercents(const std::string& transcript) {
-    std::vector<int> percents;
+// One redraw of the bar, as a transcript holds it: "\r[###   ]  12%  elapsed 1.2s  ETA 3.4s\x1b[K".
+struct Redraw {
+    int percent = 0;
+    double elapsed = 0;
+    std::string last;     // "ETA 3.4s", "reading back", "encoding", "writing"
+    bool erases = false;  // ends with ESC [ K
+};
+
+std::vector<Redraw> barRedraws(const std::string& transcript) {
+    std::vector<Redraw> redraws;
     for (size_t at = transcript.find("\r["); at != std::string::npos; at = transcript.find("\r[", at + 1)) {
-        size_t close = transcript.find("] ", at);
-        if (close == std::string::npos) break;
-        percents.push_back(std::atoi(transcript.c_str() + close + 2));
+        size_t end = transcript.find_first_of("\r\n", at + 1);
+        std::string text = transcript.substr(at + 1, end == std::string::npos ? std::string::npos : end - at - 1);
+        Redraw r;
+        const std::string erase = "\x1b[K";
+        r.erases = text.size() >= erase.size() && text.compare(text.size() - erase.size(), erase.size(), erase) == 0;
+        if (r.erases) text.resize(text.size() - erase.size());
+        size_t close = text.find("] "), elapsed = text.find("elapsed ");
+        if (close == std::string::npos || elapsed == std::string::npos) continue;
+        r.percent = std::atoi(text.c_str() + close + 2);
+        r.elapsed = std::atof(text.c_str() + elapsed + 8);
+        size_t last = text.find("  ", elapsed);
+        r.last = last == std::string::npos ? "" : text.substr(last + 2);
+        redraws.push_back(r);
     }
-    return percents;
+    return redraws;
 }
 
-TEST(CliCommands, TerminalBarMovesInStepsOfAtMostTwoPercent) {
-    TempDir dir;
-    // A budget that would take the whole 4K image in one tile: the bar itself
-    // must cut it into tiles of at most 2 % (50 or more).
-    std::vector<std::string> words = {raytraceBinary().string(), "render", (scenesDir() / "showcase.json").string(),
-                                      "-o", "out.png", "--device", defaultDevice().index, "--width", "3840",
-                                      "--height", "2160", "--max-depth", "64", "--tile-pixels", "268435456"};
-    CliResult r = runShell("script -qec " + shellQuote(shellWords(words)) + " /dev/null", dir.path);
-    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
-    std::vector<int> percents = barPercents(r.out);
-    ASSERT_GE(percents.size(), 2u) << r.out;
-    EXPECT_EQ(percents.back(), 100) << r.out;
-    for (size_t i = 1; i < percents.size(); ++i) {
-        EXPECT_GE(percents[i], percents[i - 1]) << "the bar went back: " << r.out;
-        EXPECT_LE(percents[i] - percents[i - 1], 2) << "a step over 2 % after " << percents[i - 1] << "%: " << r.out;
+// What any bar must show: every redraw erased to the end of the line, steps
+// of at most 1 %, never back, and the clock redrawn at least every 0.1 s (up
+// to 0.3 s apart in the transcript: 0.1 s of display rounding and 0.1 s of
+// scheduling on a loaded machine).
+void expectTruthfulBar(const std::string& transcript) {
+    std::vector<Redraw> redraws = barRedraws(transcript);
+    ASSERT_GE(redraws.size(), 2u) << transcript;
+    EXPECT_EQ(redraws.back().percent, 100) << transcript;
+    for (size_t i = 0; i < redraws.size(); ++i) {
+        EXPECT_TRUE(redraws[i].erases) << "redraw " << i << " does not erase to the end of the line";
+        if (i == 0) continue;
+        EXPECT_GE(redraws[i].percent, redraws[i - 1].percent) << "the bar went back";
+        EXPECT_LE(redraws[i].percent - redraws[i - 1].percent, 1)
+            << "a step over 1 % after " << redraws[i - 1].percent << "%";
+        EXPECT_LE(redraws[i].elapsed - redraws[i - 1].elapsed, 0.3)
+            << "the clock stood still after " << redraws[i - 1].elapsed << " s";
     }
+}
+
+CliResult renderInTerminal(const TempDir& dir, const std::vector<std::string>& args) {
+    std::vector<std::string> words = {raytraceBinary().string(), "render"};
+    words.insert(words.end(), args.begin(), args.end());
+    words.insert(words.end(), {"-o", "out.png", "--device", defaultDevice().index});
+    return runShell("script -qec " + shellQuote(shellWords(words)) + " /dev/null", dir.path);
+}
+
+TEST(CliCommands, TerminalBarMovesInStepsOfAtMostOnePercentInOneTile) {
+    TempDir dir;
+    // A budget that takes the whole 4K image in one tile.
+    CliResult r = renderInTerminal(dir, {(scenesDir() / "showcase.json").string(), "--width", "3840", "--height",
+                                         "2160", "--max-depth", "64", "--tile-pixels", "268435456"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    expectTruthfulBar(r.out);
+}
+
+// Four tiles, each far longer than the clock's 0.1 s: the bar still moves by
+// at most a percent and the clock keeps running through every tile; after
+// the render the bar names what it is doing instead of showing an ETA.
+TEST(CliCommands, TerminalBarTellsTheTruthThroughSeveralTilesAndAfterThem) {
+    TempDir dir;
+    CliResult r = renderInTerminal(
+        dir, {(scenesDir() / "mesh_knot.json").string(), "--width", "960", "--height", "544", "--tile-pixels", "130560"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    expectTruthfulBar(r.out);
+    std::vector<Redraw> redraws = barRedraws(r.out);
+    std::vector<std::string> after;  // the fields shown once the bar is full
+    for (const Redraw& d : redraws)
+        if (d.percent == 100 && (after.empty() || after.back() != d.last)) after.push_back(d.last);
+    ASSERT_GE(after.size(), 2u) << r.out;
+    EXPECT_EQ(after[after.size() - 2], "encoding") << r.out;
+    EXPECT_EQ(after.back(), "writing") << r.out;
+    for (const std::string& field : after) EXPECT_NE(field.rfind("ETA", 0), 0u) << "an ETA at 100 %: " << r.out;
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
-// Progress text: ETA by linear extrapolation and the bar's layout; the bar's
-// steps (tiles of at most 2 % of the rows) and when it is redrawn.
-#include <algorithm>
-#include <chrono>
+// Progress text: ETA from the measured rate and the bar's layout; the bar
+// itself, redrawn by its clock and erased to the end of the line, through a
+// pseudo-terminal in CliCommands.TerminalBar*.
 #include <cstdio>
 #include <string>
 
@@ -13,11 +12,24 @@
 namespace rt {
 namespace {
 
-TEST(Progress, EtaExtrapolatesLinearly) {
-    // A quarter done in 2 s: three quarters remain at the same rate, 6 s.
-    EXPECT_DOUBLE_EQ(*etaSeconds(0.25, 2.0), 6.0);
-    EXPECT_DOUBLE_EQ(*etaSeconds(1.0, 5.0), 0.0);
-    EXPECT_FALSE(etaSeconds(0.0, 1.0).has_value());
+TEST(Progress, EtaComesFromTheRateMeasuredSinceTheFirstReport) {
+    // Progress from 0 at 1 s to a quarter at 3 s: three quarters remain at
+    // an eighth per second, 6 s.
+    EXPECT_DOUBLE_EQ(*etaSeconds(0.25, 3.0, 0.0, 1.0), 6.0);
+    EXPECT_DOUBLE_EQ(*etaSeconds(1.0, 5.0, 0.0, 1.0), 0.0);
+    EXPECT_FALSE(etaSeconds(0.0, 1.0, 0.0, 0.5).has_value());
+    EXPECT_FALSE(etaSeconds(0.3, 1.0, 0.3, 0.5).has_value());  // no progress since the first report
+}
+
+// A uniform render: 2 s of set-up (device, pipeline) before the first tile,
+// then 10 s at a constant rate. After 10 % the truth is 9 s; an ETA that
+// counted the set-up as rendering time would say 27 s.
+TEST(Progress, EtaAfterATenthOfAUniformRenderIsWithinAQuarterOfTheTruth) {
+    const double setup = 2.0, render = 10.0;
+    for (double done : {0.1, 0.25, 0.5, 0.9}) {
+        const double elapsed = setup + done * render, truth = (1.0 - done) * render;
+        EXPECT_NEAR(*etaSeconds(done, elapsed, 0.0, setup), truth, 0.25 * truth) << done;
+    }
 }
 
 TEST(Progress, DurationsReadLikeAClock) {
@@ -27,60 +39,31 @@ TEST(Progress, DurationsReadLikeAClock) {
 }
 
 TEST(Progress, BarFillsInProportion) {
-    EXPECT_EQ(progressBarText(0.5, 2.0, 10), "[#####     ]  50%  elapsed 2.0s  ETA 2.0s");
-    EXPECT_EQ(progressBarText(1.0, 3.0, 4), "[####] 100%  elapsed 3.0s  ETA 0.0s");
-    EXPECT_EQ(progressBarText(0.0, 0.6, 4), "[    ]   0%  elapsed 0.6s  ETA ?");
+    EXPECT_EQ(progressBarText(0.5, 2.0, "ETA 2.0s", 10), "[#####     ]  50%  elapsed 2.0s  ETA 2.0s");
+    EXPECT_EQ(progressBarText(1.0, 3.0, "encoding", 4), "[####] 100%  elapsed 3.0s  encoding");
+    EXPECT_EQ(progressBarText(0.0, 0.6, "ETA ?", 4), "[    ]   0%  elapsed 0.6s  ETA ?");
+}
+
+TEST(Progress, PhasesAfterRenderingAreNamed) {
+    EXPECT_STREQ(phaseName(RenderPhase::ReadingBack), "reading back");
+    EXPECT_STREQ(phaseName(RenderPhase::Encoding), "encoding");
+    EXPECT_STREQ(phaseName(RenderPhase::Writing), "writing");
 }
 
 TEST(Progress, PlainLineHasNoControlCharacters) {
-    EXPECT_EQ(progressLineText(0.75, 3.0), "progress  75%, elapsed 3.0s, ETA 1.0s");
+    EXPECT_EQ(progressLineText(0.75, 3.0, "ETA 1.0s"), "progress  75%, elapsed 3.0s, ETA 1.0s");
 }
 
 // A bar takes its progress from within tiles, plain lines from tile ends;
 // neither changes the tiles: 1080p stays four.
 TEST(Progress, OnlyTheBarCountsWithinTilesAndNeitherCutsMoreTiles) {
-    Progress bar, lines;
-    bar.mode = Progress::Mode::Bar;
-    lines.mode = Progress::Mode::Lines;
-    EXPECT_TRUE(progressCountsWithinTiles(bar));
-    EXPECT_FALSE(progressCountsWithinTiles(lines));
-    GpuScene scene;
-    EXPECT_EQ(planBuffers(scene, 1920, 1080, 0, kUnlimitedDevice).tileCount, 4u);
-}
-
-// What a bar wrote to its stream so far.
-std::string drawn(std::FILE* out) {
-    std::fflush(out);
-    std::string text(size_t(std::ftell(out)), '\0');
-    std::rewind(out);
-    text.resize(std::fread(text.data(), 1, text.size(), out));
-    return text;
-}
-
-size_t redraws(std::FILE* out) {
-    std::string text = drawn(out);
-    return size_t(std::count(text.begin(), text.end(), '\r'));
-}
-
-TEST(Progress, BarDrawsEveryNewPercentAndTheClockBetweenThem) {
     std::FILE* out = std::tmpfile();
     ASSERT_NE(out, nullptr);
-    Progress p;
-    p.mode = Progress::Mode::Bar;
-    p.out = out;
-    p.start = p.lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);  // past the delay
-    updateProgress(p, 0.10);
-    EXPECT_EQ(redraws(out), 1u);
-    updateProgress(p, 0.12);  // a new percent at once, however soon
-    EXPECT_EQ(redraws(out), 2u);
-    updateProgress(p, 0.125);  // the same percent within kBarRedrawSeconds: no redraw
-    EXPECT_EQ(redraws(out), 2u);
-    p.lastShown -= std::chrono::milliseconds(int(kBarRedrawSeconds * 1000) + 50);
-    updateProgress(p, 0.125);  // the same percent later: the clock moved, so redraw
-    EXPECT_EQ(redraws(out), 3u);
-    updateProgress(p, 1.0);
-    EXPECT_NE(drawn(out).find("100%"), std::string::npos) << drawn(out);
+    EXPECT_TRUE(ProgressDisplay(ProgressDisplay::Mode::Bar, out).countsWithinTiles());
+    EXPECT_FALSE(ProgressDisplay(ProgressDisplay::Mode::Lines, out).countsWithinTiles());
     std::fclose(out);
+    GpuScene scene;
+    EXPECT_EQ(planBuffers(scene, 1920, 1080, 0, kUnlimitedDevice).tileCount, 4u);
 }
 
 }  // namespace

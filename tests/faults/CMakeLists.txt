@@ -17,8 +17,9 @@ endforeach()
 set_tests_properties(faults.interrupt PROPERTIES RUN_SERIAL TRUE)
 
 # Writing the output: full disk / file-size limit for every format, sidecars
-# and stats, and the image writer module (missing, broken, not loaded at start).
-foreach(name write_failures image_module)
+# and stats, the image writer module (missing, broken, not loaded at start) and
+# runs that fail after rendering (validation) writing nothing.
+foreach(name write_failures image_module failed_runs)
   add_test(NAME faults.${name}
     COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_write_faults.py" $<TARGET_FILE:raytrace>
             "${PROJECT_SOURCE_DIR}/scenes" ${name})

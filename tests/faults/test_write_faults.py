@@ -2,7 +2,8 @@
 way (EFBIG under RLIMIT_FSIZE, ENOSPC on a small tmpfs) ends in exit 1 with
 `error: PATH: <strerror text>`, leaves every existing file byte-identical and
 no temporary behind, for every output format, the AOV sidecars and the
---stats-json file; a missing or broken image writer module is an error that
+--stats-json file (written in one set with the images); a run that fails
+validation writes nothing; a missing or broken image writer module is an error that
 names it; --version, validate and info load neither OpenImageIO nor a Vulkan
 driver, and a PNG render does not load OpenImageIO.
 
@@ -83,20 +84,18 @@ class WriteFailures(unittest.TestCase):
             done = render(args, file_limit=limit, cwd=out)
             self.assertFailedCleanly(done, out, "y.normal.exr", "File too large", planted)
 
-    def test_stats_file_is_written_atomically(self):
+    def test_stats_file_is_written_with_the_images_all_or_none(self):
         args = ["-o", "y.ppm", "--width", "8", "--height", "8", "--stats-json", "stats.json"]
         size = sizes_of(args, ["y.ppm", "stats.json"])
         self.assertLess(size["y.ppm"], size["stats.json"])
         with tempfile.TemporaryDirectory() as out:
-            plant(os.path.join(out, "stats.json"))
+            planted = ["y.ppm", "stats.json"]
+            for name in planted:
+                plant(os.path.join(out, name))
+            # Room for the image, not for the statistics: a run that fails
+            # leaves neither new.
             done = render(args, file_limit=size["y.ppm"] + 1, cwd=out)
-            self.assertEqual(done.returncode, 1, done.stderr)
-            self.assertIn("error: stats.json: File too large\n", done.stderr)
-            with open(os.path.join(out, "stats.json"), "rb") as f:
-                self.assertEqual(f.read(), OLD)
-            # The image was complete before the stats were written, and stays.
-            self.assertEqual(sorted(os.listdir(out)), ["stats.json", "y.ppm"])
-            self.assertEqual(os.path.getsize(os.path.join(out, "y.ppm")), size["y.ppm"])
+            self.assertFailedCleanly(done, out, "stats.json", "File too large", planted)
 
     def test_full_disk_reports_no_space(self):
         with tempfile.TemporaryDirectory() as mnt:
@@ -181,8 +180,32 @@ class ImageModule(unittest.TestCase):
             self.assertIn("OpenImageIO", loaded)
 
 
+class FailedRuns(unittest.TestCase):
+    """A run that exits non-zero leaves no new output: a Vulkan validation
+    message (here the best-practices checks' performance warnings, which any
+    render on lavapipe triggers) fails the run before any file is written."""
+
+    def test_validation_failure_writes_nothing(self):
+        env = dict(os.environ, RAYTRACE_VALIDATION="1",
+                   VK_LAYER_ENABLES="VK_VALIDATION_FEATURE_ENABLE_BEST_PRACTICES_EXT")
+        args = ["-o", "y.png", "--width", "16", "--height", "16", "--aov", "depth", "--stats-json", "stats.json"]
+        for planted in ([], ["y.png", "y.depth.exr", "stats.json"]):
+            with self.subTest(planted=planted), tempfile.TemporaryDirectory() as out:
+                for name in planted:
+                    plant(os.path.join(out, name))
+                done = subprocess.run([RAYTRACE, "render", scene(), *args], capture_output=True, text=True,
+                                      timeout=300, cwd=out, env=env)
+                self.assertEqual(done.returncode, 1, done.stderr)
+                self.assertRegex(done.stderr, r"error: Vulkan validation reported [0-9]+ message\(s\)\n$")
+                self.assertNotIn("rendered ", done.stderr, "the summary claims a file was written")
+                self.assertEqual(sorted(os.listdir(out)), sorted(planted), "a file was written or left behind")
+                for name in planted:
+                    with open(os.path.join(out, name), "rb") as f:
+                        self.assertEqual(f.read(), OLD, f"{name} was changed")
+
+
 if __name__ == "__main__":
     RAYTRACE, REPO_SCENES, name = sys.argv[1:4]
-    case = {"write_failures": WriteFailures, "image_module": ImageModule}[name]
+    case = {"write_failures": WriteFailures, "image_module": ImageModule, "failed_runs": FailedRuns}[name]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
     sys.exit(0 if result.wasSuccessful() else 1)
