@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "atomic_write.h"
 #include "error.h"
 
 namespace rt {
@@ -63,9 +62,6 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage);
 
-// ".png" for "out.PNG": formats are chosen by extension, in any case.
-std::string lowerExtension(const std::filesystem::path& path);
-
 // The extensions OpenImageIO writes for us; 8-bit sRGB for png/jpg/tif/ppm,
 // linear float for exr/hdr.
 bool isSupportedOutputExtension(const std::filesystem::path& path);
@@ -77,10 +73,12 @@ bool isFloatFormat(const std::filesystem::path& path);
 void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;
+struct FileBytes;  // atomic_write.h
 
 // Encodes every file in memory (PNG with libpng, the rest with the image
 // writer module, which may be null when every file is a PNG), for
-// writeFilesAtomically to write all or none. Throws ImageError "PATH: reason".
+// writeFilesAtomically to write all or none. Throws ImageError "PATH: reason"
+// when a file cannot be encoded.
 std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options,
                                         const ImageModule* module);
 
