@@ -41,3 +41,10 @@ gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 add_test(NAME cli_install
   COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_COMMAND}" "${PROJECT_BINARY_DIR}"
           "${PROJECT_SOURCE_DIR}/scenes/shadow.json")
+
+# --threads: the count reaches lavapipe (its threads counted in /proc), the
+# statistics and the default of every core; images independent of it.
+add_test(NAME cli_threads
+  COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_threads.py" $<TARGET_FILE:raytrace>
+          "${PROJECT_SOURCE_DIR}/scenes")
+set_tests_properties(cli_threads PROPERTIES TIMEOUT 600)
