@@ -3,16 +3,22 @@
 a file in the repository, and every `./build/raytrace` command the README shows
 runs and exits 0 (outputs redirected to a temporary directory). The README's
 first two commands (bootstrap, build, the test suite itself) are what brought
-us here and are not rerun.
+us here and are not rerun. docs/cli.md's option table lists exactly the
+options `raytrace render --help` does; every message the docs quote
+(`error: ...`, `note: ...`) is printed word for word by a run here; and every
+```sh block of docs/cli.md runs as pasted (the Slurm ones in farm.slurm_array_job).
 
 Usage: check_docs.py REPO RAYTRACE_BINARY
 """
 import os
 import re
+import resource
 import shlex
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 REPO, RAYTRACE = sys.argv[1], sys.argv[2]
@@ -74,6 +80,180 @@ class ReadmeCommands(unittest.TestCase):
                         argv[i + 1] = os.path.join(out, os.path.basename(argv[i + 1]))
                 done = subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=300)
                 self.assertEqual(done.returncode, 0, f"{command}: {done.stderr}")
+
+
+# --- docs/cli.md's option table against the CLI's own options -------------
+
+def help_options(command):
+    """The long (else short) name of every option `raytrace COMMAND --help` lists."""
+    text = subprocess.run([RAYTRACE, command, "--help"], capture_output=True, text=True, timeout=60).stdout
+    names = set()
+    for line in text.splitlines():
+        match = re.match(r"\s+((?:-\w,)?--?[\w-]+)", line)
+        if match:
+            names.update(match.group(1).split(","))
+    return names - {"-h", "--help"}
+
+
+def table_options(doc, heading):
+    """The options named in the first column of the table under `## heading`."""
+    text = open(os.path.join(REPO, doc), encoding="utf-8").read()
+    section = text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
+    names = set()
+    for row in re.findall(r"^\| (.*?) \|", section, flags=re.M):
+        for code in re.findall(r"`([^`]*)`", row):
+            names.update(re.findall(r"(?<![\w-])(--[\w-]+|-\w)(?![\w-])", code))
+    return names
+
+
+class OptionTable(unittest.TestCase):
+    def test_the_render_table_lists_exactly_the_render_options(self):
+        listed, real = table_options("docs/cli.md", "render"), help_options("render")
+        self.assertEqual(sorted(real - listed), [], "options `raytrace render --help` has but docs/cli.md lacks")
+        self.assertEqual(sorted(listed - real), [], "options docs/cli.md lists that raytrace render does not have")
+
+
+# --- every message the docs quote, as the program prints it -----------------
+
+# A placeholder in a quoted message: what the docs write in capitals (PATH,
+# FILE, N, ...), "<what>" and "...".
+PLACEHOLDER = re.compile(r"\\\.\\\.\\\.|<[a-z]+>|\b(?:[A-Z]+(?:\\\.[a-z]+)?|message)\b")
+# Quotes a run here cannot produce, and the test that checks each word for word.
+CHECKED_ELSEWHERE = {
+    "error: out of memory": "cli_errors.endless_inputs (an address-space cap)",
+    "note: --threads sets a CPU device's threads; NAME is a discrete GPU, so it is ignored":
+        "none here: it needs a GPU (host/main.cpp prints it from the device's type)",
+}
+
+
+def quoted_messages():
+    for doc in documents():
+        text = re.sub(r"```.*?```", "", open(doc, encoding="utf-8").read(), flags=re.S)
+        for quote in re.findall(r"`((?:error|warning|note): [^`]*)`", text):
+            yield os.path.relpath(doc, REPO), " ".join(quote.split())
+
+
+def pattern_of(quote):
+    return re.compile(PLACEHOLDER.sub(lambda m: ".*" if m.group(0) == r"\.\.\." else ".+?", re.escape(quote)))
+
+
+class QuotedMessages(unittest.TestCase):
+    def run_raytrace(self, args, cwd, env=None, preexec_fn=None):
+        done = subprocess.run([RAYTRACE, *args], cwd=cwd, capture_output=True, text=True, timeout=300,
+                              env=dict(os.environ, **(env or {})), preexec_fn=preexec_fn)
+        return done.stderr
+
+    def messages(self, out):
+        """stderr of runs that provoke every message the docs quote."""
+        scene = os.path.join(REPO, "scenes", "shadow.json")
+        with open(os.path.join(out, "scene.json"), "w", encoding="utf-8") as f:
+            f.write('{"version": 1, "render": {"widht": 64},\n'
+                    ' "camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40}}\n')
+        small = ["--width", "160", "--height", "90", "--quiet"]
+
+        def file_limit():
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+
+        texts = [
+            self.run_raytrace(["validate", "scene.json"], out),
+            self.run_raytrace(["render", scene, "-o", "x.png"], out, env={"SOURCE_DATE_EPOCH": "soon"}),
+            self.run_raytrace(["render", scene, "-o", "out.png", *small], out, preexec_fn=file_limit),
+            self.run_raytrace(["render", scene, "-o", "y.png", *small], out, preexec_fn=file_limit),
+            self.run_raytrace(["render", scene, "-o", "v.png", *small], out,
+                              env={"RAYTRACE_VALIDATION": "1",
+                                   "VK_LAYER_ENABLES": "VK_VALIDATION_FEATURE_ENABLE_BEST_PRACTICES_EXT"}),
+        ]
+        # Interrupted: a render long enough to be stopped at its first tile.
+        process = subprocess.Popen([RAYTRACE, "render", os.path.join(REPO, "scenes", "mesh_knot.json"), "-o",
+                                    "i.png", "--quiet", "--width", "1920", "--height", "1080"],
+                                   cwd=out, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        process.send_signal(signal.SIGINT)
+        texts.append(process.communicate(timeout=300)[1])
+        return "\n".join(texts)
+
+    def test_every_quoted_message_is_printed_word_for_word(self):
+        quotes = list(quoted_messages())
+        self.assertGreaterEqual(len(quotes), 8, "the docs quote fewer messages than they did")
+        with tempfile.TemporaryDirectory() as out:
+            printed = [" ".join(line.split()) for line in self.messages(out).splitlines()]
+        for doc, quote in quotes:
+            if quote in CHECKED_ELSEWHERE:
+                continue
+            with self.subTest(doc=doc, quote=quote):
+                pattern = pattern_of(quote)
+                self.assertTrue(any(pattern.match(line) for line in printed),
+                                f"{doc} quotes `{quote}`, which no run printed:\n" + "\n".join(printed))
+
+
+# --- every command block of docs/cli.md, as pasted -----------------------
+
+def sh_blocks(doc):
+    """(heading, block) of every ```sh block, under the nearest ### or ## heading."""
+    heading, blocks = "", []
+    text = open(os.path.join(REPO, doc), encoding="utf-8").read()
+    for part in re.split(r"(```sh\n.*?```)", text, flags=re.S):
+        if part.startswith("```sh\n"):
+            blocks.append((heading, part[len("```sh\n"):-3]))
+        else:
+            headings = re.findall(r"^#{2,3} (.+)$", part, flags=re.M)
+            heading = headings[-1] if headings else heading
+    return blocks
+
+
+# Blocks run elsewhere, and by what.
+RUN_ELSEWHERE = {"Slurm array job": "farm.slurm_array_job (tests/farm/slurm_test.sh takes them from docs/cli.md)"}
+# The install block's build and test lines are what brought us here (as the
+# README's first commands); its install line is run below.
+ALREADY_DONE = ("cmake --preset release && cmake --build --preset release", "ctest --preset release")
+
+
+def checkout_like_root(into):
+    """A directory laid out like the repository root after the README's first
+    command: scenes/ and build/ (the binary's own directory)."""
+    os.symlink(os.path.join(REPO, "scenes"), os.path.join(into, "scenes"))
+    os.symlink(os.path.dirname(os.path.abspath(RAYTRACE)), os.path.join(into, "build"))
+
+
+class CliCommandBlocks(unittest.TestCase):
+    def run_block(self, block, cwd, home):
+        done = subprocess.run(["bash", "-e", "-c", block], cwd=cwd, capture_output=True, text=True, timeout=900,
+                              env=dict(os.environ, HOME=home))
+        self.assertEqual(done.returncode, 0, f"{block}\n{done.stdout}\n{done.stderr}")
+
+    def test_every_block_is_run(self):
+        blocks = sh_blocks("docs/cli.md")
+        self.assertGreaterEqual(len(blocks), 5)
+        run_here = {"GNU parallel (one machine, or many with `--sshlogin`)", "Install"}
+        for heading, _ in blocks:
+            self.assertIn(heading, run_here | set(RUN_ELSEWHERE), f"nothing runs the block under {heading!r}")
+
+    def test_gnu_parallel_recipe_stitches_the_whole_render(self):
+        [block] = [b for h, b in sh_blocks("docs/cli.md") if h.startswith("GNU parallel")]
+        with tempfile.TemporaryDirectory() as root, tempfile.TemporaryDirectory() as home:
+            checkout_like_root(root)
+            self.run_block(block, root, home)
+            width, height = (re.search(rf"\b{v}=(\d+)", block).group(1) for v in ("W", "H"))
+            whole = subprocess.run([RAYTRACE, "render", "scenes/showcase.json", "-o", "whole.exr", "--quiet",
+                                    "--width", width, "--height", height], cwd=root, capture_output=True, text=True)
+            self.assertEqual(whole.returncode, 0, whole.stderr)
+            diff = subprocess.run(["oiiotool", "--fail", "0", "--failpercent", "0", "whole.exr", "showcase.exr",
+                                   "--diff"], cwd=root, capture_output=True, text=True)
+            self.assertEqual(diff.returncode, 0, diff.stdout + diff.stderr)
+            self.assertTrue(os.path.getsize(os.path.join(root, "showcase.png")) > 0)
+
+    def test_install_block_installs_a_binary_that_runs(self):
+        [block] = [b for h, b in sh_blocks("docs/cli.md") if h == "Install"]
+        lines = [line for line in block.splitlines() if line.split(" #", 1)[0].strip()]
+        rest = [line for line in lines if not line.startswith(ALREADY_DONE)]
+        self.assertEqual(len(rest), len(lines) - len(ALREADY_DONE), "the install block changed")
+        with tempfile.TemporaryDirectory() as root, tempfile.TemporaryDirectory() as home:
+            checkout_like_root(root)
+            self.run_block("\n".join(rest), root, home)
+            installed = subprocess.run([os.path.join(home, ".local", "bin", "raytrace"), "--version"],
+                                       capture_output=True, text=True)
+            self.assertEqual(installed.returncode, 0, installed.stderr)
 
 
 if __name__ == "__main__":
