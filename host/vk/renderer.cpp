@@ -390,7 +390,10 @@ void renderTiles(const Context& ctx, Resources& res, const std::vector<gpu::Tile
                  const RenderOptions& options, Readback& out, RenderStats& stats) {
     WorkTally tally(ctx, out.pass.listed() ? double(out.pass.pixelList.size()) : double(out.region.height()));
     std::jthread watcher;
-    if (options.onProgress && out.pass.countProgress) watcher = watchWork(tally, kWorkWatchSeconds, options.onProgress);
+    if (options.onProgress) {
+        options.onProgress(tally.fraction());  // the tiles begin: where a display starts measuring the rate
+        if (out.pass.countProgress) watcher = watchWork(tally, kWorkWatchSeconds, options.onProgress);
+    }
     auto collect = [&](uint32_t slotIndex) {
         Slot& s = res.slots[slotIndex];
         if (!s.pending) return;
