@@ -8,6 +8,7 @@
 
 #include "aov_files.h"
 #include "buffer_plan.h"
+#include "cpu_threads.h"
 #include "error.h"
 #include "gpu_scene.h"
 #include "image.h"
@@ -83,6 +84,10 @@ void addRenderOptions(CLI::App* render, RenderArgs& r) {
     r.quality = WriteOptions{}.jpegQuality;
     render->add_option("--quality", r.quality, "JPEG quality (default " + std::to_string(r.quality) + ")")
         ->check(CLI::Range(1, 100));
+    render->add_option("--threads", r.threads,
+                       "CPU threads of a software device such as lavapipe (default: every core this process may "
+                       "use); ignored, with a note, on a GPU")
+        ->check(CLI::Range(1u, rt::vk::kMaxCpuThreads));
     render->add_option("--tile-pixels", r.tilePixels,
                        "Most pixels per dispatch (whole rows; default " + std::to_string(kDefaultTilePixels) +
                            "); smaller tiles react to Ctrl-C sooner")

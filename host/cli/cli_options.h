@@ -21,6 +21,7 @@ struct RenderArgs {
     std::optional<float> epsilon;
     int quality;              // JPEG quality; defaults to WriteOptions' (image.h)
     uint32_t tilePixels = 0;  // 0 = the renderer's default
+    std::optional<unsigned> threads;  // a CPU device's threads; none = every core
     bool exrHalf = false;
     bool quiet = false;
     bool stats = false;

@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atomic_write.h"
 
 namespace rt {
 namespace {
@@ -51,6 +50,7 @@ std::string statsText(const RenderReport& r) {
        << "image          " << imageText(r) << " -> " << r.outputFile << "\n"
        << "device         " << r.device->name << " (" << vk::deviceTypeName(r.device->type) << ", "
        << r.device->driver << ")\n"
+       << "threads        " << (r.cpuThreads ? std::to_string(*r.cpuThreads) : "none (not a CPU device)") << "\n"
        << "specialized    " << r.specialization << "\n"
        << "rays           primary " << s.primaryRays << ", shadow " << s.shadowRays << ", reflection "
        << s.reflectionRays << ", refraction " << s.refractionRays << ", total " << s.totalRays() << "\n"
@@ -77,7 +77,7 @@ static nlohmann::ordered_json loopLimitJson(const vk::DeviceInfo& d) {
     return *d.maxLoopIterations;
 }
 
-void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
+std::vector<uint8_t> statsJsonBytes(const RenderReport& r) {
     const vk::RenderStats& s = r.stats;
     nlohmann::ordered_json j;
     j["scene"] = r.sceneFile;
@@ -93,6 +93,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
                    {"subgroup_size", d.subgroupSize},
                    {"ray_query", d.hasRayQuery},
                    {"loop_iteration_limit", loopLimitJson(d)}};
+    j["threads"] = r.cpuThreads ? nlohmann::ordered_json(*r.cpuThreads) : nlohmann::ordered_json(nullptr);
     j["specialization"] = r.specialization;
     j["rays"] = {{"primary", s.primaryRays},
                  {"shadow", s.shadowRays},
@@ -111,7 +112,7 @@ void writeStatsJson(const std::filesystem::path& path, const RenderReport& r) {
     j["buffer_bytes"] = {{"scene", s.sceneBufferBytes}, {"tiles", s.tileBufferBytes}};
     j["mrays_per_s"] = mraysPerSecond(s);
     std::string text = j.dump(2) + "\n";
-    writeFilesAtomically({{path, std::vector<uint8_t>(text.begin(), text.end())}});
+    return std::vector<uint8_t>(text.begin(), text.end());
 }
 
 }  // namespace rt

@@ -73,12 +73,13 @@ bool isFloatFormat(const std::filesystem::path& path);
 void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;
+struct FileBytes;  // atomic_write.h
 
 // Encodes every file in memory (PNG with libpng, the rest with the image
-// writer module, which may be null when every file is a PNG), then writes
-// them all or none (writeFilesAtomically): each target is either its old file
-// or the whole new image. Throws ImageError "PATH: reason" when a file cannot
-// be encoded, FileError "PATH: <strerror text>" when it cannot be written.
-void writeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options, const ImageModule* module);
+// writer module, which may be null when every file is a PNG), for
+// writeFilesAtomically to write all or none. Throws ImageError "PATH: reason"
+// when a file cannot be encoded.
+std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, const WriteOptions& options,
+                                        const ImageModule* module);
 
 }  // namespace rt
