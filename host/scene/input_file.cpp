@@ -5,12 +5,17 @@
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
+#include <vector>
 #include <string>
+#include <system_error>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "error.h"
 #include "scene_loader.h"
 
 namespace rt {
@@ -61,15 +66,16 @@ struct OpenFile {
 
 // Reads fd to its end into input.text, chunk by chunk, stopping at the first
 // chunk with a NUL byte; refuses an input past the limit or a failed read.
+// A regular file's buffer is reserved whole but filled (and so touched) one
+// chunk at a time: a sparse file of gigabytes of zeros costs one chunk.
 void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure,
              const std::string& shownAs, TextInput& input) {
     std::string& text = input.text;
     text.reserve(sizeHint);
     std::size_t used = 0;
     for (;;) {
-        // Grows only when full, so a regular file is read into the one buffer sized for it.
-        if (used == text.size()) text.resize(std::max(text.capacity(), used + kChunkBytes));
-        const ssize_t got = ::read(fd, text.data() + used, text.size() - used);
+        if (used == text.size()) text.resize(used + kChunkBytes);
+        const ssize_t got = ::read(fd, text.data() + used, std::min(text.size() - used, kChunkBytes));
         if (got < 0) {
             if (errno == EINTR) continue;
             refuse(shownAs, readFailure + std::strerror(errno));
@@ -86,7 +92,94 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
     text.resize(used);
 }
 
+// Folders allowed for every scene, resolved: set once by allowReadsUnder.
+std::vector<std::filesystem::path>& widenedFolders() {
+    static std::vector<std::filesystem::path> folders;
+    return folders;
+}
+
+// The folders the scene being loaded on this thread may read under.
+thread_local std::vector<std::filesystem::path> tAllowedFolders;
+thread_local std::vector<OpenedInput> tOpenedInputs;
+
+// `folder` resolved (symlinks, "..", "."), or nullopt if it is not an existing directory.
+std::optional<std::filesystem::path> resolvedFolder(const std::filesystem::path& folder) {
+    std::error_code error;
+    std::filesystem::path resolved = std::filesystem::canonical(folder.empty() ? "." : folder, error);
+    if (error || !std::filesystem::is_directory(resolved, error)) return std::nullopt;
+    return resolved;
+}
+
+bool isUnder(const std::filesystem::path& path, const std::filesystem::path& folder) {
+    return std::mismatch(folder.begin(), folder.end(), path.begin(), path.end()).first == folder.end();
+}
+
+void widen(const std::filesystem::path& folder, const std::string& namedAs) {
+    const auto resolved = resolvedFolder(folder);
+    if (!resolved) throw InputError(namedAs + ": " + folder.string() + " is not a directory");
+    widenedFolders().push_back(*resolved);
+}
+
+// The path a scene refers to, resolved, if the scene may read it.
+std::filesystem::path checkAllowed(const std::filesystem::path& path,
+                                   const std::string& shownAs) {
+    std::error_code error;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+    if (!error) {
+        for (const std::filesystem::path& folder : tAllowedFolders)
+            if (isUnder(resolved, folder)) return resolved;
+    }
+    std::string folders = tAllowedFolders.empty() ? std::string("none") : tAllowedFolders.front().string();
+    if (tAllowedFolders.size() > 1) folders += " and " + std::to_string(tAllowedFolders.size() - 1) + " more";
+    refuse(shownAs, (error || resolved == path ? std::string("is") : "resolves to " + resolved.string() + ",") +
+                        " outside the folders this scene may read (" + folders + "); allow its folder with " +
+                        "--allow-read DIR or $" + kAllowReadVariable);
+}
+
 }  // namespace
+
+void allowReadsUnder(const std::vector<std::filesystem::path>& folders) {
+    widenedFolders().clear();
+    for (const std::filesystem::path& folder : folders) widen(folder, "--allow-read " + folder.string());
+    const char* list = std::getenv(kAllowReadVariable);
+    if (list == nullptr) return;
+    std::string_view rest(list);
+    for (;;) {
+        const std::size_t colon = rest.find(':');
+        const std::string_view entry = rest.substr(0, colon);
+        if (entry.empty()) {
+            throw InputError(std::string("$") + kAllowReadVariable + " has an empty entry; expected folders separated by ':'");
+        }
+        widen(std::string(entry), std::string("$") + kAllowReadVariable);
+        if (colon == std::string_view::npos) break;
+        rest.remove_prefix(colon + 1);
+    }
+}
+
+SceneReadScope::SceneReadScope(const std::filesystem::path& sceneFolder) : previous_(std::move(tAllowedFolders)) {
+    tAllowedFolders.clear();
+    if (auto own = resolvedFolder(sceneFolder)) tAllowedFolders.push_back(*own);
+    tAllowedFolders.insert(tAllowedFolders.end(), widenedFolders().begin(), widenedFolders().end());
+}
+
+SceneReadScope::~SceneReadScope() { tAllowedFolders = std::move(previous_); }
+
+int openSceneInput(const std::filesystem::path& requested, const InputKind& kind, const std::string& shownAs) {
+    const std::filesystem::path path = kind.referencedByScene ? checkAllowed(requested, shownAs) : requested;
+    const std::string name(kind.name);
+    // stat before open: opening a device or FIFO can block or have effects.
+    struct stat info{};
+    if (::stat(path.c_str(), &info) != 0)
+        refuse(shownAs, errno == ENOENT || errno == ENOTDIR ? "no such " + name
+                                                            : "cannot open " + name + ": " + std::strerror(errno));
+    refuseNonText(info, kind, shownAs);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) refuse(shownAs, "cannot open " + name + ": " + std::strerror(errno));
+    if (S_ISREG(info.st_mode)) tOpenedInputs.push_back({info.st_dev, info.st_ino, name + " " + shownAs});
+    return fd;
+}
+
+std::vector<OpenedInput> takeOpenedInputs() { return std::exchange(tOpenedInputs, {}); }
 
 TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
                         std::size_t padding) {
@@ -96,16 +189,11 @@ TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind
     if (path == "-") {
         readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, input);
     } else {
-        // stat before open: opening a device or FIFO can block or have effects.
+        const OpenFile file{openSceneInput(path, kind, shownAs)};
         struct stat info{};
-        if (::stat(path.c_str(), &info) != 0)
-            refuse(shownAs, errno == ENOENT || errno == ENOTDIR ? "no such " + name
-                                                                : "cannot open " + name + ": " + std::strerror(errno));
-        refuseNonText(info, kind, shownAs);
+        if (::fstat(file.fd, &info) != 0) refuse(shownAs, "cannot read " + name + ": " + std::strerror(errno));
         if (S_ISREG(info.st_mode) && std::uint64_t(info.st_size) > limit)
             refuse(shownAs, "is " + std::to_string(info.st_size) + " bytes, larger than " + limitText(limit));
-        const OpenFile file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-        if (file.fd < 0) refuse(shownAs, "cannot open " + name + ": " + std::strerror(errno));
         const std::size_t hint = S_ISREG(info.st_mode) ? std::size_t(info.st_size) + padding + 1 : 0;
         readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, input);
     }

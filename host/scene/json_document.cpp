@@ -1,5 +1,8 @@
 #include "json_document.h"
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <optional>
@@ -105,11 +108,13 @@ private:
         check(v.type().get(type));
         switch (type) {
             case od::json_type::object: {
+                enterNested();
                 od::object object;
                 check(v.get_object().get(object));
                 return this->object(object, topLevel);
             }
             case od::json_type::array: {
+                enterNested();
                 od::array array;
                 check(v.get_array().get(array));
                 return this->array(array);
@@ -151,7 +156,7 @@ private:
             if (result.contains(name)) {
                 path_.pop_back();
                 failAt(file_, displayPath(pathText()),
-                       "duplicate key " + Json(name).dump() + "; each key may appear only once in an object");
+                       "duplicate key " + quotedExcerpt(name) + "; each key may appear only once in an object");
             }
             path_.back().key = key;
             od::value child = field.value();
@@ -197,9 +202,12 @@ private:
         return true;
     }
 
-    // Integers stay integers (messages print them as written); a number too
-    // large for 64 bits becomes a double as in strtod, and one beyond a
-    // double's range is an error at its first byte.
+    // Every number is read from its own text with std::from_chars (correctly
+    // rounded, Clinger 1990 / Lemire's fast_float in libstdc++), never from
+    // simdjson's get_number, which reads more than 19 significant digits as 0.
+    // Integers stay integers (messages print them as written); one too large
+    // for 64 bits becomes a double, and one beyond a double's range is an
+    // error at its first byte, as is a nonzero number that underflows to 0.
     template <class Value>
     Json number(Value& v) {
         std::string_view token;
@@ -209,25 +217,47 @@ private:
             check(v.raw_json_token().get(token));
         }
         token = trimTrailingSpace(token);
-        od::number number;
-        if (v.get_number().get(number) == simdjson::SUCCESS) {
-            switch (number.get_number_type()) {
-                case od::number_type::signed_integer:
-                    return Json(number.get_int64());
-                case od::number_type::unsigned_integer:
-                    return Json(number.get_uint64());
-                case od::number_type::floating_point_number:
-                    return Json(number.get_double());
-            }
-        }
         if (!isJsonNumber(token)) check(simdjson::NUMBER_ERROR);
-        const double parsed = std::strtod(std::string(token).c_str(), nullptr);
-        if (parsed == HUGE_VAL || parsed == -HUGE_VAL) {
-            failAt(file_, toString(positionOfByte(text_, std::size_t(token.data() - text_.data()))),
-                   "number " + std::string(token) + " (at " + displayPath(pathText()) +
-                       ") overflows; expected a finite number");
+        const char* first = token.data();
+        const char* last = token.data() + token.size();
+        if (token.find_first_of(".eE") == std::string_view::npos) {
+            std::int64_t signedValue = 0;
+            if (std::from_chars(first, last, signedValue).ec == std::errc()) return Json(signedValue);
+            std::uint64_t unsignedValue = 0;
+            if (std::from_chars(first, last, unsignedValue).ec == std::errc()) return Json(unsignedValue);
         }
-        return Json(parsed);
+        double parsed = 0.0;
+        if (std::from_chars(first, last, parsed).ec != std::errc()) {
+            // Out of a double's range: overflow, or a nonzero value below the smallest subnormal.
+            const bool overflows = std::abs(std::strtod(std::string(token).c_str(), nullptr)) == HUGE_VAL;
+            failAt(file_, toString(positionOfByte(text_, std::size_t(first - text_.data()))),
+                   "number " + std::string(token.substr(0, kExcerptBytes)) + (token.size() > kExcerptBytes ? "..." : "") + " (at " + displayPath(pathText()) + ") " +
+                       (overflows ? "overflows; expected a finite number" : "underflows to 0; write 0 or a larger magnitude"));
+        }
+        return Json(keepFloatRoundingExact(parsed, first, last));
+    }
+
+    // The tree keeps one double per number, and a float field reads it as
+    // float(double): rounded twice. That differs from rounding the text once
+    // only when the double lands exactly on the midpoint of two floats while
+    // the text lies beyond it (e.g. 1 + 2^-24 + 2^-60). There the double's
+    // neighbour on the text's side is kept instead, so the float is the
+    // correctly rounded one and the double still within one ulp of the text.
+    static double keepFloatRoundingExact(double parsed, const char* first, const char* last) {
+        float once = 0.0f;
+        if (std::from_chars(first, last, once).ec != std::errc()) return parsed;  // outside float range
+        if (static_cast<float>(parsed) == once) return parsed;
+        return std::nextafter(parsed, static_cast<double>(once));
+    }
+
+    // Nesting deeper than kMaxJsonNesting is refused before descending, so the
+    // builder's recursion is bounded by a constant, never by the input.
+    void enterNested() {
+        if (path_.size() >= kMaxJsonNesting) {
+            failAt(file_, toString(positionOfByte(text_, offsetNow())),
+                   "arrays and objects nest deeper than " + std::to_string(kMaxJsonNesting) + " levels (at " +
+                       displayPath(pathText()) + ")");
+        }
     }
 
     std::string pathText() const {

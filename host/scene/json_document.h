@@ -17,6 +17,10 @@ namespace rt {
 // parseJsonDocument copies the text once.
 constexpr std::size_t kJsonReadPadding = 64;
 
+// The deepest nesting of arrays and objects a scene may have (a scene needs 4:
+// objects[i].center[j]); deeper text is an error, never a deep recursion.
+constexpr std::size_t kMaxJsonNesting = 64;
+
 // ordered_json keeps keys in file order, which is the order of Scene::materials.
 using Json = nlohmann::ordered_json;
 
@@ -32,8 +36,10 @@ struct ArrayStream {
 
 // Accepts and skips one leading UTF-8 byte order mark. Rejects text that is not
 // well-formed UTF-8 anywhere (not only inside strings), empty or blank text,
-// JSON syntax errors, numbers that overflow a double (1e999) and duplicate keys
-// in one object. `capacity` is how many bytes may be read from text.data()
+// JSON syntax errors, numbers that overflow a double (1e999) or underflow it to
+// 0 (1e-999), nesting deeper than kMaxJsonNesting and duplicate keys in one
+// object. Each number is its text's value correctly rounded to a double, and
+// float(that double) is its text correctly rounded to a float. `capacity` is how many bytes may be read from text.data()
 // (the parser reads up to 64 past the end; with less the text is copied).
 // A streamed array is left in the tree as an empty array.
 Json parseJsonDocument(std::string_view text, std::size_t capacity, const std::string& file,

@@ -9,12 +9,6 @@
 
 namespace rt {
 
-namespace {
-
-constexpr std::size_t kQuotedStringLimit = 40;
-
-}  // namespace
-
 std::string describeValue(const Json& value) {
     switch (value.type()) {
         case Json::value_t::null:
@@ -26,9 +20,7 @@ std::string describeValue(const Json& value) {
         case Json::value_t::number_float:
             return "the number " + value.dump();
         case Json::value_t::string: {
-            const auto& text = value.get_ref<const std::string&>();
-            if (text.size() > kQuotedStringLimit) return "a string of " + std::to_string(text.size()) + " bytes";
-            return "the string " + value.dump();
+            return "the string " + quotedExcerpt(value.get_ref<const std::string&>());
         }
         case Json::value_t::array: {
             const std::size_t n = value.size();
@@ -47,7 +39,7 @@ std::string quotedList(const std::vector<std::string>& names) {
     std::string list;
     for (const auto& name : names) {
         if (!list.empty()) list += ", ";
-        list += Json(name).dump();
+        list += quotedExcerpt(name);
     }
     return list;
 }
@@ -60,7 +52,12 @@ float readFloat(const Json& value, const Location& where) {
         where.fail("number " + value.dump() +
                    " is outside the range of a 32-bit float (magnitude at most about 3.4e38)");
     }
-    return static_cast<float>(number);
+    const float rounded = static_cast<float>(number);
+    if (rounded == 0.0f && number != 0.0) {
+        where.fail("number " + value.dump() +
+                   " underflows a 32-bit float (nonzero magnitude at least about 1.4e-45); write 0 or a larger value");
+    }
+    return rounded;
 }
 
 vec3 readVec3(const Json& value, const Location& where) {
@@ -122,7 +119,7 @@ ObjectReader::ObjectReader(const Json& object, Location where, std::initializer_
     requireObject(object_, where_);
     for (const auto& [key, value] : object_.items()) {
         if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-        std::string message = "unknown key " + Json(key).dump();
+        std::string message = "unknown key " + quotedExcerpt(key);
         if (const auto suggestion = closestMatch(key, allowed)) {
             message += "; did you mean " + Json(std::string(*suggestion)).dump() + "?";
         } else {

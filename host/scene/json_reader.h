@@ -22,7 +22,7 @@ std::string describeValue(const Json& value);
 // "\"a\", \"b\", \"c\"": the valid choices in a message.
 std::string quotedList(const std::vector<std::string>& names);
 
-float readFloat(const Json& value, const Location& where);                // any number a float can hold
+float readFloat(const Json& value, const Location& where);                // any number a float can hold, 0 or not rounding to 0
 vec3 readVec3(const Json& value, const Location& where);                  // [x, y, z]
 color readColor(const Json& value, const Location& where);                // [r, g, b], each >= 0
 int readInt(const Json& value, const Location& where, int min, int max);  // integral value in [min, max]
@@ -82,7 +82,7 @@ const Kind& readKind(std::span<const Kind> kinds, const Json& entry, const Locat
     for (const Kind& kind : kinds) {
         if (kind.type == name) return kind;
     }
-    where.key("type").fail("unknown " + std::string(what) + " type " + type->dump() + "; expected one of " + names());
+    where.key("type").fail("unknown " + std::string(what) + " type " + quotedExcerpt(name) + "; expected one of " + names());
 }
 
 }  // namespace rt

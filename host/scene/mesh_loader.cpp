@@ -1,11 +1,15 @@
 #include "mesh_loader.h"
 
 #include <cerrno>
+#include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
+#include <string_view>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -19,7 +23,7 @@
 namespace rt {
 namespace {
 
-constexpr InputKind kMeshInput{"mesh file", "an .obj file"};
+constexpr InputKind kMeshInput{"mesh file", "an .obj file", true};
 
 std::string readMeshFile(const std::filesystem::path& path, const std::string& name, const Location& where) {
     TextInput input = readTextInput(path, kMeshInput, where.describe(name));
@@ -34,39 +38,112 @@ bool isObjSpace(char c) {
     return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
 
-// tinyobjloader reads "nan" and "inf" as 0 without a word, so every number of
-// the v and vn lines is checked here first, with its line number. A pointer
-// scan, not a stream per line: at a million vertices the streams' locale
-// lookups cost more than tinyobjloader's whole parse.
-void requireFiniteCoordinates(std::string_view text, const std::string& name, const Location& where) {
-    std::size_t lineNo = 1;
-    for (std::size_t start = 0; start < text.size(); ++lineNo) {
-        std::size_t end = text.find('\n', start);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(start, end - start);
-        start = end + 1;
-        auto nextToken = [&line] {
-            std::size_t first = 0;
-            while (first < line.size() && isObjSpace(line[first])) ++first;
-            std::size_t last = first;
-            while (last < line.size() && !isObjSpace(line[last])) ++last;
-            std::string_view token = line.substr(first, last - first);
-            line.remove_prefix(last);
-            return token;
-        };
-        const std::string_view tag = nextToken();
-        if (tag != "v" && tag != "vn") continue;
-        for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
-            const std::string number(token);  // strtod needs the terminating NUL
-            char* parsedEnd = nullptr;
-            const double value = std::strtod(number.c_str(), &parsedEnd);
-            if (parsedEnd != number.c_str() + number.size() || !std::isfinite(value) ||
-                std::abs(value) > double(std::numeric_limits<float>::max())) {
-                where.fail(name + ":" + std::to_string(lineNo) + ": " + (tag == "v" ? "vertex" : "normal") +
-                           " coordinate \"" + number + "\" is not a finite number");
-            }
+// v, vt and vn lines: the lists face indices point into.
+struct ObjCounts {
+    std::int64_t vertices = 0, texcoords = 0, normals = 0;
+};
+
+// A face corner's index, or the reason it is not one. OBJ indices are 1-based,
+// and negative ones count back from the last element defined so far.
+// tinyobjloader reads them with atoi, so 4294967299 wraps onto vertex 3:
+// every index is read here first, in full, with std::from_chars.
+struct ObjElement {
+    std::string_view one, many;  // "vertex", "vertices"
+};
+
+std::optional<std::string> checkObjIndex(std::string_view text, std::int64_t definedSoFar, std::int64_t total,
+                                         const ObjElement& what) {
+    std::int64_t index = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
+    const std::string shown = std::string(what.one) + " index " + quotedExcerpt(text);
+    auto count = [&](std::int64_t n) { return std::to_string(n) + " " + std::string(n == 1 ? what.one : what.many); };
+    if (text.empty() || error == std::errc::invalid_argument || end != text.data() + text.size())
+        return shown + " is not a whole number";
+    if (error == std::errc::result_out_of_range || index == 0 || index > total)
+        return shown + " is out of range: the file has " + count(total) + ", numbered from 1";
+    if (index < -definedSoFar)
+        return shown + " is out of range: counting back, only " + count(definedSoFar) + " come before it";
+    return std::nullopt;
+}
+
+// The OBJ text, line by line, before tinyobjloader sees it, so each problem
+// names its line: every number of the v and vn lines is finite (tinyobjloader
+// reads "nan" and "inf" as 0 without a word), and every face has at least 3
+// corners whose indices exist (and, for smooth meshes, a normal index each).
+// A pointer scan, not a stream per line: at a million vertices the streams'
+// locale lookups cost more than tinyobjloader's whole parse.
+void checkObjText(std::string_view text, const std::string& name, const Location& where, bool smooth) {
+    auto lines = [&text](auto&& visit) {
+        std::size_t lineNo = 1;
+        for (std::size_t start = 0; start < text.size(); ++lineNo) {
+            std::size_t end = text.find('\n', start);
+            if (end == std::string_view::npos) end = text.size();
+            std::string_view line = text.substr(start, end - start);
+            start = end + 1;
+            auto nextToken = [&line] {
+                std::size_t first = 0;
+                while (first < line.size() && isObjSpace(line[first])) ++first;
+                std::size_t last = first;
+                while (last < line.size() && !isObjSpace(line[last])) ++last;
+                std::string_view token = line.substr(first, last - first);
+                line.remove_prefix(last);
+                return token;
+            };
+            visit(lineNo, nextToken(), nextToken);
         }
-    }
+    };
+    auto fail = [&](std::size_t lineNo, const std::string& message) {
+        where.fail(name + ":" + std::to_string(lineNo) + ": " + message);
+    };
+    ObjCounts total;
+    lines([&](std::size_t, std::string_view tag, auto&&) {
+        total.vertices += tag == "v";
+        total.texcoords += tag == "vt";
+        total.normals += tag == "vn";
+    });
+    ObjCounts sofar;
+    lines([&](std::size_t lineNo, std::string_view tag, auto&& nextToken) {
+        if (tag == "v" || tag == "vn") {
+            for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
+                const std::string number(token);  // strtod needs the terminating NUL
+                char* parsedEnd = nullptr;
+                const double value = std::strtod(number.c_str(), &parsedEnd);
+                if (parsedEnd != number.c_str() + number.size() || !std::isfinite(value) ||
+                    std::abs(value) > double(std::numeric_limits<float>::max())) {
+                    fail(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
+                                     quotedExcerpt(number) + " is not a finite number");
+                }
+            }
+            (tag == "v" ? sofar.vertices : sofar.normals) += 1;
+        } else if (tag == "vt") {
+            ++sofar.texcoords;
+        } else if (tag == "f") {
+            std::size_t corners = 0;
+            for (std::string_view corner = nextToken(); !corner.empty(); corner = nextToken(), ++corners) {
+                // v, v/vt, v//vn or v/vt/vn
+                const std::size_t slash = corner.find('/');
+                const std::size_t second = slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
+                auto check = [&](std::string_view index, std::int64_t definedSoFar, std::int64_t all,
+                                 const ObjElement& what) {
+                    if (auto problem = checkObjIndex(index, definedSoFar, all, what)) fail(lineNo, *problem);
+                };
+                check(corner.substr(0, slash), sofar.vertices, total.vertices, {"vertex", "vertices"});
+                if (slash != std::string_view::npos) {
+                    const std::string_view texcoord = corner.substr(slash + 1, second - slash - 1);
+                    if (!texcoord.empty() || second == std::string_view::npos)
+                        check(texcoord, sofar.texcoords, total.texcoords, {"texture coordinate", "texture coordinates"});
+                }
+                if (second != std::string_view::npos) {
+                    check(corner.substr(second + 1), sofar.normals, total.normals, {"normal", "normals"});
+                } else if (smooth) {
+                    fail(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
+                                     quotedExcerpt(corner) + " has none");
+                }
+            }
+            if (corners < 3)
+                fail(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
+        }
+    });
 }
 
 std::string firstLine(const std::string& s) {
@@ -88,7 +165,7 @@ glm::mat4 objectToWorld(const MeshTransform& t) {
 void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
                    const MeshOptions& options, Scene& scene) {
     const std::string text = readMeshFile(objPath, objName, where);
-    requireFiniteCoordinates(text, objName, where);
+    checkObjText(text, objName, where, options.smooth);
 
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -114,6 +191,8 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
     };
 
     size_t faces = 0;
+    // checkObjText proved every index; these checks keep the reads below in bounds
+    // should tinyobjloader ever split a line differently.
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
         const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
         for (size_t f = 0; f + 2 < indices.size(); f += 3, ++faces) {

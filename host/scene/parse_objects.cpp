@@ -1,5 +1,6 @@
 // objects: the geometry. Each entry is dispatched on its "type" to one parser
 // below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
+#include <climits>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -40,7 +41,7 @@ uint32_t readMaterialIndex(const ObjectReader& reader, const ObjectContext& cont
     if (found != context.materialIndex.end()) return found->second;
     std::vector<std::string> defined;
     for (const Material& material : context.scene.materials) defined.push_back(material.name);
-    const std::string quoted = Json(name).dump();
+    const std::string quoted = quotedExcerpt(name);
     if (defined.empty()) {
         reader.at("material")
             .fail("undefined material " + quoted + "; no materials are defined (add them under \"materials\")");
@@ -113,6 +114,9 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     const ObjectReader reader(entry, where,
                               {"type", "file", "material", "scale", "rotate_deg", "translate", "smooth"});
     const std::string file = readString(reader.require("file"), reader.at("file"));
+    if (file.empty()) reader.at("file").fail("empty path; expected the path of an .obj file");
+    if (file.size() > PATH_MAX)
+        reader.at("file").fail("path " + quotedExcerpt(file) + " is longer than the system allows");
     MeshOptions options;
     options.material = readMaterialIndex(reader, context);
     if (const Json* scale = reader.find("scale")) {

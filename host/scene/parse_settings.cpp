@@ -91,7 +91,7 @@ void readMethodName(const ObjectReader& reader, std::string_view key, Enum& out,
     if (value == nullptr) return;
     const std::string name = readString(*value, reader.at(key));
     const std::optional<Enum> method = parse(name);
-    if (!method) reader.at(key).fail("unknown name " + value->dump() + "; expected one of " + quotedList(names()));
+    if (!method) reader.at(key).fail("unknown name " + quotedExcerpt(name) + "; expected one of " + quotedList(names()));
     out = *method;
 }
 

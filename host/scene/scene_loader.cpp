@@ -30,6 +30,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
     LoadedScene loaded;
     Scene& scene = loaded.scene;
     const Location top(displayName);
+    const SceneReadScope readScope(baseDir);  // the files it refers to lie under its folder
 
     // When "materials" comes before "objects" and is valid, each object is
     // parsed as soon as it is read and never kept as JSON. The first object
@@ -96,8 +97,8 @@ std::optional<std::string> unboundedRayTree(const Scene& scene) {
     if (r.maxDepth <= kMaxBranchingDepth || r.minWeight > 0.0f) return std::nullopt;
     for (const Material& m : scene.materials) {
         if (!(m.reflectivity > 0.0f && m.transparency > 0.0f)) continue;
-        return "max_depth " + std::to_string(r.maxDepth) + " with material \"" + m.name +
-               "\", which has both reflectivity and transparency, allows 2^" + std::to_string(r.maxDepth + 1) +
+        return "max_depth " + std::to_string(r.maxDepth) + " with material " + quotedExcerpt(m.name) +
+               ", which has both reflectivity and transparency, allows 2^" + std::to_string(r.maxDepth + 1) +
                " - 1 rays per camera ray; use max_depth <= " + std::to_string(kMaxBranchingDepth) +
                " or set render.min_weight > 0 to stop tracing rays of small path weight";
     }
@@ -107,6 +108,7 @@ std::optional<std::string> unboundedRayTree(const Scene& scene) {
 LoadedScene loadSceneFile(const std::filesystem::path& path) {
     const bool isStdin = path == "-";
     const std::string file = isStdin ? "<stdin>" : path.string();
+    takeOpenedInputs();  // only this load's
     TextInput input = readTextInput(path, kSceneInput, file, kJsonReadPadding);
     if (input.nulByte) {
         // The read stopped at the chunk with the NUL; report whichever problem comes first.
@@ -117,8 +119,10 @@ LoadedScene loadSceneFile(const std::filesystem::path& path) {
         failAt(file, toString(positionOfByte(input.text, *input.nulByte)),
                "NUL byte; scene files must be UTF-8 JSON text");
     }
-    return parseSceneText(input.text, input.text.capacity(), file,
-                          isStdin ? std::filesystem::current_path() : path.parent_path());
+    LoadedScene loaded = parseSceneText(input.text, input.text.capacity(), file,
+                                        isStdin ? std::filesystem::current_path() : path.parent_path());
+    loaded.inputs = takeOpenedInputs();
+    return loaded;
 }
 
 LoadedScene parseScene(std::string_view text, const std::string& displayName,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "error.h"
+#include "input_file.h"
 #include "scene.h"
 
 namespace rt {
@@ -31,6 +32,7 @@ std::optional<std::string> unboundedRayTree(const Scene& scene);
 struct LoadedScene {
     Scene scene;
     std::vector<std::string> warnings;  // e.g. degenerate geometry; each names file and path
+    std::vector<OpenedInput> inputs;    // every file read: the scene (unless stdin) and its meshes
 };
 
 // Reads and validates a scene file. path "-" reads standard input (display name "<stdin>").

@@ -19,12 +19,25 @@ bool isPlainName(std::string_view key) {
 
 }  // namespace
 
+std::string quotedExcerpt(std::string_view text) {
+    // Invalid UTF-8 (an OBJ name) is shown as U+FFFD rather than throwing.
+    auto quote = [](std::string_view part) {
+        return nlohmann::json(std::string(part)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    };
+    if (text.size() <= kExcerptBytes) return quote(text);
+    std::size_t cut = kExcerptBytes - 8;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a code point
+    std::string shown = quote(text.substr(0, cut));
+    shown.insert(shown.size() - 1, "...");
+    return shown + " (" + std::to_string(text.size()) + " bytes)";
+}
+
 void appendKeyToPath(std::string& path, std::string_view key) {
-    if (isPlainName(key)) {
+    if (isPlainName(key) && key.size() <= kExcerptBytes) {
         if (!path.empty()) path += '.';
         path += key;
     } else {
-        path += '[' + nlohmann::json(std::string(key)).dump() + ']';
+        path += '[' + quotedExcerpt(key) + ']';
     }
 }
 

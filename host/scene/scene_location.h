@@ -35,6 +35,12 @@ private:
 // rest (material names may hold spaces or dots).
 void appendKeyToPath(std::string& path, std::string_view key);
 
+// Input text as a message quotes it: JSON-escaped, in double quotes, and
+// for text longer than kExcerptBytes only its start, then the whole length:
+// "aaaa..." (52428800 bytes). A message never echoes a long input whole.
+constexpr std::size_t kExcerptBytes = 40;
+std::string quotedExcerpt(std::string_view text);
+
 // The <where> for a path: the path itself, or "top level" for the empty one.
 std::string displayPath(std::string_view path);
 

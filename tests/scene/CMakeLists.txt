@@ -1,6 +1,7 @@
 add_executable(test_scene
   corpus_test.cpp
   endless_input_test.cpp
+  hostile_input_test.cpp
   key_suggestion_test.cpp
   mesh_test.cpp
   methods_test.cpp

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -157,6 +158,10 @@ TEST_F(ScratchDir, FifoSceneWithAFiniteSceneLoads) {
 }
 
 TEST_F(ScratchDir, CharacterDeviceMeshIsRefusedBeforeReading) {
+    allowReadsUnder({"/dev"});  // else refused sooner, as outside the scene's folder
+    const struct ResetAllowance {
+        ~ResetAllowance() { allowReadsUnder({}); }
+    } reset;
     EXPECT_EQ(sceneWithMesh("/dev/zero"), (dir / "scene.json").string() +
                                               ": objects[0].file: /dev/zero: is a character device; expected an .obj file");
 }
@@ -180,6 +185,38 @@ TEST_F(ScratchDir, MeshAboveTheLimitIsRefused) {
     EXPECT_EQ(sceneWithMesh("pad.obj"), (dir / "scene.json").string() +
                                             ": objects[0].file: pad.obj: is 500 bytes, larger than the input limit of "
                                             "400 bytes (set $RAYTRACE_MAX_INPUT_BYTES to change it)");
+}
+
+// The high-water mark of this process's resident memory, in bytes.
+long peakResidentBytes() {
+    struct rusage usage{};
+    ::getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_maxrss * 1024L;
+}
+
+// A sparse file: `head`, then zeros up to 2 GiB, which occupy no disk.
+fs::path sparseFile(const fs::path& path, const std::string& head) {
+    std::ofstream(path) << head;
+    fs::resize_file(path, std::uintmax_t(2) << 30);
+    return path;
+}
+
+constexpr long kOneReadBudget = 256L << 20;  // far above one chunk, far below the file
+
+// 31cd6c6 read (and zero-filled) the whole 2 GiB buffer before looking for a NUL.
+TEST_F(ScratchDir, SparseSceneStopsAtTheFirstNulByteWithoutReadingItWhole) {
+    const fs::path scene = sparseFile(dir / "sparse.json", "{\n");
+    const long before = peakResidentBytes();
+    EXPECT_EQ(errorLoading(scene), scene.string() + ": 2:1: NUL byte; scene files must be UTF-8 JSON text");
+    EXPECT_LT(peakResidentBytes() - before, kOneReadBudget);
+}
+
+TEST_F(ScratchDir, SparseMeshStopsAtTheFirstNulByteWithoutReadingItWhole) {
+    sparseFile(dir / "sparse.obj", "v 0 0 0\n");
+    const long before = peakResidentBytes();
+    EXPECT_EQ(sceneWithMesh("sparse.obj"),
+              (dir / "scene.json").string() + ": objects[0].file: sparse.obj:2: NUL byte; an OBJ file is text");
+    EXPECT_LT(peakResidentBytes() - before, kOneReadBudget);
 }
 
 }  // namespace

@@ -101,8 +101,19 @@ TEST_F(MeshTest, BadMeshesNameTheFileAndWhatIsWrong) {
         {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "bad.obj:2: vertex coordinate \"nan\" is not a finite number"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n", "bad.obj:3: vertex coordinate \"inf\""},
         {"v 0 0 0\nv 1 0 0\nv 0 1 1e999\nf 1 2 3\n", "bad.obj:3: vertex coordinate \"1e999\""},
-        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "bad.obj: Vertex indices out of bounds (line 4"},
-        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9\n", "refers to a vertex that does not exist"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n",
+         "bad.obj:4: vertex index \"7\" is out of range: the file has 3 vertices, numbered from 1"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9\n",
+         "bad.obj:4: vertex index \"-9\" is out of range: counting back, only 3 vertices come before it"},
+        // atoi wraps these onto vertex 3 (2^32 + 3, 2^63 - 1, 2^64 - 1): each must be refused in full.
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 4294967299\n", "bad.obj:5: vertex index \"4294967299\" is out of range"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 9223372036854775807\n", "bad.obj:5: vertex index"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 18446744073709551615\n", "bad.obj:5: vertex index"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//4294967297\n", "bad.obj:5: normal index"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", "bad.obj:4: vertex index \"0\" is out of range"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n", "bad.obj:4: vertex index \"3x\" is not a whole number"},
+        // Errors tinyobjloader reported without a line: a face of two corners.
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2\n", "bad.obj:5: a face needs at least 3 corners, found 2"},
         {"v 0 0 0\nv 1 0 0\n", "bad.obj: the mesh has no faces"},
         {"", "bad.obj: the mesh has no faces"},
     };
@@ -122,7 +133,11 @@ TEST_F(MeshTest, FileAndOptionMistakes) {
     EXPECT_NE(errorFor(R"({"type": "mesh", "file": "folder.obj", "material": "m"})").find("is a directory"),
               std::string::npos);
     EXPECT_NE(errorFor(R"({"type": "mesh", "file": "quad.obj", "material": "m", "smooth": true})")
-                  .find("\"smooth\": true needs a vertex normal"),
+                  .find("quad.obj:5: \"smooth\": true needs a vertex normal (vn) at every corner"),
+              std::string::npos);
+    // 31cd6c6 said ": is a directory" (the scene's folder).
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "", "material": "m"})")
+                  .find("objects[0].file: empty path; expected the path of an .obj file"),
               std::string::npos);
     EXPECT_NE(errorFor(R"({"type": "mesh", "file": "quad.obj", "material": "m", "scale": 0})").find("objects[0].scale"),
               std::string::npos);
