@@ -37,7 +37,7 @@ target_include_directories(rt_vk PUBLIC vk)
 target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVATE rt_shaders rt_warnings)
 
 add_library(rt_cli STATIC cli/render_report.cpp cli/progress.cpp cli/render_window.cpp cli/scene_info.cpp
-                   cli/preflight.cpp)
+                   cli/preflight.cpp cli/output_clash.cpp)
 target_include_directories(rt_cli PUBLIC cli)
 target_link_libraries(rt_cli PUBLIC rt_vk rt_scene PRIVATE nlohmann_json::nlohmann_json rt_warnings)
 

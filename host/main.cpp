@@ -12,10 +12,12 @@
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <future>
 #include <iostream>
 #include <new>
 #include <string>
+#include <string_view>
 
 #include <unistd.h>
 
@@ -28,6 +30,7 @@
 #include "image.h"
 #include "image_module.h"
 #include "methods.h"
+#include "output_clash.h"
 #include "preflight.h"
 #include "progress.h"
 #include "render_report.h"
@@ -60,6 +63,8 @@ extern "C" void onStopSignal(int signal) {
         return;
     }
     rt::unlinkTempFiles();
+    static const char kStopped[] = "error: interrupted again; stopped at once, no partial file left\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, kStopped, sizeof kStopped - 1);
     _exit(128 + signal);
 }
 
@@ -68,6 +73,18 @@ void installStopSignalHandlers() {
     action.sa_handler = onStopSignal;
     sigemptyset(&action.sa_mask);
     for (int signal : {SIGHUP, SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
+}
+
+// A file-size limit (ulimit -f) raises SIGXFSZ, which kills the process and
+// leaves the temporary; ignored, the write fails with EFBIG and the writer's
+// own error path removes it (exit 1, the old file intact).
+void ignoreFileSizeSignal() { std::signal(SIGXFSZ, SIG_IGN); }
+
+// Whatever went to standard output must have arrived: a full or closed one is a failure.
+void flushStandardOutput() {
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout)
+        throw rt::FailureError(std::string("cannot write to standard output: ") + std::strerror(errno));
 }
 
 int exitCodeOf(const rt::Error& error) {
@@ -116,7 +133,10 @@ std::string devicePreference(const std::string& flag) {
 
 bool validationRequested() {
     const char* env = std::getenv("RAYTRACE_VALIDATION");
-    return env && std::string(env) == "1";
+    if (env == nullptr || std::string_view(env) == "0") return false;
+    if (std::string_view(env) == "1") return true;
+    throw rt::InputError("$RAYTRACE_VALIDATION is \"" + std::string(std::string_view(env).substr(0, 40)) +
+                         "\"; expected 0 or 1");
 }
 
 // The scene file as messages name it.
@@ -139,15 +159,27 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
 
 // The render command's steps, in the order runRender takes them.
 
+// Every file the render will write, named as messages name it.
+std::vector<rt::NamedOutput> outputsOf(const RenderArgs& a, const rt::AovSelection& aovs) {
+    std::vector<rt::NamedOutput> outputs{{a.output, "--output " + a.output}};
+    for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
+        outputs.push_back({sidecar, "AOV file " + sidecar.string()});
+    if (!a.statsJson.empty()) outputs.push_back({a.statsJson, "--stats-json " + a.statsJson});
+    return outputs;
+}
+
 // Every file the render will write must be writable before any work starts.
 void checkOutputs(const RenderArgs& a, const rt::AovSelection& aovs) {
     rt::checkOutputPath(a.output);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs)) rt::checkOutputPath(sidecar);
+    if (!a.statsJson.empty()) rt::checkWritablePath(a.statsJson);
 }
 
-// The scene file, validated, with the command line's overrides applied.
-rt::Scene loadScene(const RenderArgs& a) {
+// The scene file, validated, with the command line's overrides applied; no
+// output may be one of the files it read.
+rt::Scene loadScene(const RenderArgs& a, const rt::AovSelection& aovs) {
     rt::LoadedScene loaded = rt::loadSceneFile(a.scene);
+    rt::refuseClashingOutputs(outputsOf(a, aovs), loaded.inputs);
     for (const std::string& w : loaded.warnings)
         if (!a.quiet) std::cerr << "warning: " << w << "\n";
     applyOverrides(a, loaded.scene);
@@ -188,10 +220,14 @@ void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, cons
 // OpenImageIO's encoder module, when a file needs it, loading while the
 // device renders. Only now: dlopen holds the dynamic linker's lock, so loading
 // it earlier would hold up the Vulkan driver's own load.
-std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const rt::AovSelection& aovs) {
+bool needsImageModule(const RenderArgs& a, const rt::AovSelection& aovs) {
     std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
     outputs.push_back(a.output);
-    return rt::needsImageModule(outputs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
+    return rt::needsImageModule(outputs);
+}
+
+std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const rt::AovSelection& aovs) {
+    return needsImageModule(a, aovs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
 }
 
 // The render on the device, feeding the progress display. The plan is checked
@@ -258,10 +294,14 @@ void runRender(const RenderArgs& a) {
     report.outputFile = a.output;
 
     // Load: everything that can be checked before rendering, while the device starts on its thread.
+    // Under an address-space cap one step at a time, each with its room checked (preflight.h).
     checkOutputs(a, aovs);
     const std::optional<int64_t> sourceDate = rt::sourceDateEpoch();
+    const bool capped = rt::addressSpaceCapped();
+    if (capped) rt::requireAddressSpace(rt::deviceCreationAddressSpace(), "creating the Vulkan device");
     rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
-    const rt::Scene scene = loadScene(a);
+    if (capped) device.get();
+    const rt::Scene scene = loadScene(a, aovs);
     const rt::vk::Region window = renderWindow(a, scene);
     report.times.load = secondsSince(start);
     device.waitForDeviceChoice();
@@ -283,7 +323,11 @@ void runRender(const RenderArgs& a) {
     const rt::vk::Context& ctx = device.get();
     report.times.device = device.creationSeconds();
     report.device = &ctx.info;
+    if (capped)
+        rt::requireAddressSpace(rt::kCompileAddressSpace + (needsImageModule(a, aovs) ? rt::kImageModuleAddressSpace : 0),
+                                "compiling the kernel and writing the image");
     std::future<rt::ImageModule> imageModule = loadImageModuleIfNeeded(a, aovs);
+    if (capped && imageModule.valid()) imageModule.wait();
     rt::AovImages aovImages;
     const rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
     const rt::Image image = renderOnDevice(a, ctx, gpuScene, window, sampling, report.stats, aovImages);
@@ -407,6 +451,12 @@ int main(int argc, char** argv) {
     validate->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
     CLI::App* info = app.add_subcommand("info", "Print a scene's primitive, light and material counts and bounds");
     info->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
+    std::vector<std::filesystem::path> allowRead;
+    for (CLI::App* command : {render, validate, info})
+        command->add_option("--allow-read", allowRead,
+                            "Let the scene read files under DIR too (repeatable; also $RAYTRACE_ALLOW_READ, a "
+                            "colon-separated list); by default it reads only under its own folder")
+            ->type_name("DIR");
 
     try {
         app.parse(argc, argv);
@@ -426,10 +476,13 @@ int main(int argc, char** argv) {
         return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
     }
     try {
+        ignoreFileSizeSignal();
+        rt::allowReadsUnder(allowRead);
         if (render->parsed()) runRender(r);
         else if (validate->parsed()) runSceneCommand(sceneFile, false);
         else if (info->parsed()) runSceneCommand(sceneFile, true);
         else runDevices();
+        flushStandardOutput();
         return kExitOk;
     } catch (const rt::Error& e) {
         return fail(exitCodeOf(e), e.kind() == rt::ErrorKind::Cancelled ? "interrupted; no image written" : e.what());

@@ -288,7 +288,9 @@ void main() {
     if (USE_BVH != 0) {
         uint passes = 0;
         [[dont_unroll]] for (uint k = 0; k < 2u + frame.treeDepth.y; ++k) ++passes;  // treeDepth.y is 0
-        if (passes != 2u) atomicAdd(counters.truncated, 1u);
+        // Counted for camera rays only: llvmpipe cuts the whole SIMD batch,
+        // lanes outside the image included (a 1x1 image reported 8).
+        if (passes != 2u && rendered) atomicAdd(counters.truncated, 1u);
     }
 
     // The host reads this while the tile renders, to move a progress bar in

@@ -6,6 +6,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include <sys/mman.h>
+#include <sys/resource.h>
 
 #include "error.h"
 
@@ -84,11 +88,48 @@ std::optional<AvailableMemory> availableHostMemory() {
     };
     if (auto meminfo = readFile("/proc/meminfo")) consider(parseMemAvailable(*meminfo), "MemAvailable in /proc/meminfo");
     consider(cgroupHeadroom(), "cgroup memory.max");
-    if (const char* cap = std::getenv("RAYTRACE_MEMORY_LIMIT_MB")) {
-        auto mib = parseUnsigned(cap);
-        consider(mib ? std::optional<uint64_t>(*mib * kMiB) : std::nullopt, "RAYTRACE_MEMORY_LIMIT_MB");
+    if (const char* cap = std::getenv(kMemoryLimitVariable)) {
+        const std::string_view text(cap);
+        uint64_t mib = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), mib);
+        if (text.empty() || error != std::errc() || end != text.data() + text.size() || mib == 0 ||
+            mib > UINT64_MAX / kMiB)
+            throw InputError(std::string("$") + kMemoryLimitVariable + " is \"" + std::string(text.substr(0, 40)) +
+                             "\"; expected a positive whole number of MiB");
+        consider(mib * kMiB, kMemoryLimitVariable);
     }
     return best;
+}
+
+bool addressSpaceCapped() {
+    struct rlimit limit{};
+    return ::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY;
+}
+
+uint64_t deviceCreationAddressSpace() {
+    // lavapipe starts one rasterizer thread per CPU unless $LP_NUM_THREADS says otherwise.
+    uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
+    if (const char* env = std::getenv("LP_NUM_THREADS")) {
+        uint64_t value = 0;
+        const std::string_view text(env);
+        if (std::from_chars(text.data(), text.data() + text.size(), value).ec == std::errc()) threads = value;
+    }
+    return kDeviceAddressSpaceBase + threads * kDeviceAddressSpacePerThread;
+}
+
+void requireAddressSpace(uint64_t bytes, std::string_view forWhat) {
+    if (!addressSpaceCapped()) return;
+    // Reserving the room (no memory behind it) is the one exact test of what the cap leaves.
+    void* room = ::mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (room != MAP_FAILED) {
+        ::munmap(room, bytes);
+        return;
+    }
+    struct rlimit limit{};
+    ::getrlimit(RLIMIT_AS, &limit);
+    throw FailureError("out of memory: the address-space limit (ulimit -v " + std::to_string(limit.rlim_cur / 1024) +
+                       ") leaves less than the " + std::to_string(bytes / kMiB) + " MiB needed for " +
+                       std::string(forWhat) + "; raise it or render without it");
 }
 
 void checkHostMemory(const MemoryEstimate& e, const std::optional<AvailableMemory>& available) {

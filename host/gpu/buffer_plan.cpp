@@ -61,6 +61,32 @@ Limit bindingLimit(const PlannedBuffer& b, const DeviceLimits& limits) {
     return range;
 }
 
+uint64_t saturatingMultiply(uint64_t a, uint64_t b) { return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
+uint64_t saturatingAdd(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
+
+uint64_t primitiveCount(const GpuScene& scene) {
+    return scene.spheres.size() + scene.triangles.size() + scene.cylinders.size();
+}
+
+// Nodes of one camera ray's tree at max_depth `depth`: the mirror chain's
+// depth + 1, or the whole binary tree, 2^(depth + 1) - 1, when a material transmits.
+uint64_t rayTreeNodes(const GpuScene& scene, uint64_t depth) {
+    if (scene.specialization[RT_SPEC_TRANSPARENT] == 0) return saturatingAdd(depth, 1);
+    return depth >= 63 ? UINT64_MAX : (uint64_t(2) << depth) - 1;
+}
+
+// The flat path per node: every primitive for the nearest hit and again per
+// light for its shadow feeler, plus the light loop and the loop's exit.
+uint64_t flatIterationsPerNode(uint64_t primitives, uint64_t lights) {
+    return saturatingAdd(saturatingMultiply(primitives, saturatingAdd(1, lights)), saturatingAdd(lights, 1));
+}
+
+// A BVH walk per node takes at least one iteration for the nearest hit and one
+// per shadow feeler, plus the light loop.
+uint64_t bvhIterationsPerNodeAtLeast(uint64_t lights) {
+    return saturatingAdd(saturatingMultiply(2, lights), 1);
+}
+
 std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const DeviceLimits& limits) {
     Limit limit = bindingLimit(b, limits);
     if (b.bytes <= limit.bytes) return std::nullopt;
@@ -74,13 +100,50 @@ std::optional<std::string> sceneArrayProblem(const PlannedBuffer& b, const Devic
 
 uint64_t flatLoopIterations(const GpuScene& scene) {
     if (scene.specialization[RT_SPEC_USE_BVH] != 0) return 0;
-    const uint64_t primitives = scene.spheres.size() + scene.triangles.size() + scene.cylinders.size();
-    const uint64_t lights = scene.lights.size();
+    return saturatingMultiply(rayTreeNodes(scene, scene.specialization[RT_SPEC_MAX_DEPTH]),
+                              flatIterationsPerNode(primitiveCount(scene), scene.lights.size()));
+}
+
+std::string loopIterationsText(uint64_t iterations) {
+    return iterations == UINT64_MAX ? "more than 2^64" : std::to_string(iterations);
+}
+
+std::string loopLimitAdvice(const GpuScene& scene, uint64_t limit) {
+    const bool bvh = scene.specialization[RT_SPEC_USE_BVH] != 0;
     const uint64_t depth = scene.specialization[RT_SPEC_MAX_DEPTH];
-    const bool tree = scene.specialization[RT_SPEC_TRANSPARENT] != 0;
-    const uint64_t nodes = tree ? (depth >= 62 ? UINT64_MAX / 4 : (uint64_t(2) << depth) - 1) : depth + 1;
-    const uint64_t perNode = primitives * (1 + lights) + lights + 1;
-    return nodes > UINT64_MAX / perNode ? UINT64_MAX : nodes * perNode;
+    const uint64_t primitives = primitiveCount(scene);
+    const uint64_t lights = scene.lights.size();
+    // Per node of the ray tree: the flat path's exact count, or the least any BVH walk takes.
+    auto perNode = [&](bool withBvh, uint64_t lightCount) {
+        return withBvh ? bvhIterationsPerNodeAtLeast(lightCount) : flatIterationsPerNode(primitives, lightCount);
+    };
+    auto fits = [&](bool withBvh, uint64_t atDepth, uint64_t lightCount) {
+        return saturatingMultiply(rayTreeNodes(scene, atDepth), perNode(withBvh, lightCount)) <= limit;
+    };
+    std::vector<std::string> options;
+    if (!bvh && fits(true, depth, lights)) options.push_back("use the BVH (--accel bvh or auto)");
+    if (depth > 0 && fits(bvh, 0, lights)) {
+        uint64_t best = 0;  // the deepest tree that fits; fits() only grows false with depth
+        while (best + 1 < depth && fits(bvh, best + 1, lights)) ++best;
+        options.push_back("lower max_depth to " + std::to_string(best) + " (--max-depth)");
+    }
+    if (lights > 0 && fits(bvh, depth, 0)) {
+        uint64_t low = 0, high = lights - 1;  // the most lights that fit, by bisection
+        while (low < high) {
+            const uint64_t mid = low + (high - low + 1) / 2;
+            if (fits(bvh, depth, mid)) {
+                low = mid;
+            } else {
+                high = mid - 1;
+            }
+        }
+        options.push_back("use at most " + std::to_string(low) + " lights");
+    }
+    if (scene.specialization[RT_SPEC_TRANSPARENT] != 0) options.push_back("set render.min_weight > 0");
+    if (options.empty()) return "render a scene with fewer primitives";
+    std::string advice = options.front();
+    for (std::size_t i = 1; i < options.size(); ++i) advice += (i + 1 == options.size() ? " or " : ", ") + options[i];
+    return advice;
 }
 
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
@@ -97,12 +160,11 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
     }
     BufferPlan plan;
     if (uint64_t iterations = flatLoopIterations(scene); iterations > limits.maxLoopIterations)
-        plan.problem = "the loop over every primitive (" + std::to_string(scene.spheres.size() + scene.triangles.size() +
-                                                                     scene.cylinders.size()) +
-                       " of them, --accel none) needs up to " + std::to_string(iterations) +
+        plan.problem = "the loop over every primitive (" + std::to_string(primitiveCount(scene)) +
+                       " of them, --accel none) needs up to " + loopIterationsText(iterations) +
                        " loop iterations per camera ray, but this device stops the loops of an invocation after " +
-                       std::to_string(limits.maxLoopIterations) +
-                       " (llvmpipe); use the BVH (--accel bvh or auto), or fewer lights or a smaller max_depth";
+                       std::to_string(limits.maxLoopIterations) + " (llvmpipe); " +
+                       loopLimitAdvice(scene, limits.maxLoopIterations);
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
 

@@ -47,7 +47,14 @@ constexpr DeviceLimits kUnlimitedDevice{UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT
 // and one per light for its shadow feeler, plus the light loop; nodes: the
 // mirror chain's max_depth + 1, or the whole binary tree when a material
 // transmits. 0 for a BVH scene, whose walk has no such bound.
+// Saturates at UINT64_MAX, which loopIterationsText prints as "more than 2^64".
 uint64_t flatLoopIterations(const GpuScene& scene);
+std::string loopIterationsText(uint64_t iterations);
+
+// What would bring the scene's ray trees under `limit` loop iterations, as
+// advice naming only the options that would: the BVH, a max_depth that fits,
+// a number of lights that fits, render.min_weight for a branching tree.
+std::string loopLimitAdvice(const GpuScene& scene, uint64_t limit);
 
 // Uniform: the frame parameters; Texel: the scene arrays the kernel reads
 // (host_device.h: uniform texel buffers); Storage: what it writes.

@@ -85,15 +85,12 @@ bool isFloatFormat(const std::filesystem::path& path) {
     return ext == ".exr" || ext == ".hdr";
 }
 
-void checkOutputPath(const std::filesystem::path& path) {
+void checkWritablePath(const std::filesystem::path& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (path.empty()) throw InputError("no output path given");
     const std::string name = path.string();
-    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected an image file name");
-    if (!isSupportedOutputExtension(path))
-        throw InputError(name + ": unsupported output extension \"" + path.extension().string() +
-                         "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr");
+    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected a file name");
     fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
         throw InputError(name + ": directory " + dir.string() + " is a file, not a directory");
@@ -101,6 +98,18 @@ void checkOutputPath(const std::filesystem::path& path) {
     if (::access(dir.c_str(), W_OK) != 0) throw InputError(name + ": directory " + dir.string() + " is not writable");
     if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
         throw InputError(name + ": existing file is not writable");
+    const long nameMax = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+    const std::size_t nameBytes = path.filename().string().size();
+    if (nameMax > 0 && nameBytes > std::size_t(nameMax))
+        throw InputError(name + ": file name of " + std::to_string(nameBytes) + " bytes is longer than the " +
+                         std::to_string(nameMax) + " its folder allows");
+}
+
+void checkOutputPath(const std::filesystem::path& path) {
+    checkWritablePath(path);
+    if (!isSupportedOutputExtension(path))
+        throw InputError(path.string() + ": unsupported output extension \"" + path.extension().string() +
+                         "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr");
 }
 
 ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {

@@ -70,9 +70,12 @@ std::string lowerExtension(const std::filesystem::path& path);
 bool isSupportedOutputExtension(const std::filesystem::path& path);
 bool isFloatFormat(const std::filesystem::path& path);
 
-// Refuses an output that cannot be written, before any rendering starts:
-// unsupported extension, a directory, a missing or unwritable directory.
-// Throws InputError "PATH: reason".
+// Refuses a file that cannot be written, before any rendering starts: a
+// directory, a missing or unwritable directory, an unwritable file, a name
+// longer than its folder allows. Throws InputError "PATH: reason".
+void checkWritablePath(const std::filesystem::path& path);
+
+// checkWritablePath, and an image extension the writers know.
 void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;

@@ -47,6 +47,7 @@ struct Resources {
     VkCommandPool pool = VK_NULL_HANDLE;
     VkQueryPool queries = VK_NULL_HANDLE;
     Slot slots[kTilesInFlight];
+    std::string loopLimitAdvice;  // for a render the device's loop limit cut short
 
     explicit Resources(const Context& c) : ctx(c) {}
     ~Resources() {
@@ -372,11 +373,10 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
     stats.reflectionRays += count(counters->reflection, counters->reflectionHigh);
     stats.refractionRays += count(counters->refraction, counters->refractionHigh);
     if (counters->truncated != 0)
-        throw FailureError(std::to_string(counters->truncated) +
-                           " camera rays needed more loop iterations than the device runs in one invocation "
+        throw FailureError(std::to_string(counters->truncated) + (counters->truncated == 1 ? " camera ray" : " camera rays") +
+                           " needed more loop iterations than the device runs in one invocation "
                            "(llvmpipe stops them after " + std::to_string(kLlvmpipeLoopIterations) +
-                           "), so the image would be wrong; lower max_depth or set "
-                           "render.min_weight");
+                           "), so the image would be wrong; " + res.loopLimitAdvice);
     stats.readbackSeconds += secondsSince(copyStart);
     if (res.queries) {
         uint64_t ticks[2];
@@ -485,6 +485,7 @@ Image render(const Context& ctx, const GpuScene& scene, const RenderOptions& opt
     stats.tileBufferBytes = plan.tileBytes;
 
     Resources res(ctx);
+    res.loopLimitAdvice = loopLimitAdvice(scene, kLlvmpipeLoopIterations);
     auto start = Clock::now();
     uploadSceneBuffers(ctx, plan, res);
     stats.uploadSeconds = secondsSince(start);

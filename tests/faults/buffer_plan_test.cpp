@@ -199,6 +199,49 @@ TEST(BufferPlan, FlatLoopBeyondTheDevicesLoopLimitIsRefused) {
     EXPECT_EQ(flatLoopIterations(scene), 0u);
 }
 
+TEST(BufferPlan, LoopBoundsSaturateInsteadOfWrapping) {
+    // A branching tree at max_depth 64 has 2^65 - 1 nodes; 31cd6c6 printed 18446744073709551612.
+    GpuScene scene = sceneOfSize(64, 48);
+    scene.spheres.resize(100);
+    scene.lights.resize(1);
+    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    scene.specialization[RT_SPEC_TRANSPARENT] = 1;
+    scene.specialization[RT_SPEC_MAX_DEPTH] = 64;
+    EXPECT_EQ(flatLoopIterations(scene), UINT64_MAX);
+    DeviceLimits llvmpipe = kLavapipe;
+    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
+    const BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    EXPECT_TRUE(mentions(plan.problem, "needs up to more than 2^64 loop iterations")) << plan.problem.value_or("none");
+    // 100 spheres, one light: 202 per node, so 324 nodes fit: a depth of 7 (255 nodes).
+    EXPECT_TRUE(mentions(plan.problem, "lower max_depth to 7 (--max-depth)")) << *plan.problem;
+    EXPECT_TRUE(mentions(plan.problem, "render.min_weight")) << *plan.problem;
+}
+
+TEST(BufferPlan, LoopLimitAdviceNamesOnlyWhatWouldHelp) {
+    // 50 000 lights, one sphere, max_depth 1: even a BVH needs 2 x (2 x 50 000 + 1)
+    // iterations, and depth 0 still 100 001. Only fewer lights help: 2 nodes x
+    // (2L + 1) <= 65535 with the BVH, 2 x (1 + L + L + 1) on the flat path.
+    GpuScene scene = sceneOfSize(1, 1);
+    scene.spheres.resize(1);
+    scene.lights.resize(50000);
+    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    scene.specialization[RT_SPEC_MAX_DEPTH] = 1;
+    DeviceLimits llvmpipe = kLavapipe;
+    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
+    const BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    ASSERT_TRUE(plan.problem);
+    EXPECT_FALSE(mentions(plan.problem, "BVH")) << *plan.problem;
+    EXPECT_FALSE(mentions(plan.problem, "max_depth")) << *plan.problem;
+    EXPECT_TRUE(mentions(plan.problem, "use at most 16382 lights")) << *plan.problem;
+    scene.specialization[RT_SPEC_USE_BVH] = 1;
+    EXPECT_EQ(loopLimitAdvice(scene, kLlvmpipeLoopIterations), "use at most 16383 lights");
+    // 40 000 spheres and one light, flat: the BVH fits; depth 0 or no light (80 002 each) would not.
+    scene.lights.resize(1);
+    scene.spheres.resize(40000);
+    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    EXPECT_EQ(loopLimitAdvice(scene, kLlvmpipeLoopIterations), "use the BVH (--accel bvh or auto)");
+}
+
 TEST(BufferPlan, UnlimitedDeviceBoundsEveryDevicesPlan) {
     GpuScene scene = sceneOfSize(4096, 2304, true);
     BufferPlan unlimited = wholeImage(scene, 1u << 28, kUnlimitedDevice);

@@ -17,9 +17,10 @@ namespace {
 
 Scene sceneFrom(const std::string& json) { return parseScene(json, "test.json", ".").scene; }
 
-Image renderScene(const Scene& scene, vk::RenderStats* statsOut = nullptr) {
+Image renderScene(const Scene& scene, vk::RenderStats* statsOut = nullptr, Accel accel = Accel::Auto) {
     vk::RenderStats stats;
     PackOptions options;
+    options.accel = accel;
     options.countRays = statsOut != nullptr;
     Image image = vk::render(gpuContext(), packScene(scene, options), {}, stats);
     if (statsOut) *statsOut = stats;
@@ -165,6 +166,34 @@ TEST(RayTree, TreeTooBigForTheDevicesLoopLimitIsAnErrorNotAWrongImage) {
     }
     scene.render.maxDepth = 8;  // about 15 rays per camera ray: within the limit
     EXPECT_NO_THROW(renderScene(scene));
+}
+
+TEST(RayTree, ALoopLimitMessageCountsCameraRaysAndNamesWhatHelps) {
+    // One pixel, one sphere, max_depth 1 and 40 000 lights: the shadow feelers
+    // alone pass llvmpipe's 65535 iterations, BVH or not. 31cd6c6 reported 8
+    // camera rays (its whole SIMD batch) and advised lowering max_depth.
+    std::string lights;
+    for (int i = 0; i < 40000; ++i)
+        lights += std::string(i ? ", " : "") + R"({"type": "point", "position": [)" + std::to_string(i % 200) + ", 5, " +
+                  std::to_string(i / 200) + "]}";
+    Scene scene = sceneFrom(R"({"camera": {"eye": [0, 0, -8], "look_at": [0, 0, 0]},
+      "render": {"width": 1, "height": 1, "max_depth": 1}, "lights": [)" + lights + R"(],
+      "materials": {"m": {"reflectivity": 0.5}},
+      "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 3, "material": "m"}]})");
+    if (gpuContext().info.name.find("llvmpipe") == std::string::npos) {
+        EXPECT_NO_THROW(renderScene(scene, nullptr, Accel::Bvh));
+        return;
+    }
+    try {
+        renderScene(scene, nullptr, Accel::Bvh);
+        ADD_FAILURE() << "a truncated render returned an image";
+    } catch (const std::runtime_error& e) {
+        const std::string message = e.what();
+        EXPECT_EQ(message.rfind("1 camera ray needed more loop iterations", 0), 0u) << message;
+        // Two nodes of 2 x lights + 1 iterations at least: 16383 lights fit.
+        EXPECT_NE(message.find("use at most 16383 lights"), std::string::npos) << message;
+        EXPECT_EQ(message.find("max_depth"), std::string::npos) << message;
+    }
 }
 
 }  // namespace
