@@ -129,7 +129,7 @@ void requireAddressSpace(uint64_t bytes, std::string_view forWhat) {
     ::getrlimit(RLIMIT_AS, &limit);
     throw FailureError("out of memory: the address-space limit (ulimit -v " + std::to_string(limit.rlim_cur / 1024) +
                        ") leaves less than the " + std::to_string(bytes / kMiB) + " MiB needed for " +
-                       std::string(forWhat) + "; raise it or render without it");
+                       std::string(forWhat) + "; raise the limit");
 }
 
 void checkHostMemory(const MemoryEstimate& e, const std::optional<AvailableMemory>& available) {
