@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "aov_files.h"
+#include "atomic_write.h"
 #include "context.h"
 #include "error.h"
 #include "gpu_scene.h"

@@ -80,26 +80,6 @@ bool isFloatFormat(const std::filesystem::path& path) {
     return ext == ".exr" || ext == ".hdr";
 }
 
-void checkWritablePath(const std::filesystem::path& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (path.empty()) throw InputError("no output path given");
-    const std::string name = path.string();
-    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected a file name");
-    fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-        throw InputError(name + ": directory " + dir.string() + " is a file, not a directory");
-    if (!fs::is_directory(dir, ec)) throw InputError(name + ": directory " + dir.string() + " does not exist");
-    if (::access(dir.c_str(), W_OK) != 0) throw InputError(name + ": directory " + dir.string() + " is not writable");
-    if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
-        throw InputError(name + ": existing file is not writable");
-    const long nameMax = ::pathconf(dir.c_str(), _PC_NAME_MAX);
-    const std::size_t nameBytes = path.filename().string().size();
-    if (nameMax > 0 && nameBytes > std::size_t(nameMax))
-        throw InputError(name + ": file name of " + std::to_string(nameBytes) + " bytes is longer than the " +
-                         std::to_string(nameMax) + " its folder allows");
-}
-
 void checkOutputPath(const std::filesystem::path& path) {
     checkWritablePath(path);
     if (!isSupportedOutputExtension(path))

@@ -67,12 +67,7 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
 bool isSupportedOutputExtension(const std::filesystem::path& path);
 bool isFloatFormat(const std::filesystem::path& path);
 
-// Refuses a file that cannot be written, before any rendering starts: a
-// directory, a missing or unwritable directory, an unwritable file, a name
-// longer than its folder allows. Throws InputError "PATH: reason".
-void checkWritablePath(const std::filesystem::path& path);
-
-// checkWritablePath, and an image extension the writers know.
+// checkWritablePath (atomic_write.h), and an image extension the writers know.
 void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;

@@ -1,7 +1,10 @@
 #include "atomic_write.h"
 
 #include <cerrno>
+#include <climits>
+#include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <system_error>
 
@@ -61,13 +64,44 @@ std::filesystem::path stagingPath(const std::filesystem::path& path, const char*
     std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
     const std::string ext = lowerExtension(path);
     // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
+    std::string suffix = ".";
+    suffix += tag;
+    suffix += std::to_string(::getpid());
+    suffix += ext;
+    std::string stem = path.stem().string();
+    // A legal name of up to NAME_MAX bytes must still have a temporary that fits:
+    // a long stem keeps its start and a hash of the whole (two long names of one
+    // render, image and AOV sidecar, differ in it).
+    if (1 + stem.size() + suffix.size() > NAME_MAX) {
+        char hash[20];
+        std::snprintf(hash, sizeof hash, "~%016zx", std::hash<std::string>{}(stem));
+        const std::size_t keep = NAME_MAX - 1 - suffix.size() - std::strlen(hash);
+        stem = stem.substr(0, keep) + hash;
+    }
     std::string name = ".";
-    name += path.stem().string();
-    name += ".";
-    name += tag;
-    name += std::to_string(::getpid());
-    name += ext;
+    name += stem;
+    name += suffix;
     return dir / name;
+}
+
+void checkWritablePath(const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (path.empty()) throw InputError("no output path given");
+    const std::string name = path.string();
+    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected a file name");
+    fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+        throw InputError(name + ": directory " + dir.string() + " is a file, not a directory");
+    if (!fs::is_directory(dir, ec)) throw InputError(name + ": directory " + dir.string() + " does not exist");
+    if (::access(dir.c_str(), W_OK) != 0) throw InputError(name + ": directory " + dir.string() + " is not writable");
+    if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
+        throw InputError(name + ": existing file is not writable");
+    const long nameMax = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+    const std::size_t nameBytes = path.filename().string().size();
+    if (nameMax > 0 && nameBytes > std::size_t(nameMax))
+        throw InputError(name + ": file name of " + std::to_string(nameBytes) + " bytes is longer than the " +
+                         std::to_string(nameMax) + " its folder allows");
 }
 
 void writeFilesAtomically(const std::vector<FileBytes>& files) {

@@ -26,8 +26,14 @@ struct FileBytes {
 
 // The temporary that `path` is staged in: ".STEM.<tag><pid>.ext" in the same
 // directory (so the rename stays within one filesystem, and a glob for the
-// extension still finds it when cleaning up by hand).
+// extension still finds it when cleaning up by hand). Never longer than
+// NAME_MAX: a stem too long for that is cut and ends in "~" and a hash.
 std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag);
+
+// Refuses (InputError "PATH: reason"), before any work, a path that cannot be
+// written: a directory, a missing or unwritable directory, an unwritable
+// file, a name longer than its folder allows.
+void checkWritablePath(const std::filesystem::path& path);
 
 // Writes every file, all or none. With several files, each existing target
 // is first hard-linked to a backup; if a later rename fails, the targets

@@ -15,3 +15,16 @@ if(RT_SANITIZE)
 endif()
 add_test(NAME cli_errors.help_and_version COMMAND Python3::Interpreter "${script}" $<TARGET_FILE:raytrace> help)
 set_tests_properties(cli_errors.bad_scene_corpus cli_errors.command_line_mistakes PROPERTIES TIMEOUT 600)
+
+# What a hostile probe of the binary tried (issue 21): limits, signals, output clashes, the read restriction.
+set(hostile "${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_inputs.py")
+foreach(suite clashes limits stdout signals read ulimit)
+  add_test(NAME cli_errors.hostile_${suite}
+    COMMAND Python3::Interpreter "${hostile}" $<TARGET_FILE:raytrace>
+            "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good/minimal.json" "${PROJECT_SOURCE_DIR}/scenes/mesh_knot.json"
+            ${suite})
+  set_tests_properties(cli_errors.hostile_${suite} PROPERTIES TIMEOUT 300)
+  if(RT_SANITIZE)
+    set_tests_properties(cli_errors.hostile_${suite} PROPERTIES ENVIRONMENT RT_SANITIZER_BUILD=1)
+  endif()
+endforeach()

@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 import unittest
 
 RAYTRACE = GOOD = MESH_SCENE = None
@@ -84,7 +85,7 @@ class OutputClashes(Scratch):
     def test_stats_json_onto_an_aov_sidecar(self):
         self.refused(["render", self.scene, "-o", self.path("new.png"), "--aov", "depth",
                       "--stats-json", self.path("new.depth.exr")],
-                     "is the same file as the depth AOV")
+                     "is the same file as AOV file " + self.path("new.depth.exr"))
 
     def test_an_output_onto_the_scene_or_a_mesh(self):
         scene_png = self.path("x.png")
@@ -96,7 +97,8 @@ class OutputClashes(Scratch):
         with open(meshed, "w") as f:
             json.dump({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, "materials": {"m": {}},
                        "objects": [{"type": "mesh", "file": "mesh.png", "material": "m"}]}, f)
-        self.refused(["render", meshed, "-o", self.path("mesh.png")], "is the mesh file of objects[0]")
+        self.refused(["render", meshed, "-o", self.path("mesh.png")],
+                     f"is the mesh file {meshed}: objects[0].file: mesh.png; an output must not replace an input")
 
     def test_stats_json_that_cannot_be_written(self):
         # 31cd6c6 rendered first and failed afterwards.
@@ -126,7 +128,8 @@ class Limits(Scratch):
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertEqual(sorted(set(self.listing()) - {"scene.json", "old.png"}), [name])
         too_long = "a" * 252 + ".png"
-        self.assert_error(run(["render", self.scene, "-o", self.path(too_long)]), 2, "File name too long")
+        self.assert_error(run(["render", self.scene, "-o", self.path(too_long)]), 2,
+                          "file name of 256 bytes is longer than the 255 its folder allows")
 
     def test_environment_variables_are_validated(self):
         for name, value, fragment in [
@@ -146,22 +149,32 @@ class StandardOutput(Scratch):
     def test_stats_to_a_full_or_closed_standard_output(self):
         # 31cd6c6 exited 0 with the statistics lost.
         with open("/dev/full", "w") as full:
-            done = run(["render", self.scene, "-o", self.path("new.png"), "--stats", "--quiet"], stdout=full,
-                       stderr=subprocess.PIPE, capture_output=False)
+            done = subprocess.run([RAYTRACE, "render", self.scene, "-o", self.path("new.png"), "--stats", "--quiet"],
+                                  stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
         self.assertEqual(done.returncode, 1, done.stderr)
-        self.assertIn("error: cannot write the statistics to standard output: No space left on device", done.stderr)
+        self.assertIn("error: cannot write to standard output: No space left on device", done.stderr)
         done = subprocess.run([RAYTRACE, "render", self.scene, "-o", self.path("new2.png"), "--stats", "--quiet"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120,
                               preexec_fn=lambda: os.close(1))
         self.assertEqual(done.returncode, 1, done.stderr)
-        self.assertIn("error: cannot write the statistics to standard output: Bad file descriptor", done.stderr)
+        self.assertIn("error: cannot write to standard output: Bad file descriptor", done.stderr)
 
     def test_validate_and_info_to_a_full_standard_output(self):
         for command in ("validate", "info"):
             with self.subTest(command=command), open("/dev/full", "w") as full:
-                done = run([command, self.scene], stdout=full, stderr=subprocess.PIPE, capture_output=False)
+                done = subprocess.run([RAYTRACE, command, self.scene], stdout=full, stderr=subprocess.PIPE, text=True,
+                                      timeout=120)
                 self.assertEqual(done.returncode, 1, done.stderr)
                 self.assertIn("error: cannot write to standard output: No space left on device", done.stderr)
+
+
+def pending_signals(pid):
+    """The process-wide pending signal mask from /proc (ShdPnd), 0 when none waits."""
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("ShdPnd:"):
+                return int(line.split()[1], 16)
+    return 0
 
 
 class Signals(Scratch):
@@ -172,21 +185,28 @@ class Signals(Scratch):
         os.mkfifo(fifo)
         process = subprocess.Popen([RAYTRACE, "render", fifo, "-o", self.path("new.png")],
                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        opened = threading.Event()
+        opened, finished = threading.Event(), threading.Event()
 
         def writer():
             with open(fifo, "w"):  # returns once the renderer opened its end
                 opened.set()
-                process.wait(timeout=60)
+                finished.wait(60)
         thread = threading.Thread(target=writer)
         thread.start()
-        self.assertTrue(opened.wait(60))
-        process.send_signal(signal.SIGINT)
-        process.send_signal(signal.SIGINT)
-        _, stderr = process.communicate(timeout=60)
-        thread.join()
+        try:
+            self.assertTrue(opened.wait(60))
+            process.send_signal(signal.SIGINT)
+            # Two signals still pending at once would merge into one: the second goes once the first is taken.
+            deadline = time.monotonic() + 60
+            while pending_signals(process.pid) and time.monotonic() < deadline:
+                time.sleep(0.01)
+            process.send_signal(signal.SIGINT)
+            _, stderr = process.communicate(timeout=60)
+        finally:
+            finished.set()
+            thread.join()
         self.assertEqual(process.returncode, 130, stderr)
-        self.assertEqual(stderr, "error: interrupted again; stopped at once, no image written\n")
+        self.assertEqual(stderr, "error: interrupted again; stopped at once, no partial file left\n")
         self.assertNotIn("new.png", self.listing())
 
 
@@ -255,7 +275,7 @@ class DriverUnderAddressSpaceLimit(Scratch):
 
 
 if __name__ == "__main__":
-    RAYTRACE, GOOD, MESH_SCENE, suite = sys.argv[1:5]
+    RAYTRACE, GOOD, MESH_SCENE, suite = [os.path.abspath(a) for a in sys.argv[1:4]] + [sys.argv[4]]
     selected = {"clashes": OutputClashes, "limits": Limits, "stdout": StandardOutput, "signals": Signals,
                 "read": ReadRestriction, "ulimit": DriverUnderAddressSpaceLimit}[suite]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(selected))
