@@ -102,6 +102,35 @@ int fail(int code, const std::string& message) {
     return code;
 }
 
+// An integer on the command line is decimal digits, with a '-' only for the
+// range check to refuse: CLI11 alone read "010" as octal 8 and took "0x40",
+// "+64", " 64" and "1e2". Leading zeros are dropped, so "010" is ten.
+const CLI::Validator kDecimalInteger(
+    [](std::string& text) {
+        const bool negative = text.starts_with('-');
+        const std::string_view digits = std::string_view(text).substr(negative ? 1 : 0);
+        if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            return "expected a whole number in decimal digits, found \"" + text.substr(0, 40) + "\"";
+        const std::size_t first = std::min(digits.find_first_not_of('0'), digits.size() - 1);
+        text = (negative ? "-" : "") + std::string(digits.substr(first));
+        return std::string();
+    },
+    "", "decimal");
+
+// A float the renderer can use: finite and at least `min` (more when `strictly`);
+// NaN would silently switch a feature off, and a bound prints as written.
+CLI::Validator finiteNumber(float min, bool strictly) {
+    const std::string bound = std::string(strictly ? "> " : ">= ") + (min == 0.0f ? "0" : std::to_string(min));
+    return CLI::Validator(
+        [min, strictly, bound](const std::string& text) {
+            float value = 0.0f;
+            const bool ok = CLI::detail::lexical_cast(text, value) && std::isfinite(value) &&
+                            (strictly ? value > min : value >= min);
+            return ok ? std::string() : "expected a finite number " + bound + ", found " + text.substr(0, 40);
+        },
+        bound, "finite");
+}
+
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -396,38 +425,38 @@ int main(int argc, char** argv) {
     render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
         ->required();
     render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")
+        ->transform(kDecimalInteger)
         ->check(CLI::Range(1, rt::kMaxImageSide));
     render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")
+        ->transform(kDecimalInteger)
         ->check(CLI::Range(1, rt::kMaxImageSide));
     render->add_option("--max-depth", r.maxDepth,
                        "Depth of the ray tree below the camera ray (reflected and refracted rays)")
+        ->transform(kDecimalInteger)
         ->check(CLI::Range(0, rt::kMaxReflectionDepth));
     render->add_option("--samples", r.samples,
                        "Anti-aliasing: each pixel the mean of N x N camera rays (1-" + std::to_string(rt::kMaxSamples) + ")")
+        ->transform(kDecimalInteger)
         ->check(CLI::Range(1, rt::kMaxSamples));
     render->add_option("--aa-threshold", r.aaThreshold,
                        "Adaptive anti-aliasing: N x N rays only where a pixel differs from a neighbour by more "
                        "than T in a channel (needs --samples > 1)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finiteNumber(0.0f, false));
     render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
     render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
     render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));
     render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(rt::cylinderMethodNames()));
     render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(rt::offsetMethodNames()));
     render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
-        ->check(CLI::Validator(
-            [](const std::string& text) {
-                float value = 0.0f;
-                return CLI::detail::lexical_cast(text, value) && value > 0.0f && std::isfinite(value)
-                           ? std::string()
-                           : "expected a number > 0, found " + text;
-            },
-            "> 0", "positive"));
+        ->check(finiteNumber(0.0f, true));
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
-    render->add_option("--quality", r.quality, "JPEG quality (default 95)")->check(CLI::Range(1, 100));
+    render->add_option("--quality", r.quality, "JPEG quality (default 95)")
+        ->transform(kDecimalInteger)
+        ->check(CLI::Range(1, 100));
     render->add_option("--tile-pixels", r.tilePixels,
                        "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
                            "); smaller tiles react to Ctrl-C sooner")
+        ->transform(kDecimalInteger)
         ->check(CLI::Range(1u, rt::kMaxPixels));
     render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +

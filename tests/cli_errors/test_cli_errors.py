@@ -17,8 +17,9 @@ ARGS = []
 EXISTING_IMAGE = b"an image that must survive a failed render\n"
 
 
-def run_raytrace(args, stdin=""):
-    return subprocess.run([RAYTRACE, *args], input=stdin, capture_output=True, text=True, timeout=60)
+def run_raytrace(args, stdin="", env=None):
+    return subprocess.run([RAYTRACE, *args], input=stdin, capture_output=True, text=True, timeout=60,
+                          env=dict(os.environ, **(env or {})))
 
 
 class FailedRender:
@@ -89,7 +90,7 @@ class CommandLineMistakes(unittest.TestCase):
                         def fill(text):
                             return (text.replace("{out}", render.output).replace("{tmp}", render.dir)
                                     .replace("{good}", good))
-                        done = run_raytrace([fill(a) for a in case["args"]], case.get("stdin", ""))
+                        done = run_raytrace([fill(a) for a in case["args"]], case.get("stdin", ""), case.get("env"))
                         line = error_line(self, done, case.get("exit", 2))
                         self.assertIn(fill(case["stderr"]), line)
                         render.check_untouched()
@@ -137,7 +138,8 @@ class EndlessInputs(unittest.TestCase):
         self.assertEqual(line, "error: /dev/zero: is a character device; expected a scene file (.json)")
 
     def test_character_device_mesh(self):
-        line, _ = self.render(lambda d: ["render", self.scene_with_mesh(d, "/dev/zero")])
+        # Allowed to read /dev, else it is refused sooner, as outside the scene's folder.
+        line, _ = self.render(lambda d: ["render", self.scene_with_mesh(d, "/dev/zero"), "--allow-read", "/dev"])
         self.assertIn(": objects[0].file: /dev/zero: is a character device; expected an .obj file", line)
 
     def test_directory_mesh(self):

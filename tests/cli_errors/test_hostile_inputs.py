@@ -131,6 +131,16 @@ class Limits(Scratch):
         self.assert_error(run(["render", self.scene, "-o", self.path(too_long)]), 2,
                           "file name of 256 bytes is longer than the 255 its folder allows")
 
+    def test_integers_on_the_command_line_are_decimal(self):
+        # 31cd6c6 read --width 010 as octal: an image 8 pixels wide.
+        out = self.path("ten.png")
+        done = run(["render", self.scene, "-o", out, "--width", "010", "--height", "007", "--quiet"])
+        self.assertEqual(done.returncode, 0, done.stderr)
+        with open(out, "rb") as f:
+            header = f.read(24)
+        self.assertEqual(header[12:16], b"IHDR")
+        self.assertEqual((int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")), (10, 7))
+
     def test_environment_variables_are_validated(self):
         for name, value, fragment in [
             ("RAYTRACE_MEMORY_LIMIT_MB", "abc", "$RAYTRACE_MEMORY_LIMIT_MB is \"abc\"; expected"),
