@@ -27,7 +27,9 @@ obj_head() {
 }
 
 # fuzz NAME SEED_FILES...: libFuzzer writes new inputs into the first corpus
-# directory, so the seeds in the tree stay read-only in a scratch copy.
+# directory, so the seeds in the tree stay read-only in a scratch copy. Each
+# target gets its dictionary (tests/fuzz/NAME.dict): JSON syntax and the
+# scene's keys, OBJ tags and indices past 2^32, so mutations keep structure.
 fuzz() {
   name=$1
   shift
@@ -38,7 +40,8 @@ fuzz() {
   rm -rf "$artifacts"
   mkdir -p "$artifacts"
   cp "$@" "$corpus/"
-  "$build/tests/fuzz/${name}_fuzzer" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
+  "$build/tests/fuzz/${name}_fuzzer" "$corpus" -dict="tests/fuzz/$name.dict" -max_total_time="$seconds" \
+    -rss_limit_mb=2048 -timeout=5 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" 2>&1 | tee "$build/fuzz-$name.log"
   # tee hides the fuzzer's exit status from `set -e`; a failure leaves an artifact.
   if ls "$artifacts"/crash-* "$artifacts"/leak-* "$artifacts"/timeout-* "$artifacts"/oom-* >/dev/null 2>&1; then
