@@ -4,10 +4,8 @@
 // starts (usage, scene, output path), 1 for failures during or after rendering
 // (device, memory, write), 128 + the signal when stopped by SIGHUP (129),
 // SIGINT (130) or SIGTERM (143).
-#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <cstdio>
@@ -21,10 +19,9 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-
 #include "aov_files.h"
 #include "atomic_write.h"
+#include "cli_options.h"
 #include "context.h"
 #include "error.h"
 #include "gpu_scene.h"
@@ -102,57 +99,8 @@ int fail(int code, const std::string& message) {
     return code;
 }
 
-// An integer on the command line is decimal digits, with a '-' only for the
-// range check to refuse: CLI11 alone read "010" as octal 8 and took "0x40",
-// "+64", " 64" and "1e2". Leading zeros are dropped, so "010" is ten.
-const CLI::Validator kDecimalInteger(
-    [](std::string& text) {
-        const bool negative = text.starts_with('-');
-        const std::string_view digits = std::string_view(text).substr(negative ? 1 : 0);
-        if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-            return "expected a whole number in decimal digits, found \"" + text.substr(0, 40) + "\"";
-        const std::size_t first = std::min(digits.find_first_not_of('0'), digits.size() - 1);
-        text = (negative ? "-" : "") + std::string(digits.substr(first));
-        return std::string();
-    },
-    "", "decimal");
-
-// A float the renderer can use: finite and at least `min` (more when `strictly`);
-// NaN would silently switch a feature off, and a bound prints as written.
-CLI::Validator finiteNumber(float min, bool strictly) {
-    const std::string bound = std::string(strictly ? "> " : ">= ") + (min == 0.0f ? "0" : std::to_string(min));
-    return CLI::Validator(
-        [min, strictly, bound](const std::string& text) {
-            float value = 0.0f;
-            const bool ok = CLI::detail::lexical_cast(text, value) && std::isfinite(value) &&
-                            (strictly ? value > min : value >= min);
-            return ok ? std::string() : "expected a finite number " + bound + ", found " + text.substr(0, 40);
-        },
-        bound, "finite");
-}
-
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct RenderArgs {
-    std::string scene;
-    std::string output;
-    std::optional<int> width, height, maxDepth, samples;
-    std::optional<float> aaThreshold;
-    std::string device;
-    std::optional<std::string> triangle, sphere, cylinder, offset, precision;
-    std::optional<float> epsilon;
-    int quality = 95;
-    uint32_t tilePixels = 0;  // 0 = the renderer's default
-    bool exrHalf = false;
-    bool quiet = false;
-    bool stats = false;
-    std::string statsJson;
-    std::string accel = "auto";
-    bool noSpecialize = false;
-    std::vector<std::string> aovs;
-    std::string region, tile;
-};
 
 // The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
 std::string devicePreference(const std::string& flag) {
@@ -173,7 +121,7 @@ bool validationRequested() {
 std::string sceneName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // Command-line values override the scene's after the scene itself validated.
-void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
+void applyOverrides(const rt::RenderArgs& a, rt::Scene& scene) {
     if (a.width) scene.render.width = *a.width;
     if (a.height) scene.render.height = *a.height;
     if (a.maxDepth) scene.render.maxDepth = *a.maxDepth;
@@ -190,7 +138,7 @@ void applyOverrides(const RenderArgs& a, rt::Scene& scene) {
 // The render command's steps, in the order runRender takes them.
 
 // Every file the render will write, named as messages name it.
-std::vector<rt::NamedOutput> outputsOf(const RenderArgs& a, const rt::AovSelection& aovs) {
+std::vector<rt::NamedOutput> outputsOf(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     std::vector<rt::NamedOutput> outputs{{a.output, "--output " + a.output}};
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs))
         outputs.push_back({sidecar, "AOV file " + sidecar.string()});
@@ -199,7 +147,7 @@ std::vector<rt::NamedOutput> outputsOf(const RenderArgs& a, const rt::AovSelecti
 }
 
 // Every file the render will write must be writable before any work starts.
-void checkOutputs(const RenderArgs& a, const rt::AovSelection& aovs) {
+void checkOutputs(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     rt::checkOutputPath(a.output);
     for (const std::filesystem::path& sidecar : rt::aovSidecarPaths(a.output, aovs)) rt::checkOutputPath(sidecar);
     if (!a.statsJson.empty()) rt::checkWritablePath(a.statsJson);
@@ -207,7 +155,7 @@ void checkOutputs(const RenderArgs& a, const rt::AovSelection& aovs) {
 
 // The scene file, validated, with the command line's overrides applied; no
 // output may be one of the files it read.
-rt::Scene loadScene(const RenderArgs& a, const rt::AovSelection& aovs) {
+rt::Scene loadScene(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     rt::LoadedScene loaded = rt::loadSceneFile(a.scene);
     rt::refuseClashingOutputs(outputsOf(a, aovs), loaded.inputs);
     for (const std::string& w : loaded.warnings)
@@ -221,15 +169,15 @@ rt::Scene loadScene(const RenderArgs& a, const rt::AovSelection& aovs) {
 }
 
 // The window to render: --region, --tile or the whole image.
-rt::vk::Region renderWindow(const RenderArgs& a, const rt::Scene& scene) {
+rt::PixelRect renderWindow(const rt::RenderArgs& a, const rt::Scene& scene) {
     uint32_t width = uint32_t(scene.render.width), height = uint32_t(scene.render.height);
     if (!a.region.empty()) return rt::parseRegion(a.region, width, height);
     if (!a.tile.empty()) return rt::parseTile(a.tile, width, height);
-    return rt::vk::Region{0, 0, width, height};
+    return rt::PixelRect{0, 0, width, height};
 }
 
 // Scene -> GPU arrays and specialization constants, as the flags ask.
-rt::GpuScene packForGpu(const RenderArgs& a, const rt::Scene& scene, bool writeAovs) {
+rt::GpuScene packForGpu(const rt::RenderArgs& a, const rt::Scene& scene, bool writeAovs) {
     rt::PackOptions options;
     options.countRays = a.stats || !a.statsJson.empty();
     options.accel = a.accel == "bvh" ? rt::Accel::Bvh : a.accel == "none" ? rt::Accel::None : rt::Accel::Auto;
@@ -239,7 +187,7 @@ rt::GpuScene packForGpu(const RenderArgs& a, const rt::Scene& scene, bool writeA
 }
 
 // Host memory before any device exists: no device's limits can make the plan bigger.
-void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, const rt::vk::Region& window,
+void preflightHostMemory(const rt::RenderArgs& a, const rt::GpuScene& gpuScene, const rt::PixelRect& window,
                          bool writeAovs) {
     rt::BufferPlan unlimited =
         rt::planBuffers(gpuScene, window.width(), window.height(), a.tilePixels, rt::kUnlimitedDevice);
@@ -250,21 +198,21 @@ void preflightHostMemory(const RenderArgs& a, const rt::GpuScene& gpuScene, cons
 // OpenImageIO's encoder module, when a file needs it, loading while the
 // device renders. Only now: dlopen holds the dynamic linker's lock, so loading
 // it earlier would hold up the Vulkan driver's own load.
-bool needsImageModule(const RenderArgs& a, const rt::AovSelection& aovs) {
+bool needsImageModule(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     std::vector<std::filesystem::path> outputs = rt::aovSidecarPaths(a.output, aovs);
     outputs.push_back(a.output);
     return rt::needsImageModule(outputs);
 }
 
-std::future<rt::ImageModule> loadImageModuleIfNeeded(const RenderArgs& a, const rt::AovSelection& aovs) {
+std::future<rt::ImageModule> loadImageModuleIfNeeded(const rt::RenderArgs& a, const rt::AovSelection& aovs) {
     return needsImageModule(a, aovs) ? rt::loadImageModuleAsync() : std::future<rt::ImageModule>();
 }
 
-// The render on the device, feeding the progress display. The plan is checked
-// against this device's limits first: what it cannot hold is refused before
-// anything renders.
-rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
-                         const rt::vk::Region& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
+// The render on the device, feeding the progress display. Its passes' plans
+// are checked against this device's limits first: what it cannot hold is
+// refused (exit 2) before anything renders.
+rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
+                         const rt::PixelRect& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
                          rt::AovImages& aovImages) {
     rt::Progress progress = rt::startProgress(a.quiet);
     struct FinishProgress {  // on every way out, so that an error starts on a fresh line
@@ -277,15 +225,11 @@ rt::Image renderOnDevice(const RenderArgs& a, const rt::vk::Context& ctx, const 
     options.maxTilePixels = a.tilePixels;
     options.countProgress = rt::progressCountsWithinTiles(progress);
     options.onProgress = [&](double fraction) { rt::updateProgress(progress, fraction); };
-    // An adaptive render's first pass, which plans the most pixels per tile, has one ray per pixel.
-    rt::vk::RenderOptions planned = options;
-    planned.samples = sampling.threshold ? 1 : sampling.samples;
-    if (auto problem = rt::vk::planRender(ctx, gpuScene, planned).problem) throw rt::InputError(*problem);
     return rt::vk::renderSampled(ctx, gpuScene, options, sampling, stats, &aovImages);
 }
 
 // The image and its AOV files, all or none.
-void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
+void writeOutputs(const rt::RenderArgs& a, const rt::Image& image, const rt::AovImages& aovImages,
                   const rt::AovSelection& aovs, const std::string& description, const std::string& dateTime,
                   std::future<rt::ImageModule>& imageModule) {
     rt::WriteOptions options;
@@ -301,7 +245,7 @@ void writeOutputs(const RenderArgs& a, const rt::Image& image, const rt::AovImag
 }
 
 // The summary line, --stats and --stats-json.
-void reportRender(const RenderArgs& a, const rt::RenderReport& report) {
+void reportRender(const rt::RenderArgs& a, const rt::RenderReport& report) {
     if (!a.quiet) std::cerr << rt::summaryLine(report) << "\n";
     if (a.stats) std::cout << rt::statsText(report);
     if (!a.statsJson.empty()) rt::writeStatsJson(a.statsJson, report);
@@ -313,7 +257,7 @@ void checkValidationMessages() {
     if (count > 0) throw rt::FailureError("Vulkan validation reported " + std::to_string(count) + " message(s)");
 }
 
-void runRender(const RenderArgs& a) {
+void runRender(const rt::RenderArgs& a) {
     const auto start = Clock::now();
     // Installed first, so a signal during loading or device start-up also ends
     // cleanly at the first tile instead of killing the process.
@@ -332,7 +276,7 @@ void runRender(const RenderArgs& a) {
     rt::vk::PendingContext device({devicePreference(a.device), validationRequested()});
     if (capped) device.get();
     const rt::Scene scene = loadScene(a, aovs);
-    const rt::vk::Region window = renderWindow(a, scene);
+    const rt::PixelRect window = renderWindow(a, scene);
     report.times.load = secondsSince(start);
     device.waitForDeviceChoice();
 
@@ -410,108 +354,25 @@ void runDevices() {
     if (devices.empty()) std::cout << "no Vulkan devices found\n";
 }
 
+// The command the line names, run.
+void runCommand(const rt::CommandLine& line) {
+    switch (line.command) {
+        case rt::Command::Render: return runRender(line.render);
+        case rt::Command::Validate: return runSceneCommand(line.sceneFile, false);
+        case rt::Command::Info: return runSceneCommand(line.sceneFile, true);
+        case rt::Command::Devices: return runDevices();
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    // A fixed name, so help (and the man page made from it) does not show the build path.
-    CLI::App app{"raytrace: a Whitted ray tracer in a Vulkan compute shader (runs on Mesa lavapipe or any GPU)",
-                 "raytrace"};
-    app.set_version_flag("--version", rt::kVersionText);
-    app.require_subcommand(1, 1);
-
-    RenderArgs r;
-    CLI::App* render = app.add_subcommand("render", "Render a scene file to an image");
-    render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
-    render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
-        ->required();
-    render->add_option("--width", r.width, "Image width in pixels (overrides the scene)")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1, rt::kMaxImageSide));
-    render->add_option("--height", r.height, "Image height in pixels (overrides the scene)")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1, rt::kMaxImageSide));
-    render->add_option("--max-depth", r.maxDepth,
-                       "Depth of the ray tree below the camera ray (reflected and refracted rays)")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(0, rt::kMaxReflectionDepth));
-    render->add_option("--samples", r.samples,
-                       "Anti-aliasing: each pixel the mean of N x N camera rays (1-" + std::to_string(rt::kMaxSamples) + ")")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1, rt::kMaxSamples));
-    render->add_option("--aa-threshold", r.aaThreshold,
-                       "Adaptive anti-aliasing: N x N rays only where a pixel differs from a neighbour by more "
-                       "than T in a channel (needs --samples > 1)")
-        ->check(finiteNumber(0.0f, false));
-    render->add_option("--device", r.device, "Device index or name substring (default: $RAYTRACE_DEVICE, else auto)");
-    render->add_option("--triangle", r.triangle, "Triangle test")->check(CLI::IsMember(rt::triangleMethodNames()));
-    render->add_option("--sphere", r.sphere, "Sphere test")->check(CLI::IsMember(rt::sphereMethodNames()));
-    render->add_option("--cylinder", r.cylinder, "Cylinder test")->check(CLI::IsMember(rt::cylinderMethodNames()));
-    render->add_option("--offset", r.offset, "Secondary ray offset")->check(CLI::IsMember(rt::offsetMethodNames()));
-    render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
-        ->check(finiteNumber(0.0f, true));
-    render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(rt::precisionNames()));
-    render->add_option("--quality", r.quality, "JPEG quality (default 95)")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1, 100));
-    render->add_option("--tile-pixels", r.tilePixels,
-                       "Most pixels per dispatch (whole rows; default " + std::to_string(rt::kDefaultTilePixels) +
-                           "); smaller tiles react to Ctrl-C sooner")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1u, rt::kMaxPixels));
-    render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
-    render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
-                                           std::to_string(rt::kBvhCrossoverPrimitives) +
-                                           " primitives), none (test every primitive), bvh")
-        ->check(CLI::IsMember({"auto", "none", "bvh"}));
-    render->add_flag("--no-specialize", r.noSpecialize,
-                     "Use the general kernel (counts and depth read at run time) instead of one specialized to the scene");
-    render->add_flag("-q,--quiet", r.quiet, "Print nothing but errors");
-    render->add_flag("--stats", r.stats, "Print rays by kind, time per phase and Mrays/s");
-    render->add_option("--stats-json", r.statsJson, "Write the statistics as JSON to this file");
-    render->add_option("--aov", r.aovs, "Extra float32 passes: depth,normal,albedo (EXR channels, else NAME.<aov>.exr)")
-        ->delimiter(',')
-        ->check(CLI::IsMember(rt::aovNames()));
-    CLI::Option* region = render->add_option("--region", r.region, "Render only pixels x0,y0,x1,y1 (x1, y1 exclusive)");
-    render->add_option("--tile", r.tile, "Render band i of n horizontal bands, i/n with i from 0 (top)")
-        ->excludes(region);
-
-    app.add_subcommand("devices", "List Vulkan devices and whether the renderer can use them");
-    std::string sceneFile;
-    CLI::App* validate = app.add_subcommand("validate", "Check a scene file without rendering (exit 0 and \"ok\", or 2)");
-    validate->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
-    CLI::App* info = app.add_subcommand("info", "Print a scene's primitive, light and material counts and bounds");
-    info->add_option("scene", sceneFile, "Scene file; - reads standard input")->required();
-    std::vector<std::filesystem::path> allowRead;
-    for (CLI::App* command : {render, validate, info})
-        command->add_option("--allow-read", allowRead,
-                            "Let the scene read files under DIR too (repeatable; also $RAYTRACE_ALLOW_READ, a "
-                            "colon-separated list); by default it reads only under its own folder")
-            ->type_name("DIR");
-
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        // CLI11 reports a misspelt command as a missing one; name it instead.
-        const std::vector<std::string> commands{"render", "validate", "info", "devices"};
-        if (argc > 1 && argv[1][0] != '-' &&
-            std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
-            return fail(kExitUsage, std::string("unknown command \"") + argv[1] +
-                                        "\"; expected render, validate, info or devices (see raytrace --help)");
-        return fail(kExitUsage, std::string(e.what()) + " (see raytrace --help)");
-    }
     try {
         ignoreFileSizeSignal();
-        rt::allowReadsUnder(allowRead);
-        if (render->parsed()) runRender(r);
-        else if (validate->parsed()) runSceneCommand(sceneFile, false);
-        else if (info->parsed()) runSceneCommand(sceneFile, true);
-        else runDevices();
+        const rt::CommandLine line = rt::parseCommandLine(argc, argv);
+        if (line.printedExitCode) return *line.printedExitCode;
+        rt::allowReadsUnder(line.allowRead);
+        runCommand(line);
         flushStandardOutput();
         return kExitOk;
     } catch (const rt::Error& e) {
