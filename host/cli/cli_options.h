@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,7 @@ struct CommandLine {
     Command command = Command::Devices;
     RenderArgs render;      // Command::Render
     std::string sceneFile;  // Command::Validate and Command::Info
+    std::vector<std::filesystem::path> allowRead;  // --allow-read, for every command that reads a scene
     // --help or --version: the text is printed, exit with this code.
     std::optional<int> printedExitCode;
 };

@@ -81,21 +81,10 @@ bool isFloatFormat(const std::filesystem::path& path) {
 }
 
 void checkOutputPath(const std::filesystem::path& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (path.empty()) throw InputError("no output path given");
-    const std::string name = path.string();
-    if (fs::is_directory(path, ec)) throw InputError(name + ": is a directory, expected an image file name");
+    checkWritablePath(path);
     if (!isSupportedOutputExtension(path))
-        throw InputError(name + ": unsupported output extension \"" + path.extension().string() +
+        throw InputError(path.string() + ": unsupported output extension \"" + path.extension().string() +
                          "\"; use .png, .jpg, .tif, .ppm, .exr or .hdr");
-    fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-        throw InputError(name + ": directory " + dir.string() + " is a file, not a directory");
-    if (!fs::is_directory(dir, ec)) throw InputError(name + ": directory " + dir.string() + " does not exist");
-    if (::access(dir.c_str(), W_OK) != 0) throw InputError(name + ": directory " + dir.string() + " is not writable");
-    if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
-        throw InputError(name + ": existing file is not writable");
 }
 
 ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {

@@ -67,9 +67,7 @@ void appendChannels(ImageFile& file, const Image& source, const std::vector<std:
 bool isSupportedOutputExtension(const std::filesystem::path& path);
 bool isFloatFormat(const std::filesystem::path& path);
 
-// Refuses an output that cannot be written, before any rendering starts:
-// unsupported extension, a directory, a missing or unwritable directory.
-// Throws InputError "PATH: reason".
+// checkWritablePath (atomic_write.h), and an image extension the writers know.
 void checkOutputPath(const std::filesystem::path& path);
 
 struct ImageModule;

@@ -45,6 +45,7 @@ struct Resources {
     VkCommandPool pool = VK_NULL_HANDLE;
     VkQueryPool queries = VK_NULL_HANDLE;
     Slot slots[kTilesInFlight];
+    std::string loopLimitAdvice;  // for a render the device's loop limit cut short
 
     explicit Resources(const Context& c) : ctx(c) {}
     ~Resources() {
@@ -347,11 +348,10 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
     stats.reflectionRays += count(counters->reflection, counters->reflectionHigh);
     stats.refractionRays += count(counters->refraction, counters->refractionHigh);
     if (counters->truncated != 0)
-        throw FailureError(std::to_string(counters->truncated) +
-                           " camera rays needed more loop iterations than the device runs in one invocation "
-                           "(" + ctx.info.name + " stops them after " + std::to_string(loopIterationLimit(ctx)) +
-                           "), so the image would be wrong; lower max_depth or set "
-                           "render.min_weight");
+        throw FailureError(std::to_string(counters->truncated) + (counters->truncated == 1 ? " camera ray" : " camera rays") +
+                           " needed more loop iterations than the device runs in one invocation (" + ctx.info.name +
+                           " stops them after " + std::to_string(loopIterationLimit(ctx)) +
+                           "), so the image would be wrong; " + res.loopLimitAdvice);
     stats.readbackSeconds += secondsSince(copyStart);
     if (res.queries) {
         uint64_t ticks[2];
@@ -466,6 +466,7 @@ Image renderPass(const Context& ctx, const UploadedScene& uploaded, const Buffer
     stats.tileBufferBytes = plan.tileBytes;
 
     Resources res(ctx);
+    res.loopLimitAdvice = loopLimitAdvice(scene, kLlvmpipeLoopIterations);
     auto start = Clock::now();
     const Pass pass{options.samples, options.pixelList, options.countProgress && bool(options.onProgress)};
     const Specialization specialization = passSpecialization(scene, pass);
