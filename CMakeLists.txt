@@ -39,6 +39,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(assimp 5.2 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(simdjson REQUIRED)
 # Debian 12's OpenImageIO CMake config references a missing /usr/include/opencv4;

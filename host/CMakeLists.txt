@@ -2,6 +2,11 @@
 add_library(rt_error INTERFACE)
 target_include_directories(rt_error INTERFACE error)
 
+# Finding and opening the dlopen'ed modules (the image writer, the mesh reader).
+add_library(rt_module STATIC module/module_file.cpp)
+target_include_directories(rt_module PUBLIC module)
+target_link_libraries(rt_module PRIVATE ${CMAKE_DL_LIBS} rt_warnings)
+
 add_subdirectory(scene)
 
 add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp gpu/supersampling.cpp)
@@ -19,7 +24,7 @@ add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/atomic_wri
                      image/source_date.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PUBLIC rt_temp_files rt_error PRIVATE PNG::PNG ${CMAKE_DL_LIBS} rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_temp_files rt_error PRIVATE PNG::PNG rt_module rt_warnings)
 
 # The encoder for every other format, the only code linked to OpenImageIO: a
 # module loaded with dlopen when a render writes such a file, so that nothing
@@ -46,8 +51,8 @@ add_executable(raytrace main.cpp)
 target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene CLI11::CLI11 rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
-# Anything that builds or tests the binary gets the module it loads.
-add_dependencies(raytrace raytrace_image_module)
+# Anything that builds or tests the binary gets the modules it loads.
+add_dependencies(raytrace raytrace_image_module raytrace_mesh_module)
 install(TARGETS raytrace RUNTIME DESTINATION bin)
 
 # Help text generated from the binary's own --help, installed as a man page and plain text.

@@ -57,6 +57,7 @@ add_subdirectory(stability)
 
 add_subdirectory(cli_errors)
 add_subdirectory(robustness)
+add_subdirectory(mesh_formats)
 add_subdirectory(faults)
 add_subdirectory(fuzz)
 add_subdirectory(reproducible)

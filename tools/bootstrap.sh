@@ -8,7 +8,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
-  libgtest-dev libtinyobjloader-dev libpng-dev libsimdjson-dev
+  libgtest-dev libtinyobjloader-dev libpng-dev libsimdjson-dev libassimp-dev
   python3 python3-matplotlib povray parallel
 )
 tools/install_packages.sh "${packages[@]}"

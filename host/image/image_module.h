@@ -42,12 +42,7 @@ struct ImageModule {
     EncodeImageFunction encode = nullptr;
 };
 
-// Where the module may be, in order: beside the executable (the build tree),
-// then ../lib/raytrace/ from it (an installed prefix). Found through
-// /proc/self/exe, so the binary runs from any directory.
-std::vector<std::filesystem::path> imageModuleCandidates();
-
-// Loads the first candidate that exists. Throws ImageError naming the file:
+// Loads the first of moduleCandidates (module_file.h) that exists. Throws ImageError naming the file:
 // missing (every place looked), not loadable (dlerror's reason), or without a
 // matching entry point.
 ImageModule loadImageModule();

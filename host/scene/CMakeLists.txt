@@ -6,11 +6,14 @@ add_library(rt_scene STATIC
   json_document.cpp
   json_reader.cpp
   key_suggestion.cpp
+  mesh_format.cpp
+  mesh_library.cpp
   mesh_loader.cpp
   methods.cpp
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp
+  ply_layout.cpp
   scene_loader.cpp
   scene_location.cpp
   text_position.cpp
@@ -20,7 +23,18 @@ target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
 target_link_libraries(rt_scene
   PUBLIC glm::glm rt_error
-  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_warnings
+  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_module rt_warnings
 )
 # zero_area.cpp reproduces the kernel's float arithmetic operation by operation.
 set_source_files_properties(zero_area.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
+# PLY, STL and glTF through assimp, the only code linked to it: a module loaded
+# with dlopen when a scene names such a mesh (see mesh_module.h), so that
+# nothing else pays for assimp's dependencies. Beside the binary in the build
+# tree, in lib/raytrace/ of an installed prefix, like the image writer module.
+add_library(raytrace_mesh_module MODULE mesh_assimp.cpp)
+target_include_directories(raytrace_mesh_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(raytrace_mesh_module PRIVATE assimp::assimp glm::glm rt_warnings)
+set_target_properties(raytrace_mesh_module PROPERTIES OUTPUT_NAME raytrace-mesh PREFIX ""
+                      LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}" CXX_VISIBILITY_PRESET hidden)
+install(TARGETS raytrace_mesh_module LIBRARY DESTINATION lib/raytrace)

@@ -60,9 +60,10 @@ struct OpenFile {
 };
 
 // Reads fd to its end into input.text, chunk by chunk, stopping at the first
-// chunk with a NUL byte; refuses an input past the limit or a failed read.
+// chunk with a NUL byte when `stopAtNul` (text); refuses an input past the
+// limit or a failed read.
 void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure,
-             const std::string& shownAs, TextInput& input) {
+             const std::string& shownAs, bool stopAtNul, TextInput& input) {
     std::string& text = input.text;
     text.reserve(sizeHint);
     std::size_t used = 0;
@@ -75,7 +76,8 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
             refuse(shownAs, readFailure + std::strerror(errno));
         }
         if (got == 0) break;
-        if (const void* nul = std::memchr(text.data() + used, '\0', std::size_t(got))) {
+        const void* nul = stopAtNul ? std::memchr(text.data() + used, '\0', std::size_t(got)) : nullptr;
+        if (nul) {
             input.nulByte = std::size_t(static_cast<const char*>(nul) - text.data());
             used += std::size_t(got);
             break;
@@ -86,15 +88,13 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
     text.resize(used);
 }
 
-}  // namespace
-
-TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
-                        std::size_t padding) {
+TextInput readInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                    std::size_t padding, bool stopAtNul) {
     TextInput input;
     const std::uint64_t limit = inputLimit(shownAs);
     const std::string name(kind.name);
     if (path == "-") {
-        readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, input);
+        readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, stopAtNul, input);
     } else {
         // stat before open: opening a device or FIFO can block or have effects.
         struct stat info{};
@@ -107,10 +107,21 @@ TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind
         const OpenFile file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
         if (file.fd < 0) refuse(shownAs, "cannot open " + name + ": " + std::strerror(errno));
         const std::size_t hint = S_ISREG(info.st_mode) ? std::size_t(info.st_size) + padding + 1 : 0;
-        readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, input);
+        readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, stopAtNul, input);
     }
     input.text.reserve(input.text.size() + padding);
     return input;
+}
+
+}  // namespace
+
+TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                        std::size_t padding) {
+    return readInput(path, kind, shownAs, padding, true);
+}
+
+std::string readBinaryInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs) {
+    return std::move(readInput(path, kind, shownAs, 0, false).text);
 }
 
 }  // namespace rt

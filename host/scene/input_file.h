@@ -37,4 +37,8 @@ struct TextInput {
 TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
                         std::size_t padding = 0);
 
+// readTextInput for a binary file (a binary PLY or STL, a glTF buffer): the
+// same refusals and limit, but NUL bytes are data.
+std::string readBinaryInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs);
+
 }  // namespace rt

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <set>
+#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,15 +16,22 @@
 #include <tiny_obj_loader.h>
 
 #include "input_file.h"
+#include "mesh_format.h"
+#include "scene_loader.h"
 #include "text_position.h"
 
 namespace rt {
 namespace {
 
 constexpr InputKind kMeshInput{"mesh file", "an .obj file"};
+constexpr InputKind kMtlInput{"material file", "an .mtl file"};
 
 std::string readMeshFile(const std::filesystem::path& path, const std::string& name, const Location& where) {
     TextInput input = readTextInput(path, kMeshInput, where.describe(name));
+    // Before the NUL rule: a binary PLY, STL or glb misnamed .obj has NUL bytes.
+    if (const std::optional<MeshFormat> content = meshFormatOfContent(input.text))
+        where.fail(name + ": the content is " + describeMeshFormat(*content) + ", not " +
+                   describeMeshFormat(MeshFormat::Obj) + " as its extension says");
     if (input.nulByte) {
         where.fail(name + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
                    ": NUL byte; an OBJ file is text");
@@ -74,6 +83,67 @@ std::string firstLine(const std::string& s) {
     return line.empty() ? s : line;
 }
 
+// The .mtl files an OBJ names (mtllib), read through the input layer from the
+// OBJ's folder. The mesh takes the scene's material, so a missing, refused or
+// odd .mtl is a warning, never an error.
+class MtlThroughInputLayer final : public tinyobj::MaterialReader {
+public:
+    MtlThroughInputLayer(std::filesystem::path folder, const std::string& objName, std::vector<std::string>& warnings)
+        : folder_(std::move(folder)), objName_(objName), warnings_(warnings) {}
+
+    bool operator()(const std::string& file, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string*, std::string*) override {
+        const std::string shownAs = objName_ + ": mtllib " + file;
+        try {
+            TextInput input = readTextInput(folder_ / file, kMtlInput, shownAs);
+            if (input.nulByte) {
+                warnings_.push_back(shownAs + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
+                                    ": NUL byte; an .mtl file is text, so it is ignored");
+                return true;
+            }
+            std::istringstream stream(std::move(input.text));
+            std::string mtlWarnings, mtlErrors;
+            tinyobj::LoadMtl(names, materials, &stream, &mtlWarnings, &mtlErrors);
+            if (!mtlWarnings.empty()) warnings_.push_back(shownAs + ": " + firstLine(mtlWarnings));
+        } catch (const SceneError& refused) {
+            warnings_.push_back(std::string(refused.what()) + "; the mesh takes the scene's material");
+        }
+        return true;  // else tinyobjloader adds a warning of its own
+    }
+
+private:
+    std::filesystem::path folder_;
+    const std::string& objName_;
+    std::vector<std::string>& warnings_;
+};
+
+// tinyobjloader reports an undefined usemtl as a warning line of this fixed
+// form, among the others (out-of-range indices) that are errors here.
+constexpr std::string_view kUndefinedMaterialWarning = "material [ ";
+
+// Splits tinyobjloader's warning lines: undefined materials into `warnings`
+// (once per name), the first other line returned as the error.
+std::string splitObjWarnings(const std::string& all, const std::string& objName, std::vector<std::string>& warnings) {
+    std::set<std::string> undefined;
+    std::istringstream lines(all);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.empty()) continue;
+        if (line.rfind(kUndefinedMaterialWarning, 0) != 0) return line;
+        if (undefined.insert(line).second)
+            warnings.push_back(objName + ": usemtl " + line.substr(kUndefinedMaterialWarning.size(),
+                                                                   line.find(" ]") - kUndefinedMaterialWarning.size()) +
+                               " names no material of its .mtl; the mesh takes the scene's material");
+    }
+    return {};
+}
+
+// An istream over text already in memory, without the copy a stringbuf makes.
+struct TextView final : std::streambuf {
+    explicit TextView(std::string& text) { setg(text.data(), text.data(), text.data() + text.size()); }
+};
+
+}  // namespace
+
 // Scale, then rotate about x, y, z (degrees), then translate.
 glm::mat4 objectToWorld(const MeshTransform& t) {
     glm::mat4 m = glm::translate(glm::mat4(1.0f), t.translate);
@@ -83,23 +153,26 @@ glm::mat4 objectToWorld(const MeshTransform& t) {
     return glm::scale(m, t.scale);
 }
 
-}  // namespace
-
 void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
-                   const MeshOptions& options, Scene& scene) {
-    const std::string text = readMeshFile(objPath, objName, where);
+                   const MeshOptions& options, Scene& scene, std::vector<std::string>& warnings) {
+    std::string text = readMeshFile(objPath, objName, where);
     requireFiniteCoordinates(text, objName, where);
 
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = true;
-    config.vertex_color = false;
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromString(text, "", config)) where.fail(objName + ": " + firstLine(reader.Error()));
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string objWarnings, objErrors;
+    MtlThroughInputLayer mtlReader(objPath.parent_path(), objName, warnings);
+    TextView view(text);
+    std::istream stream(&view);
+    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &objWarnings, &objErrors, &stream, &mtlReader,
+                          /*triangulate=*/true, /*default_vcols_fallback=*/false))
+        where.fail(objName + ": " + firstLine(objErrors));
     // Its warnings include out-of-range face indices, which it otherwise
-    // reports as success: every warning is an error here.
-    if (!reader.Warning().empty()) where.fail(objName + ": " + firstLine(reader.Warning()));
+    // reports as success: every warning but an undefined material is an error.
+    if (const std::string error = splitObjWarnings(objWarnings, objName, warnings); !error.empty())
+        where.fail(objName + ": " + error);
 
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
     const size_t vertexCount = attrib.vertices.size() / 3;
     const size_t normalCount = attrib.normals.size() / 3;
     const glm::mat4 toWorld = objectToWorld(options.transform);
@@ -114,7 +187,7 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
     };
 
     size_t faces = 0;
-    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    for (const tinyobj::shape_t& shape : shapes) {
         const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
         for (size_t f = 0; f + 2 < indices.size(); f += 3, ++faces) {
             const tinyobj::index_t* idx = &indices[f];

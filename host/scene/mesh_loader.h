@@ -1,9 +1,13 @@
 // Triangle meshes from Wavefront OBJ files (tinyobjloader), transformed into
-// world space and appended to the scene's triangles.
+// world space and appended to the scene's triangles; the other formats are in
+// mesh_library.h.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
 
 #include "scene.h"
 #include "scene_location.h"
@@ -18,6 +22,9 @@ struct MeshTransform {
     vec3 translate{0.0f};
 };
 
+// The transform as a matrix, in that order.
+glm::mat4 objectToWorld(const MeshTransform& t);
+
 struct MeshOptions {
     MeshTransform transform;
     bool smooth = false;  // interpolate the OBJ's vertex normals (needs vn entries)
@@ -26,9 +33,11 @@ struct MeshOptions {
 
 // Loads `objPath` (shown as `objName` in messages; `where` is the JSON path of
 // the object's "file" key). Throws SceneError for a missing or unreadable
-// file, no faces, a non-finite coordinate or an index out of range, naming
-// the OBJ file and the line where one is known.
+// file, content of another mesh format, no faces, a non-finite coordinate or
+// an index out of range, naming the OBJ file and the line where one is known.
+// A missing .mtl or an undefined usemtl is a message in `warnings` (for
+// `where`): the mesh takes options.material.
 void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
-                   const MeshOptions& options, Scene& scene);
+                   const MeshOptions& options, Scene& scene, std::vector<std::string>& warnings);
 
 }  // namespace rt

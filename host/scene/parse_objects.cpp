@@ -10,6 +10,7 @@
 #include <glm/vec3.hpp>
 
 #include "json_reader.h"
+#include "mesh_library.h"
 #include "mesh_loader.h"
 #include "scene_sections.h"
 #include "duplicate_spheres.h"
@@ -105,7 +106,8 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
     context.scene.cylinders.push_back(cylinder);
 }
 
-// type "mesh": file (OBJ, relative to the scene file), material, and optional
+// type "mesh": file (relative to the scene file; its extension chooses the
+// reader: .obj in-process, .ply/.stl/.gltf/.glb in mesh_library), material, and optional
 // scale (number or [sx, sy, sz], each > 0), rotate_deg [rx, ry, rz] (applied
 // about x, then y, then z), translate [x, y, z], smooth (interpolate the
 // OBJ's vertex normals; default false = geometric normals).
@@ -129,8 +131,17 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     reader.read("rotate_deg", options.transform.rotateDeg);
     reader.read("translate", options.transform.translate);
     reader.read("smooth", options.smooth);
+    // Any other name is read as OBJ, as before there were other formats (OBJ
+    // has no signature to tell it by).
+    const MeshFormat format = meshFormatOfExtension(file).value_or(MeshFormat::Obj);
     const size_t before = context.scene.triangles.size();
-    appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene);
+    std::vector<std::string> meshWarnings;
+    if (format == MeshFormat::Obj)
+        appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene, meshWarnings);
+    else
+        appendLibraryMesh(context.baseDir / file, format, file, reader.at("file"), options, context.scene,
+                          meshWarnings);
+    for (const std::string& warning : meshWarnings) context.warn(reader.at("file"), warning);
     size_t degenerate = 0;
     for (size_t i = before; i < context.scene.triangles.size(); ++i)
         degenerate += zeroAreaInFloat64(context.scene.triangles[i]);

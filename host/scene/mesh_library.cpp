@@ -1,0 +1,163 @@
+#include "mesh_library.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "input_file.h"
+#include "mesh_module.h"
+#include "module_file.h"
+#include "ply_layout.h"
+#include "scene_loader.h"
+#include "text_position.h"
+
+namespace rt {
+namespace {
+
+constexpr InputKind kLibraryMeshInput{"mesh file", "a mesh file (.ply, .stl, .gltf or .glb)"};
+constexpr InputKind kMeshPartInput{"file", "a file the mesh names (a glTF buffer)"};
+
+// Loaded once, on the first such mesh; a process that never reads one never
+// maps assimp.
+const MeshModuleApi& meshModule(const Location& where, const std::string& name) {
+    static const OpenedModule opened = openModule(kMeshModuleFile, "mesh reader module", kMeshModuleEntry,
+                                                  kMeshModuleVersion);
+    const auto* api = static_cast<const MeshModuleApi*>(opened.api);
+    if (api == nullptr || api->read == nullptr)
+        where.fail(name + ": cannot read it: " + (api ? "the mesh reader module has no reader" : opened.error));
+    return *api;
+}
+
+struct PartContext {
+    const Location& where;
+    const std::string& name;
+    std::string refusal;  // the input layer's first, whole message
+};
+
+// The module's every read of another file, through the input layer.
+bool readMeshPart(void* context, const std::string& path, std::string& bytes, std::string& error) {
+    auto& part = *static_cast<PartContext*>(context);
+    try {
+        bytes = readBinaryInput(path, kMeshPartInput, part.where.describe(part.name + ": " + path));
+        return true;
+    } catch (const SceneError& refused) {
+        error = refused.what();
+        if (part.refusal.empty()) part.refusal = error;
+        return false;
+    }
+}
+
+void requireContentMatches(std::string_view bytes, MeshFormat format, const std::string& name, const Location& where) {
+    const std::optional<MeshFormat> content = meshFormatOfContent(bytes);
+    if (content == format) return;
+    const std::string expected = describeMeshFormat(format);
+    if (content) where.fail(name + ": the content is " + describeMeshFormat(*content) + ", not " + expected + " as its extension says");
+    std::string why = "not " + expected;
+    if (format == MeshFormat::Stl && bytes.size() >= 84)
+        why += ": neither ASCII (\"solid ... facet\") nor binary (84 + 50 bytes per facet; the count at byte 80 "
+               "does not match the file's " + std::to_string(bytes.size()) + " bytes)";
+    where.fail(name + ": " + why);
+}
+
+// assimp reads an ASCII PLY's integers into 32 bits without a range check, so
+// 4294967297 would wrap to vertex 1: every integer of the body must fit.
+void requireAsciiPlyIntegersFit(std::string_view text, const std::string& name, const Location& where) {
+    const std::size_t header = text.find("end_header");
+    for (std::size_t i = header; i < text.size();) {
+        if (!(text[i] >= '0' && text[i] <= '9')) {
+            ++i;
+            continue;
+        }
+        const std::size_t start = i;
+        uint64_t value = 0;
+        bool overflow = false;
+        for (; i < text.size() && text[i] >= '0' && text[i] <= '9'; ++i) {
+            overflow |= value > (std::numeric_limits<uint64_t>::max() - 9) / 10;
+            value = value * 10 + uint64_t(text[i] - '0');
+        }
+        const bool integer = i == text.size() || (text[i] != '.' && text[i] != 'e' && text[i] != 'E');
+        const bool partOfNumber = start > 0 && (text[start - 1] == '.' || text[start - 1] == 'e' ||
+                                                text[start - 1] == 'E' || text[start - 1] == '+');
+        if (integer && !partOfNumber && (overflow || value > std::numeric_limits<uint32_t>::max()))
+            where.fail(name + ":" + std::to_string(positionOfByte(text, start).line) + ": " +
+                       std::string(text.substr(start, i - start)) + " does not fit the 32 bits of a PLY integer");
+    }
+}
+
+void requireFinite(const std::vector<vec3>& values, const char* what, const std::string& name, const Location& where) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const vec3 v = values[i];
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(v[k]))
+                where.fail(name + ": triangle " + std::to_string(i / 3 + 1) + " has a " + what +
+                           " coordinate that is not a finite number");
+    }
+}
+
+}  // namespace
+
+void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, const std::string& name,
+                       const Location& where, const MeshOptions& options, Scene& scene,
+                       std::vector<std::string>& warnings) {
+    MeshReadRequest request;
+    request.path = path.string();
+    request.bytes = readBinaryInput(path, kLibraryMeshInput, where.describe(name));
+    request.format = format;
+    requireContentMatches(request.bytes, format, name, where);
+    if (isTextMesh(format, request.bytes)) {
+        if (const void* nul = std::memchr(request.bytes.data(), '\0', request.bytes.size()))
+            where.fail(name + ":" +
+                       std::to_string(
+                           positionOfByte(request.bytes, std::size_t(static_cast<const char*>(nul) - request.bytes.data()))
+                               .line) +
+                       ": NUL byte; " + describeMeshFormat(format) + " of this kind is text");
+        if (format == MeshFormat::Ply) requireAsciiPlyIntegersFit(request.bytes, name, where);
+    }
+    if (format == MeshFormat::Ply) requirePlyLayout(request.bytes, name, where);
+    PartContext context{where, name, {}};
+    request.readFile = readMeshPart;
+    request.readContext = &context;
+
+    MeshReadResult read;
+    std::string error;
+    if (!meshModule(where, name).read(request, read, error)) {
+        if (!context.refusal.empty()) throw SceneError(context.refusal);  // names the file and its place
+        where.fail(name + ": " + error);
+    }
+    requireFinite(read.positions, "vertex", name, where);
+    requireFinite(read.normals, "normal", name, where);
+    if (read.positions.empty()) where.fail(name + ": the mesh has no triangles");
+    if (options.smooth && read.normals.empty())
+        where.fail(name + ": \"smooth\": true needs the file's vertex normals; " + read.meshWithoutNormals +
+                   " has none");
+
+    const glm::mat4 toWorld = objectToWorld(options.transform);
+    const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
+    auto position = [&](std::size_t i) { return vec3(toWorld * glm::vec4(read.positions[i], 1.0f)); };
+    auto normal = [&](std::size_t i) { return glm::normalize(normalToWorld * read.normals[i]); };
+    scene.triangles.reserve(scene.triangles.size() + read.positions.size() / 3);
+    for (std::size_t i = 0; i + 2 < read.positions.size(); i += 3) {
+        Triangle tri;
+        tri.v0 = position(i);
+        tri.v1 = position(i + 1);
+        tri.v2 = position(i + 2);
+        tri.material = options.material;
+        if (options.smooth) {
+            tri.normals = int32_t(scene.vertexNormals.size());
+            scene.vertexNormals.push_back({normal(i), normal(i + 1), normal(i + 2)});
+        }
+        scene.triangles.push_back(tri);
+    }
+    if (read.skippedPrimitives)
+        warnings.push_back(name + ": " + std::to_string(read.skippedPrimitives) +
+                           " point(s) and line(s) have no area and are ignored");
+    if (read.cameras || read.lights)
+        warnings.push_back(name + ": its " + std::to_string(read.cameras) + " camera(s) and " +
+                           std::to_string(read.lights) + " light(s) are ignored; the scene's own are used");
+}
+
+}  // namespace rt

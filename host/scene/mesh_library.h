@@ -1,0 +1,26 @@
+// Meshes in PLY, STL and glTF 2.0 (.gltf, .glb): read by the mesh reader
+// module (mesh_module.h, assimp), checked and placed here, in world space.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh_format.h"
+#include "mesh_loader.h"
+
+namespace rt {
+
+// Loads `path` (shown as `name`; `where` is the JSON path of the object's
+// "file" key) in `format`, the one its extension names. Throws SceneError,
+// naming the file, for content of another format, a NUL byte in a text
+// format, an integer past 32 bits in an ASCII PLY (with its line), a buffer
+// the input layer refuses, anything assimp refuses, a face naming a missing
+// vertex, a non-finite coordinate, no triangles, or "smooth" without the
+// file's normals. Notes what the file holds and the renderer ignores (its
+// cameras, lights, points and lines) in `warnings`, as messages for `where`.
+void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, const std::string& name,
+                       const Location& where, const MeshOptions& options, Scene& scene,
+                       std::vector<std::string>& warnings);
+
+}  // namespace rt

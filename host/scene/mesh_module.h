@@ -1,0 +1,56 @@
+// The mesh reader module (raytrace-mesh.so): PLY, STL and glTF 2.0 through
+// the Open Asset Import Library, loaded with dlopen only when a scene names
+// such a mesh, so that --version and every other scene pay nothing for
+// assimp and its dependencies. OBJ stays in-process (tinyobjloader, about as
+// fast: docs/bench/loading.md). The module opens no file itself: the main
+// file arrives as bytes, and every file it names (a glTF's buffers) is read
+// through `readFile`, the host's input layer (size limit, refusal of devices,
+// the read restriction).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "mesh_format.h"
+
+namespace rt {
+
+// Reads a file the mesh names, at `path` as the file writes it, resolved
+// against the mesh's folder. Returns false with the reason (naming the file)
+// in `error`.
+using ReadMeshPartFunction = bool (*)(void* context, const std::string& path, std::string& bytes,
+                                      std::string& error);
+
+struct MeshReadRequest {
+    std::string path;   // the main file as opened, for assimp's relative lookups
+    std::string bytes;  // its content
+    MeshFormat format;  // chosen by the extension; the content has been checked to match
+    ReadMeshPartFunction readFile;
+    void* readContext;
+};
+
+struct MeshReadResult {
+    std::vector<glm::vec3> positions;  // 3 per triangle, the file's node transforms applied
+    std::vector<glm::vec3> normals;    // 3 per triangle, likewise; empty when any mesh lacks them
+    std::string meshWithoutNormals;    // the first such mesh's name, for the "smooth" error
+    std::size_t skippedPrimitives = 0;  // points and lines: no area to render
+    std::size_t cameras = 0, lights = 0;  // in the file, and ignored
+};
+
+// Returns false with assimp's reason in `error`.
+using ReadMeshFunction = bool (*)(const MeshReadRequest& request, MeshReadResult& result, std::string& error);
+
+// What the module exports, by the C name kMeshModuleEntry. The version
+// changes whenever a struct above or the function's signature does.
+struct MeshModuleApi {
+    uint32_t version;
+    ReadMeshFunction read;
+};
+constexpr uint32_t kMeshModuleVersion = 1;
+constexpr const char* kMeshModuleEntry = "raytrace_mesh_module";
+constexpr const char* kMeshModuleFile = "raytrace-mesh.so";
+
+}  // namespace rt

@@ -1,0 +1,211 @@
+"""Meshes in every format the scene reads, through the real `raytrace` binary:
+files written by hand from the formats' specifications (mesh_files.py), their
+triangle counts and bounds checked against what the files themselves say,
+and every bad file refused with exit 2 and one error line naming it.
+
+Usage: test_mesh_formats.py RAYTRACE
+"""
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import mesh_files as mf  # noqa: E402
+
+RAYTRACE = None
+EXIT_BAD_INPUT = 2  # docs/cli.md
+
+
+class MeshScene:
+    """A scratch folder holding a scene with one mesh object and its files."""
+
+    def __init__(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def write(self, name, data):
+        with open(os.path.join(self.dir, name), "wb") as f:
+            f.write(data if isinstance(data, bytes) else data.encode())
+
+    def scene(self, mesh_file, **keys):
+        obj = {"type": "mesh", "file": mesh_file, "material": "m", **keys}
+        scene = {"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+                 "lights": [{"type": "point", "position": [0, 5, -5]}], "objects": [obj]}
+        path = os.path.join(self.dir, "scene.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        return path
+
+    def info(self, mesh_file, **keys):
+        return subprocess.run([RAYTRACE, "info", self.scene(mesh_file, **keys)], capture_output=True, text=True,
+                              timeout=60)
+
+
+def triangles_and_bounds(done):
+    count = int(re.search(r"^triangles\s+(\d+)$", done.stdout, re.M).group(1))
+    m = re.search(r"^bounds\s+min \[(.*)\], max \[(.*)\]$", done.stdout, re.M)
+    lo, hi = ([float(x) for x in g.split(",")] for g in m.groups())
+    return count, lo, hi
+
+
+def bounds_of(points):
+    return [min(p[k] for p in points) for k in range(3)], [max(p[k] for p in points) for k in range(3)]
+
+
+class Loads(unittest.TestCase):
+    def setUp(self):
+        self.s = MeshScene()
+
+    def tearDown(self):
+        self.s.tmp.cleanup()
+
+    def check(self, name, data, triangles, points, **keys):
+        self.s.write(name, data)
+        done = self.s.info(name, **keys)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        count, lo, hi = triangles_and_bounds(done)
+        self.assertEqual(count, triangles)
+        want_lo, want_hi = bounds_of(points)
+        for got, want in zip(lo + hi, want_lo + want_hi):
+            self.assertAlmostEqual(got, want, places=4)
+        return done
+
+    def test_binary_ply_little_endian(self):
+        self.check("cube.ply", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES, "<"), mf.triangles_of(mf.CUBE_FACES),
+                   mf.CUBE_VERTICES)
+
+    def test_binary_ply_big_endian_with_an_extra_property(self):
+        data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES, ">", extra_vertex_property=True,
+                             index_type=("i", "int"))
+        self.check("cube.ply", data, mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES)
+
+    def test_ascii_ply_with_normals_for_smooth_shading(self):
+        normals = [tuple(2 * c - 1 for c in v) for v in mf.CUBE_VERTICES]
+        self.check("cube.ply", mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES, normals),
+                   mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES, smooth=True)
+
+    def test_ascii_stl_with_several_solids(self):
+        cube = mf.cube_triangles()
+        data = mf.stl_ascii([("first", cube[:5]), ("second", cube[5:]), ("third", [cube[0]])])
+        facets = data.decode().count("facet normal")
+        self.check("parts.stl", data, facets, mf.CUBE_VERTICES)
+
+    def test_binary_stl_whose_header_begins_with_solid(self):
+        cube = mf.cube_triangles()
+        self.check("cube.stl", mf.stl_binary(cube), len(cube), mf.CUBE_VERTICES)
+
+    def test_transform_keys_apply_after_the_files_own_placement(self):
+        cube = mf.cube_triangles()
+        moved = [(2 * x + 1, 2 * y + 1, 2 * z + 1) for x, y, z in mf.CUBE_VERTICES]
+        self.check("cube.stl", mf.stl_binary(cube), len(cube), moved, scale=2, translate=[1, 1, 1])
+
+    def test_gltf_nested_node_transforms_with_a_separate_buffer(self):
+        self.s.write("tri.bin", mf.gltf_buffer())
+        doc = mf.gltf_json("tri.bin", len(mf.gltf_buffer()))
+        done = self.check("tri.gltf", json.dumps(doc), 1, mf.gltf_world_triangle())
+        self.assertIn("1 camera(s) and 0 light(s) are ignored", done.stderr)
+
+    def test_gltf_with_an_embedded_data_uri(self):
+        self.check("tri.gltf", mf.gltf_embedded(with_camera=False), 1, mf.gltf_world_triangle())
+
+    def test_glb(self):
+        self.check("tri.glb", mf.glb({"with_camera": False}), 1, mf.gltf_world_triangle())
+
+    def test_obj_with_materials_polygons_negative_indices_and_a_missing_mtl(self):
+        self.s.write("present.mtl", mf.PRESENT_MTL)
+        points = [tuple(float(c) for c in line.split()[1:]) for line in mf.OBJ_WITH_MATERIALS.splitlines()
+                  if line.startswith("v ")]
+        done = self.check("model.obj", mf.OBJ_WITH_MATERIALS, mf.triangles_of([[0] * n for n in mf.OBJ_FACES]),
+                          points)
+        self.assertIn("mtllib absent.mtl: no such material file", done.stderr)
+        self.assertIn("usemtl 'Default' names no material of its .mtl", done.stderr)
+        self.assertNotIn("'Red'", done.stderr)
+
+
+class Refused(unittest.TestCase):
+    """Each bad file: exit 2, one error line that names the mesh file."""
+
+    def setUp(self):
+        self.s = MeshScene()
+
+    def tearDown(self):
+        self.s.tmp.cleanup()
+
+    def refused(self, name, data, fragment, extra_files=()):
+        self.s.write(name, data)
+        for other, other_data in extra_files:
+            self.s.write(other, other_data)
+        done = self.s.info(name)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, f"{name}: {done.stdout} {done.stderr}")
+        lines = done.stderr.splitlines()
+        self.assertEqual(len(lines), 1, done.stderr)
+        self.assertIn(f"objects[0].file: {name}", lines[0])
+        self.assertIn(fragment, lines[0])
+
+    def test_truncated_binary_ply(self):
+        data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
+        self.refused("cut.ply", data[:-7], f"byte {len(data) - 17}: face 6 of the 6 the header declares runs past")
+
+    def test_binary_ply_whose_vertex_count_lies(self):
+        self.refused("lie.ply", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES, vertex_count=100), "runs past the end")
+
+    def test_ascii_ply_whose_face_count_lies(self):
+        data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES).replace(b"element face 6", b"element face 7")
+        self.refused("lie.ply", data, "face 7 of the 7 the header declares is missing")
+
+    def test_ply_face_naming_a_missing_vertex(self):
+        faces = mf.CUBE_FACES[:-1] + [(0, 4, 7, 8)]
+        self.refused("past.ply", mf.ply_binary(mf.CUBE_VERTICES, faces), "vertex 8, which does not exist")
+
+    def test_ascii_ply_index_past_2_to_the_32(self):
+        # 4294967299 = 2^32 + 3: read into 32 bits it would wrap to vertex 3.
+        data = mf.ply_ascii(mf.CUBE_VERTICES, [(), ()], face_text=["3 0 1 2", "3 0 2 4294967299"])
+        line = data.decode().splitlines().index("3 0 2 4294967299") + 1
+        self.refused("wrap.ply", data, f"wrap.ply:{line}: 4294967299 does not fit the 32 bits of a PLY integer")
+
+    def test_ascii_ply_with_a_nul_byte(self):
+        data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES)
+        self.refused("nul.ply", data.replace(b"end_header\n0 0 0", b"end_header\n0 \0 0", 1), "nul.ply:10: NUL byte")
+
+    def test_truncated_binary_stl(self):
+        self.refused("cut.stl", mf.stl_binary(mf.cube_triangles())[:-10], "the count at byte 80 does not match")
+
+    def test_binary_stl_whose_count_lies(self):
+        self.refused("lie.stl", mf.stl_binary(mf.cube_triangles(), count=13), "does not match")
+
+    def test_content_of_another_format(self):
+        self.refused("cube.stl", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES),
+                     "the content is a PLY file (.ply), not an STL file (.stl)")
+        self.refused("cube.obj", mf.glb(), "the content is a binary glTF file (.glb), not an OBJ file (.obj)")
+
+    def test_gltf_accessor_past_its_buffer(self):
+        data = mf.gltf_buffer()
+        self.refused("long.gltf", json.dumps(mf.gltf_json("tri.bin", len(data), accessor_count=1000)), "",
+                     [("tri.bin", data)])
+
+    def test_gltf_index_past_the_vertices(self):
+        data = mf.gltf_buffer(indices=(0, 1, 3))
+        self.refused("idx.gltf", json.dumps(mf.gltf_json("tri.bin", len(data), index_max=3)), "",
+                     [("tri.bin", data)])
+
+    def test_gltf_buffer_missing(self):
+        data = mf.gltf_buffer()
+        self.refused("gone.gltf", json.dumps(mf.gltf_json("gone.bin", len(data))), "gone.bin: no such file")
+
+    def test_gltf_buffer_that_is_a_device(self):
+        depth = self.s.dir.count("/") + 1
+        uri = "../" * depth + "dev/zero"
+        self.refused("dev.gltf", json.dumps(mf.gltf_json(uri, 42)), "is a character device")
+
+    def test_no_triangles(self):
+        self.refused("empty.stl", mf.stl_binary([]), "")
+
+
+if __name__ == "__main__":
+    RAYTRACE = sys.argv.pop(1)
+    unittest.main(verbosity=2)
