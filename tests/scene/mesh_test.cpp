@@ -114,6 +114,31 @@ TEST_F(MeshTest, BadMeshesNameTheFileAndWhatIsWrong) {
     }
 }
 
+// On 31cd6c6 both were refused ("material [ 'Red' ] not found in .mtl"): an
+// exporter's OBJ names its materials, and without its .mtl (or with one
+// that lacks a name) the scene's material covers the mesh, with a warning.
+TEST_F(MeshTest, MissingMtlAndUndefinedUsemtlAreWarningsAndTheSceneMaterialCoversTheMesh) {
+    writeObj("named.obj", std::string("mtllib absent.mtl\nusemtl Red\n") + kQuad);
+    LoadedScene loaded = load(R"({"type": "mesh", "file": "named.obj", "material": "m"})");
+    ASSERT_EQ(loaded.scene.triangles.size(), 2u);
+    for (const Triangle& t : loaded.scene.triangles) EXPECT_EQ(loaded.scene.materials[t.material].name, "m");
+    ASSERT_EQ(loaded.warnings.size(), 2u);
+    EXPECT_NE(loaded.warnings[0].find("objects[0].file: named.obj: mtllib absent.mtl: no such material file"),
+              std::string::npos)
+        << loaded.warnings[0];
+    EXPECT_NE(loaded.warnings[1].find("usemtl 'Red' names no material"), std::string::npos) << loaded.warnings[1];
+
+    writeObj("absent.mtl", "newmtl Red\nKd 1 0 0\n");
+    EXPECT_TRUE(load(R"({"type": "mesh", "file": "named.obj", "material": "m"})").warnings.empty());
+}
+
+TEST_F(MeshTest, ContentOfAnotherFormatNamedObjIsRefusedNamingBoth) {
+    writeObj("cube.obj", "ply\nformat ascii 1.0\nelement vertex 0\nend_header\n");
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "cube.obj", "material": "m"})")
+                  .find("cube.obj: the content is a PLY file (.ply), not an OBJ file (.obj) as its extension says"),
+              std::string::npos);
+}
+
 TEST_F(MeshTest, FileAndOptionMistakes) {
     writeObj("quad.obj", kQuad);
     EXPECT_NE(errorFor(R"({"type": "mesh", "file": "missing.obj", "material": "m"})").find("missing.obj: no such mesh file"),
