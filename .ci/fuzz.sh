@@ -1,6 +1,7 @@
 #!/bin/sh
 # Bounded libFuzzer runs over the scene loader (bytes -> parseScene ->
-# packScene) and the OBJ mesh loader (bytes -> appendObjMesh -> packScene).
+# packScene), the OBJ mesh loader (bytes -> appendObjMesh -> packScene) and
+# the mesh reader module (bytes -> appendLibraryMesh -> packScene).
 # Fails on any crash, sanitizer report, leak or timeout of this run.
 # Needs: apt-get install -y clang-14 libfuzzer-14-dev libclang-rt-14-dev
 # Env: FUZZ_SECONDS per target (default 60), BUILD_DIR (default build-fuzz).
@@ -11,7 +12,7 @@ seconds=${FUZZ_SECONDS:-60}
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DRT_FUZZ=ON -DRT_BUILD_TESTS=ON
-ninja -C "$build" -j2 scene_fuzzer obj_fuzzer
+ninja -C "$build" -j2 scene_fuzzer obj_fuzzer mesh_fuzzer
 
 # Small consistent pieces of a large OBJ: its first 300 vertices and normals
 # and the faces that use only those (libFuzzer would cut the whole file at
@@ -38,7 +39,9 @@ fuzz() {
   rm -rf "$artifacts"
   mkdir -p "$artifacts"
   cp "$@" "$corpus/"
-  "$build/tests/fuzz/${name}_fuzzer" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
+  bin="$build/tests/fuzz/${name}_fuzzer"
+  [ -x "$bin" ] || bin="$build/${name}_fuzzer"  # beside the module it loads
+  "$bin" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" 2>&1 | tee "$build/fuzz-$name.log"
   # tee hides the fuzzer's exit status from `set -e`; a failure leaves an artifact.
   if ls "$artifacts"/crash-* "$artifacts"/leak-* "$artifacts"/timeout-* "$artifacts"/oom-* >/dev/null 2>&1; then
@@ -55,3 +58,5 @@ for obj in scenes/models/*.obj scenes/stress/*.obj; do
   obj_head "$obj" > "$build/obj-seeds/head-$(basename "$obj")"
 done
 fuzz obj scenes/models/*.obj scenes/stress/*.obj tests/fuzz/obj_corpus/*.obj "$build"/obj-seeds/*.obj
+
+fuzz mesh tests/fuzz/mesh_corpus/*.seed

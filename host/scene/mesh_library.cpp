@@ -63,31 +63,6 @@ void requireContentMatches(std::string_view bytes, MeshFormat format, const std:
     where.fail(name + ": " + why);
 }
 
-// assimp reads an ASCII PLY's integers into 32 bits without a range check, so
-// 4294967297 would wrap to vertex 1: every integer of the body must fit.
-void requireAsciiPlyIntegersFit(std::string_view text, const std::string& name, const Location& where) {
-    const std::size_t header = text.find("end_header");
-    for (std::size_t i = header; i < text.size();) {
-        if (!(text[i] >= '0' && text[i] <= '9')) {
-            ++i;
-            continue;
-        }
-        const std::size_t start = i;
-        uint64_t value = 0;
-        bool overflow = false;
-        for (; i < text.size() && text[i] >= '0' && text[i] <= '9'; ++i) {
-            overflow |= value > (std::numeric_limits<uint64_t>::max() - 9) / 10;
-            value = value * 10 + uint64_t(text[i] - '0');
-        }
-        const bool integer = i == text.size() || (text[i] != '.' && text[i] != 'e' && text[i] != 'E');
-        const bool partOfNumber = start > 0 && (text[start - 1] == '.' || text[start - 1] == 'e' ||
-                                                text[start - 1] == 'E' || text[start - 1] == '+');
-        if (integer && !partOfNumber && (overflow || value > std::numeric_limits<uint32_t>::max()))
-            where.fail(name + ":" + std::to_string(positionOfByte(text, start).line) + ": " +
-                       std::string(text.substr(start, i - start)) + " does not fit the 32 bits of a PLY integer");
-    }
-}
-
 void requireFinite(const std::vector<vec3>& values, const char* what, const std::string& name, const Location& where) {
     for (std::size_t i = 0; i < values.size(); ++i) {
         const vec3 v = values[i];
@@ -115,7 +90,6 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
                            positionOfByte(request.bytes, std::size_t(static_cast<const char*>(nul) - request.bytes.data()))
                                .line) +
                        ": NUL byte; " + describeMeshFormat(format) + " of this kind is text");
-        if (format == MeshFormat::Ply) requireAsciiPlyIntegersFit(request.bytes, name, where);
     }
     if (format == MeshFormat::Ply) requirePlyLayout(request.bytes, name, where);
     PartContext context{where, name, {}};

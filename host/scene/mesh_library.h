@@ -14,7 +14,7 @@ namespace rt {
 // Loads `path` (shown as `name`; `where` is the JSON path of the object's
 // "file" key) in `format`, the one its extension names. Throws SceneError,
 // naming the file, for content of another format, a NUL byte in a text
-// format, an integer past 32 bits in an ASCII PLY (with its line), a buffer
+// format, a PLY that does not match its header (ply_layout.h), a buffer
 // the input layer refuses, anything assimp refuses, a face naming a missing
 // vertex, a non-finite coordinate, no triangles, or "smooth" without the
 // file's normals. Notes what the file holds and the renderer ignores (its

@@ -1,63 +1,8 @@
-// libFuzzer entry point over the OBJ mesh path: bytes -> a mesh file a fixed
-// scene names -> appendObjMesh (tinyobjloader, index and finiteness checks) ->
-// packScene (BVH build over whatever triangles survive). rt::SceneError is the
-// loader's one way to reject input; any other exception, crash, sanitizer
-// report, leak or hang is a bug.
-#include <unistd.h>
-
-#include <cstddef>
-#include <cstdint>
-#include <filesystem>
-#include <fstream>
-#include <string>
-#include <system_error>
-
-#include "gpu_scene.h"
-#include "scene_loader.h"
-
-namespace {
-
-// The loader reads meshes from files only, so each input is written to one
-// per-process file that this scene names; "smooth" exercises the normals path.
-constexpr const char* kScene = R"({
-  "version": 1,
-  "camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40},
-  "render": {"width": 8, "height": 8},
-  "lights": [{"type": "point", "position": [0, 5, -5], "intensity": [1, 1, 1]}],
-  "materials": {"m": {"kd": [0.5, 0.5, 0.5]}},
-  "objects": [{"type": "mesh", "file": "fuzz.obj", "material": "m", "smooth": true}]
-})";
-
-struct MeshDirectory {
-    std::filesystem::path path =
-        std::filesystem::temp_directory_path() / ("rt-obj-fuzz-" + std::to_string(::getpid()));
-    MeshDirectory() { std::filesystem::create_directories(path); }
-    ~MeshDirectory() {
-        std::error_code ignored;
-        std::filesystem::remove_all(path, ignored);
-    }
-};
-
-const std::filesystem::path& meshDirectory() {
-    static const MeshDirectory dir;
-    return dir.path;
-}
-
-}  // namespace
+// libFuzzer entry point over the OBJ mesh path (appendObjMesh: tinyobjloader,
+// the index and finiteness checks); "smooth" exercises the normals path.
+#include "fuzz_mesh_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    const std::filesystem::path& dir = meshDirectory();
-    {
-        std::ofstream mesh(dir / "fuzz.obj", std::ios::binary | std::ios::trunc);
-        mesh.write(reinterpret_cast<const char*>(data), std::streamsize(size));
-        if (!mesh) __builtin_trap();  // the harness itself failed, not the loader
-    }
-    try {
-        rt::LoadedScene loaded = rt::parseScene(kScene, "fuzz.json", dir);
-        rt::GpuScene packed = rt::packScene(loaded.scene, rt::PackOptions{});
-        // A mesh the loader accepted has at least one triangle.
-        if (packed.triangles.empty()) __builtin_trap();
-    } catch (const rt::SceneError&) {
-    }
+    rt::fuzz::loadMeshFile(data, size, "fuzz.obj", true);
     return 0;
 }

@@ -160,13 +160,22 @@ class Refused(unittest.TestCase):
 
     def test_ply_face_naming_a_missing_vertex(self):
         faces = mf.CUBE_FACES[:-1] + [(0, 4, 7, 8)]
-        self.refused("past.ply", mf.ply_binary(mf.CUBE_VERTICES, faces), "vertex 8, which does not exist")
+        self.refused("past.ply", mf.ply_binary(mf.CUBE_VERTICES, faces), "face 6 refers to vertex 8, which does not exist")
+
+    def test_ply_face_of_two_corners(self):
+        faces = mf.CUBE_FACES[:-1] + [(0, 4)]
+        self.refused("line.ply", mf.ply_binary(mf.CUBE_VERTICES, faces), "face 6 has 2 corner(s)")
+
+    def test_ply_negative_index(self):
+        faces = mf.CUBE_FACES[:-1] + [(0, 4, -1)]
+        self.refused("neg.ply", mf.ply_binary(mf.CUBE_VERTICES, faces, index_type=("i", "int")),
+                     "face 6 refers to vertex -1")
 
     def test_ascii_ply_index_past_2_to_the_32(self):
         # 4294967299 = 2^32 + 3: read into 32 bits it would wrap to vertex 3.
         data = mf.ply_ascii(mf.CUBE_VERTICES, [(), ()], face_text=["3 0 1 2", "3 0 2 4294967299"])
         line = data.decode().splitlines().index("3 0 2 4294967299") + 1
-        self.refused("wrap.ply", data, f"wrap.ply:{line}: 4294967299 does not fit the 32 bits of a PLY integer")
+        self.refused("wrap.ply", data, f"wrap.ply:{line}: face 2 refers to vertex 4294967299, which does not exist (8 vertices)")
 
     def test_ascii_ply_with_a_nul_byte(self):
         data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES)
