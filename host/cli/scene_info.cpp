@@ -25,8 +25,10 @@ std::string sceneInfoText(const std::string& file, const Scene& scene) {
        << "triangles  " << scene.triangles.size() << "\n"
        << "cylinders  " << scene.cylinders.size() << "\n"
        << "lights     " << scene.lights.size() << "\n"
-       << "materials  " << scene.materials.size() << "\n"
-       << "bounds     ";
+       << "materials  " << scene.materials.size() << "\n";
+    for (const Material& m : scene.materials)
+        if (!m.file.empty()) os << "  from " << m.file << ": " << m.name << "\n";
+    os << "bounds     ";
     if (b.empty()) os << "empty\n";
     else os << "min " << triple(b.lo) << ", max " << triple(b.hi) << "\n";
     return os.str();

@@ -10,6 +10,7 @@ add_library(rt_scene STATIC
   mesh_library.cpp
   mesh_loader.cpp
   methods.cpp
+  mtl_material.cpp
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp

@@ -17,6 +17,7 @@
 
 #include "input_file.h"
 #include "mesh_format.h"
+#include "mtl_material.h"
 #include "scene_loader.h"
 #include "text_position.h"
 
@@ -84,12 +85,16 @@ std::string firstLine(const std::string& s) {
 }
 
 // The .mtl files an OBJ names (mtllib), read through the input layer from the
-// OBJ's folder. The mesh takes the scene's material, so a missing, refused or
-// odd .mtl is a warning, never an error.
+// OBJ's folder. Where the mesh takes the scene's material, a missing, refused
+// or odd .mtl is a warning; where it takes the file's (`strict`), the first
+// such is error().
 class MtlThroughInputLayer final : public tinyobj::MaterialReader {
 public:
-    MtlThroughInputLayer(std::filesystem::path folder, const std::string& objName, std::vector<std::string>& warnings)
-        : folder_(std::move(folder)), objName_(objName), warnings_(warnings) {}
+    MtlThroughInputLayer(std::filesystem::path folder, const std::string& objName, bool strict,
+                         std::vector<std::string>& warnings)
+        : folder_(std::move(folder)), objName_(objName), strict_(strict), warnings_(warnings) {}
+
+    const std::string& error() const { return error_; }
 
     bool operator()(const std::string& file, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* names, std::string*, std::string*) override {
@@ -97,8 +102,8 @@ public:
         try {
             TextInput input = readTextInput(folder_ / file, kMtlInput, shownAs);
             if (input.nulByte) {
-                warnings_.push_back(shownAs + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
-                                    ": NUL byte; an .mtl file is text, so it is ignored");
+                report(shownAs + ":" + std::to_string(positionOfByte(input.text, *input.nulByte).line) +
+                       ": NUL byte; an .mtl file is text");
                 return true;
             }
             std::istringstream stream(std::move(input.text));
@@ -106,15 +111,22 @@ public:
             tinyobj::LoadMtl(names, materials, &stream, &mtlWarnings, &mtlErrors);
             if (!mtlWarnings.empty()) warnings_.push_back(shownAs + ": " + firstLine(mtlWarnings));
         } catch (const SceneError& refused) {
-            warnings_.push_back(std::string(refused.what()) + "; the mesh takes the scene's material");
+            report(refused.what());
         }
         return true;  // else tinyobjloader adds a warning of its own
     }
 
 private:
+    void report(const std::string& problem) {
+        if (!strict_) warnings_.push_back(problem + "; the mesh takes the scene's material");
+        else if (error_.empty()) error_ = problem;
+    }
+
     std::filesystem::path folder_;
     const std::string& objName_;
+    bool strict_;
     std::vector<std::string>& warnings_;
+    std::string error_;
 };
 
 // tinyobjloader reports an undefined usemtl as a warning line of this fixed
@@ -122,19 +134,41 @@ private:
 constexpr std::string_view kUndefinedMaterialWarning = "material [ ";
 
 // Splits tinyobjloader's warning lines: undefined materials into `warnings`
-// (once per name), the first other line returned as the error.
-std::string splitObjWarnings(const std::string& all, const std::string& objName, std::vector<std::string>& warnings) {
+// (once per name) unless `strict`, the first other line returned as the error.
+std::string splitObjWarnings(const std::string& all, const std::string& objName, bool strict,
+                             std::vector<std::string>& warnings) {
     std::set<std::string> undefined;
     std::istringstream lines(all);
     for (std::string line; std::getline(lines, line);) {
         if (line.empty()) continue;
         if (line.rfind(kUndefinedMaterialWarning, 0) != 0) return line;
+        const std::string problem =
+            "usemtl " +
+            line.substr(kUndefinedMaterialWarning.size(), line.find(" ]") - kUndefinedMaterialWarning.size()) +
+            " names no material of its .mtl";
+        if (strict) return problem;
         if (undefined.insert(line).second)
-            warnings.push_back(objName + ": usemtl " + line.substr(kUndefinedMaterialWarning.size(),
-                                                                   line.find(" ]") - kUndefinedMaterialWarning.size()) +
-                               " names no material of its .mtl; the mesh takes the scene's material");
+            warnings.push_back(objName + ": " + problem + "; the mesh takes the scene's material");
     }
     return {};
+}
+
+// Appends the .mtl materials to the scene; returns their scene indices, by
+// tinyobjloader's material id.
+std::vector<uint32_t> appendFileMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objName,
+                                          const Location& where, Scene& scene, std::vector<std::string>& warnings) {
+    std::vector<uint32_t> index;
+    bool maps = false;
+    for (const tinyobj::material_t& source : materials) {
+        std::string problem;
+        Material material = materialFromMtl(source, objName, problem);
+        if (!problem.empty()) where.fail(objName + ": material \"" + source.name + "\" of its .mtl: " + problem);
+        maps |= mtlHasTextureMaps(source);
+        index.push_back(uint32_t(scene.materials.size()));
+        scene.materials.push_back(std::move(material));
+    }
+    if (maps) warnings.push_back(objName + ": its .mtl names texture maps (map_*), which are ignored");
+    return index;
 }
 
 // An istream over text already in memory, without the copy a stringbuf makes.
@@ -162,7 +196,7 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string objWarnings, objErrors;
-    MtlThroughInputLayer mtlReader(objPath.parent_path(), objName, warnings);
+    MtlThroughInputLayer mtlReader(objPath.parent_path(), objName, options.fileMaterials, warnings);
     TextView view(text);
     std::istream stream(&view);
     if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &objWarnings, &objErrors, &stream, &mtlReader,
@@ -170,8 +204,12 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
         where.fail(objName + ": " + firstLine(objErrors));
     // Its warnings include out-of-range face indices, which it otherwise
     // reports as success: every warning but an undefined material is an error.
-    if (const std::string error = splitObjWarnings(objWarnings, objName, warnings); !error.empty())
+    if (!mtlReader.error().empty()) where.fail(mtlReader.error());
+    if (const std::string error = splitObjWarnings(objWarnings, objName, options.fileMaterials, warnings);
+        !error.empty())
         where.fail(objName + ": " + error);
+    const std::vector<uint32_t> fileMaterial =
+        options.fileMaterials ? appendFileMaterials(materials, objName, where, scene, warnings) : std::vector<uint32_t>{};
 
     const size_t vertexCount = attrib.vertices.size() / 3;
     const size_t normalCount = attrib.normals.size() / 3;
@@ -200,7 +238,9 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
             tri.v0 = position(idx[0].vertex_index);
             tri.v1 = position(idx[1].vertex_index);
             tri.v2 = position(idx[2].vertex_index);
-            tri.material = options.material;
+            const int fileId = options.fileMaterials ? shape.mesh.material_ids[f / 3] : -1;
+            tri.material = fileId >= 0 && size_t(fileId) < fileMaterial.size() ? fileMaterial[size_t(fileId)]
+                                                                               : options.material;
             if (options.smooth) {
                 for (int k = 0; k < 3; ++k)
                     if (idx[k].normal_index < 0 || size_t(idx[k].normal_index) >= normalCount)

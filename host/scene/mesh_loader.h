@@ -28,7 +28,8 @@ glm::mat4 objectToWorld(const MeshTransform& t);
 struct MeshOptions {
     MeshTransform transform;
     bool smooth = false;  // interpolate the OBJ's vertex normals (needs vn entries)
-    uint32_t material = 0;
+    uint32_t material = 0;       // every face's, or (fileMaterials) those the file leaves without one
+    bool fileMaterials = false;  // "file_materials": faces take the OBJ's .mtl materials (mtl_material.h)
 };
 
 // Loads `objPath` (shown as `objName` in messages; `where` is the JSON path of
@@ -36,7 +37,8 @@ struct MeshOptions {
 // file, content of another mesh format, no faces, a non-finite coordinate or
 // an index out of range, naming the OBJ file and the line where one is known.
 // A missing .mtl or an undefined usemtl is a message in `warnings` (for
-// `where`): the mesh takes options.material.
+// `where`): the mesh takes options.material; with options.fileMaterials it
+// is an error, and each .mtl material used is appended to scene.materials.
 void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
                    const MeshOptions& options, Scene& scene, std::vector<std::string>& warnings);
 

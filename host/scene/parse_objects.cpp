@@ -110,10 +110,12 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
 // reader: .obj in-process, .ply/.stl/.gltf/.glb in mesh_library), material, and optional
 // scale (number or [sx, sy, sz], each > 0), rotate_deg [rx, ry, rz] (applied
 // about x, then y, then z), translate [x, y, z], smooth (interpolate the
-// OBJ's vertex normals; default false = geometric normals).
+// file's vertex normals; default false = geometric normals), file_materials
+// (OBJ only: faces take the .mtl's materials, mtl_material.h; "material" covers
+// faces without one).
 void parseMesh(const Json& entry, const Location& where, ObjectContext& context) {
     const ObjectReader reader(entry, where,
-                              {"type", "file", "material", "scale", "rotate_deg", "translate", "smooth"});
+                              {"type", "file", "material", "file_materials", "scale", "rotate_deg", "translate", "smooth"});
     const std::string file = readString(reader.require("file"), reader.at("file"));
     MeshOptions options;
     options.material = readMaterialIndex(reader, context);
@@ -131,11 +133,15 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     reader.read("rotate_deg", options.transform.rotateDeg);
     reader.read("translate", options.transform.translate);
     reader.read("smooth", options.smooth);
+    reader.read("file_materials", options.fileMaterials);
     // Any other name is read as OBJ, as before there were other formats (OBJ
     // has no signature to tell it by).
     const MeshFormat format = meshFormatOfExtension(file).value_or(MeshFormat::Obj);
     const size_t before = context.scene.triangles.size();
     std::vector<std::string> meshWarnings;
+    if (options.fileMaterials && format != MeshFormat::Obj)
+        reader.at("file_materials").fail("takes an OBJ's .mtl materials; " + file + " is " + describeMeshFormat(format) +
+                                         ", whose meshes take \"material\"");
     if (format == MeshFormat::Obj)
         appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene, meshWarnings);
     else

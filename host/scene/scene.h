@@ -50,6 +50,7 @@ struct PointLight {
 
 struct Material {
     std::string name;
+    std::string file;  // the mesh file whose .mtl defined it ("file_materials"); empty for the scene's own
     color ka{0.1f};
     color kd{0.7f};
     color ks{0.0f};

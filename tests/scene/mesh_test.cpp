@@ -132,6 +132,50 @@ TEST_F(MeshTest, MissingMtlAndUndefinedUsemtlAreWarningsAndTheSceneMaterialCover
     EXPECT_TRUE(load(R"({"type": "mesh", "file": "named.obj", "material": "m"})").warnings.empty());
 }
 
+// The MTL model's terms map one to one (mtl_material.h): expectations from
+// the file's own numbers. The first face has no usemtl, so "material" covers it.
+TEST_F(MeshTest, FileMaterialsMapMtlTermsPerFace) {
+    writeObj("lit.mtl", "newmtl Glass\nKa 0.1 0.2 0.3\nKd 0.4 0.5 0.6\nKs 0.7 0.2 0.1\nNs 40\nNi 1.33\nd 0.25\n"
+                        "illum 3\nmap_Kd glass.png\n"
+                        "newmtl Matte\nKd 1 1 1\nTr 0.1\nillum 2\n");
+    writeObj("lit.obj", "mtllib lit.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nusemtl Glass\nf 1 3 4\n"
+                        "usemtl Matte\nf 2 3 4\n");
+    LoadedScene loaded = load(R"({"type": "mesh", "file": "lit.obj", "material": "m", "file_materials": true})");
+    const Scene& s = loaded.scene;
+    ASSERT_EQ(s.triangles.size(), 3u);
+    ASSERT_EQ(s.materials.size(), 3u);  // m, then the file's two
+    EXPECT_EQ(s.materials[s.triangles[0].material].name, "m");
+    const Material& glass = s.materials[s.triangles[1].material];
+    EXPECT_EQ(glass.name, "Glass");
+    EXPECT_EQ(glass.file, "lit.obj");
+    EXPECT_EQ(glass.ka, color(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(glass.kd, color(0.4f, 0.5f, 0.6f));
+    EXPECT_EQ(glass.ks, color(0.7f, 0.2f, 0.1f));
+    EXPECT_EQ(glass.shininess, 40.0f);
+    EXPECT_FLOAT_EQ(glass.ior, 1.33f);
+    EXPECT_FLOAT_EQ(glass.transparency, 0.75f);  // 1 - d
+    EXPECT_FLOAT_EQ(glass.reflectivity, 0.7f);   // illum 3 reflects: the largest of Ks
+    const Material& matte = s.materials[s.triangles[2].material];
+    EXPECT_FLOAT_EQ(matte.transparency, 0.1f);  // Tr is the transparency itself
+    EXPECT_EQ(matte.reflectivity, 0.0f);        // illum 2 has no reflection
+    EXPECT_EQ(matte.ior, 1.0f);                 // no Ni: the MTL default, no bending
+    ASSERT_EQ(loaded.warnings.size(), 1u);
+    EXPECT_NE(loaded.warnings[0].find("lit.obj: its .mtl names texture maps (map_*), which are ignored"),
+              std::string::npos);
+}
+
+TEST_F(MeshTest, FileMaterialsMakeAMissingMtlOrUndefinedUsemtlAnError) {
+    writeObj("named.obj", std::string("mtllib absent.mtl\nusemtl Red\n") + kQuad);
+    const char* mesh = R"({"type": "mesh", "file": "named.obj", "material": "m", "file_materials": true})";
+    EXPECT_NE(errorFor(mesh).find("named.obj: mtllib absent.mtl: no such material file"), std::string::npos)
+        << errorFor(mesh);
+    writeObj("absent.mtl", "newmtl Blue\nKd 0 0 1\n");
+    EXPECT_NE(errorFor(mesh).find("named.obj: usemtl 'Red' names no material of its .mtl"), std::string::npos)
+        << errorFor(mesh);
+    writeObj("absent.mtl", "newmtl Red\nKd -1 0 0\n");
+    EXPECT_NE(errorFor(mesh).find("material \"Red\" of its .mtl: Kd must be"), std::string::npos) << errorFor(mesh);
+}
+
 TEST_F(MeshTest, ContentOfAnotherFormatNamedObjIsRefusedNamingBoth) {
     writeObj("cube.obj", "ply\nformat ascii 1.0\nelement vertex 0\nend_header\n");
     EXPECT_NE(errorFor(R"({"type": "mesh", "file": "cube.obj", "material": "m"})")
