@@ -18,8 +18,8 @@
 namespace rt {
 namespace {
 
-constexpr InputKind kLibraryMeshInput{"mesh file", "a mesh file (.ply, .stl, .gltf or .glb)"};
-constexpr InputKind kMeshPartInput{"file", "a file the mesh names (a glTF buffer)"};
+constexpr InputKind kLibraryMeshInput{"mesh file", "a mesh file (.ply, .stl, .gltf or .glb)", true};
+constexpr InputKind kMeshPartInput{"file", "a file the mesh names (a glTF buffer)", true};
 
 // Loaded once, on the first such mesh; a process that never reads one never
 // maps assimp.
