@@ -4,10 +4,17 @@
 torus_knot.obj: a (2, 3) torus knot tube, 400 x 128 segments = 102 400
 triangles, with per-vertex normals for smooth shading.
 
+geodesic_sphere.ply: an icosahedron subdivided 4 times onto the unit sphere,
+20 x 4^4 = 5 120 triangles, binary little-endian PLY with vertex normals.
+
+still_life.obj + still_life.mtl: a mirror slab, a glazed wedge and two matte
+blocks (all opaque, so POV-Ray can check them), each face taking its .mtl material (for "file_materials").
+
     python3 tools/gen_models.py scenes/models
 """
 import math
 import os
+import struct
 import sys
 
 
@@ -65,11 +72,107 @@ def write_torus_knot(path, segments=400, sides=128, tube=0.16):
     return 2 * segments * sides
 
 
+def write_geodesic_sphere(path, subdivisions=4):
+    """Each triangle split into 4 by its edge midpoints, pushed onto the sphere."""
+    t = (1 + math.sqrt(5)) / 2
+    vertices = [normalize(v) for v in [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+                                        (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
+    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
+             (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
+             (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    for _ in range(subdivisions):
+        midpoint = {}
+
+        def middle(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in midpoint:
+                midpoint[key] = len(vertices)
+                vertices.append(normalize(tuple((x + y) / 2 for x, y in zip(vertices[a], vertices[b]))))
+            return midpoint[key]
+
+        faces = [f for a, b, c in faces
+                 for ab, bc, ca in [(middle(a, b), middle(b, c), middle(c, a))]
+                 for f in ((a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca))]
+    header = ["ply", "format binary_little_endian 1.0", "comment geodesic sphere, tools/gen_models.py; CC0",
+              f"element vertex {len(vertices)}", "property float x", "property float y", "property float z",
+              "property float nx", "property float ny", "property float nz",
+              f"element face {len(faces)}", "property list uchar int vertex_indices", "end_header"]
+    with open(path, "wb") as f:
+        f.write(("\n".join(header) + "\n").encode())
+        for v in vertices:
+            f.write(struct.pack("<6f", *v, *v))  # on the unit sphere the normal is the position
+        for face in faces:
+            f.write(struct.pack("<B3i", 3, *face))
+    return len(faces)
+
+
+def box_faces(lo, hi):
+    """The 6 quads of an axis-aligned box, counter-clockwise seen from outside, as OBJ corner lists."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    corners = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
+               (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
+    quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (2, 3, 7, 6), (1, 2, 6, 5), (0, 4, 7, 3)]
+    return corners, quads
+
+
+STILL_LIFE_MTL = """# still_life.mtl, tools/gen_models.py; CC0
+newmtl mirror
+Ka 0.02 0.02 0.02
+Kd 0.1 0.1 0.12
+Ks 0.8 0.8 0.8
+Ns 200
+illum 3
+
+newmtl glaze
+Ka 0.01 0.02 0.05
+Kd 0.15 0.3 0.6
+Ks 0.5 0.5 0.5
+Ns 80
+illum 5
+
+newmtl terracotta
+Ka 0.08 0.04 0.02
+Kd 0.7 0.32 0.18
+Ks 0.05 0.05 0.05
+Ns 10
+illum 2
+"""
+
+
+def write_still_life(obj_path):
+    """Quads and triangles in groups, each after its usemtl; the first block, before any, has no material."""
+    parts = [(None, box_faces((0.5, 0, -0.7), (1.2, 0.5, 0.0))),
+             ("mirror", box_faces((-1.6, 0, 0.6), (1.6, 0.08, 1.2))),
+             ("terracotta", box_faces((-1.3, 0, -0.6), (-0.5, 0.8, 0.2)))]
+    lines = ["# still life, tools/gen_models.py; CC0", "mtllib still_life.mtl"]
+    count, triangles = 0, 0
+    for material, (corners, quads) in parts:
+        lines += [f"v {x} {y} {z}" for x, y, z in corners]
+        if material:
+            lines.append(f"usemtl {material}")
+        lines += ["f " + " ".join(str(count + i + 1) for i in q) for q in quads]
+        count += len(corners)
+        triangles += 2 * len(quads)
+    # A glazed wedge (a triangular prism), relative indices as exporters write them.
+    wedge = [(-0.3, 0, -0.9), (0.3, 0, -0.9), (0.0, 0.9, -0.9), (-0.3, 0, -0.3), (0.3, 0, -0.3), (0.0, 0.9, -0.3)]
+    lines += [f"v {x} {y} {z}" for x, y, z in wedge]
+    lines.append("usemtl glaze")
+    lines += ["f -6 -4 -5", "f -3 -2 -1", "f -6 -5 -2 -3", "f -5 -4 -1 -2", "f -4 -6 -3 -1"]
+    triangles += 2 + 2 * 3
+    with open(obj_path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    with open(os.path.join(os.path.dirname(obj_path), "still_life.mtl"), "w") as f:
+        f.write(STILL_LIFE_MTL)
+    return triangles
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "scenes/models"
     os.makedirs(out, exist_ok=True)
-    count = write_torus_knot(os.path.join(out, "torus_knot.obj"))
-    print(f"{out}/torus_knot.obj: {count} triangles")
+    for name, write in (("torus_knot.obj", write_torus_knot), ("geodesic_sphere.ply", write_geodesic_sphere),
+                        ("still_life.obj", write_still_life)):
+        count = write(os.path.join(out, name))
+        print(f"{out}/{name}: {count} triangles")
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ tests/tools/test_scene2pov.py:
   missed rays return the background; a ray at trace level >= max_trace_level
   returns black (trace.cpp). So kd -> pigment, ka -> ambient/pigment, ks ->
   specular, 1/shininess -> roughness, max_depth + 1 -> max_trace_level.
-- Meshes: each mesh object becomes a mesh2 of its OBJ faces (tools/obj_reader.py
+- Meshes: each mesh object becomes a mesh2 of its OBJ or PLY faces (tools/obj_reader.py
   reads them as our loader does) placed by our transform, and with "smooth"
   its transformed vertex normals as normal_vectors, which POV-Ray
   interpolates and normalizes as our kernel does.
@@ -59,7 +59,7 @@ import os
 import shlex
 import sys
 
-from obj_reader import ObjError, read_obj
+from obj_reader import ObjError, read_mtl, read_obj_with_materials, read_ply
 
 # Smallest pigment used for a colour channel whose kd is 0 (see module notes).
 ZERO_DIFFUSE_STANDIN = 1e-6
@@ -321,9 +321,32 @@ def mesh_block(reader, obj, path, texture, scene_dir):
     smooth = obj.get("smooth", False)
     if not isinstance(smooth, bool):
         reader.fail(f"{path}.smooth", f"expected true or false, got {smooth!r}")
+    file_materials = obj.get("file_materials", False)
+    if not isinstance(file_materials, bool):
+        reader.fail(f"{path}.file_materials", f"expected true or false, got {file_materials!r}")
     place_point, place_normal = mesh_placement(reader, obj, path)
+    mesh_path = os.path.join(scene_dir, file_name)
+    declarations, textures, triangle_textures = [], [texture], None
     try:
-        positions, normals, triangles = read_obj(os.path.join(scene_dir, file_name), file_name)
+        if file_name.lower().endswith(".ply"):
+            positions, normals, triangles = read_ply(mesh_path, file_name)
+        else:
+            positions, normals, triangles, triangle_materials, mtl_files = read_obj_with_materials(mesh_path,
+                                                                                                   file_name)
+            if file_materials:
+                # Each .mtl material a texture of its own; faces without one take the object's (index 0).
+                found = {}
+                for mtl in mtl_files:
+                    found.update(read_mtl(os.path.join(os.path.dirname(mesh_path), mtl), mtl))
+                index = {}
+                for name in dict.fromkeys(m for m in triangle_materials if m is not None):
+                    if name not in found:
+                        reader.fail(f"{path}.file", f"{file_name}: usemtl {name!r} names no material of its .mtl")
+                    declared = f"{path}_{name}".translate({ord(c): "_" for c in "[].-:/ "})
+                    declarations.append(texture_block(reader, declared, found[name]))
+                    index[name] = len(textures)
+                    textures.append(f"texture {{ material_{declared} }}")
+                triangle_textures = [index.get(m, 0) for m in triangle_materials]
     except ObjError as error:
         reader.fail(f"{path}.file", str(error))
     parts = ["mesh2 {",
@@ -338,15 +361,19 @@ def mesh_block(reader, obj, path, texture, scene_dir):
         parts += [f"  normal_vectors {{ {len(normals)},",
                   ",\n".join("    " + pov_vector(place_normal(n)) for n in normals),
                   "  }"]
+    if triangle_textures is not None:
+        parts += [f"  texture_list {{ {len(textures)},", ",\n".join("    " + t for t in textures), "  }"]
     parts += [f"  face_indices {{ {len(triangles)},",
-              ",\n".join("    <{}, {}, {}>".format(*(v for v, _ in t)) for t in triangles),
+              ",\n".join("    <{}, {}, {}>".format(*(v for v, _ in t)) +
+                          ("" if triangle_textures is None else f", {triangle_textures[k]}")
+                          for k, t in enumerate(triangles)),
               "  }"]
     if smooth:
         parts += [f"  normal_indices {{ {len(triangles)},",
                   ",\n".join("    <{}, {}, {}>".format(*(vn for _, vn in t)) for t in triangles),
                   "  }"]
     parts += [f"  {texture}", "}"]
-    return "\n".join(parts)
+    return "\n".join(declarations + parts)
 
 
 def render_settings(reader, scene, width=None, height=None, max_depth=None):

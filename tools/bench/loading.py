@@ -2,7 +2,8 @@
 """Scene loading at a million primitives: load, pack and BVH build times and peak memory.
 
 Generates the load benchmark scenes (1 M spheres as compact JSON and as
-indented JSON, and a 1 M-triangle OBJ heightfield, all from scene_gen.py),
+indented JSON, and a 1 M-triangle heightfield as OBJ and as binary PLY, all
+from scene_gen.py),
 then runs `raytrace render` on each with every given binary in alternation
 (round r runs binary A then B on every scene) and reports the median of
 time_s.load, time_s.pack, time_s.bvh_build (from --stats-json), the process's
@@ -50,11 +51,14 @@ def make_scenes(work):
     mesh = os.path.join(work, "heightfield_1m.json")
     if not os.path.exists(mesh):
         scene_gen.write_heightfield_scene(COUNT, mesh)
-    for name, path in (("spheres_1m", compact), ("spheres_1m_indented", indented), ("heightfield_1m", mesh)):
+    ply = os.path.join(work, "heightfield_1m_ply.json")
+    if not os.path.exists(ply):
+        scene_gen.write_heightfield_scene(COUNT, ply, ".ply")
+    for name, path, mesh_extension in (("spheres_1m", compact, None), ("spheres_1m_indented", indented, None),
+                                       ("heightfield_1m", mesh, ".obj"), ("heightfield_1m_ply", ply, ".ply")):
         size = os.path.getsize(path)
-        obj = os.path.splitext(path)[0] + ".obj"
-        if name.startswith("heightfield"):
-            size += os.path.getsize(obj)
+        if mesh_extension:
+            size += os.path.getsize(os.path.splitext(path)[0] + mesh_extension)
         scenes[name] = (path, size)
     return scenes
 
@@ -136,7 +140,8 @@ def main():
     parser.add_argument("--label", action="append", default=[],
                         help="NAME=BINARY to compare (default: this checkout's build/raytrace)")
     parser.add_argument("--profile", action="store_true", help="perf profiles of validate instead of timings")
-    parser.add_argument("--scenes", help="comma-separated subset of spheres_1m,spheres_1m_indented,heightfield_1m")
+    parser.add_argument("--scenes", help="comma-separated subset of spheres_1m,spheres_1m_indented,heightfield_1m,"
+                                            "heightfield_1m_ply")
     parser.add_argument("--no-validate", action="store_true", help="time only render, not also validate")
     args = parser.parse_args()
     binaries = dict(item.split("=", 1) for item in args.label) or {"build": DEFAULT_BINARY}
