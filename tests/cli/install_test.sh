@@ -10,6 +10,7 @@ trap 'rm -rf "$prefix"' EXIT
 "$cmake" --install "$build" --prefix "$prefix" >/dev/null
 test -x "$prefix/bin/raytrace"
 test -f "$prefix/lib/raytrace/raytrace-image.so"
+test -f "$prefix/lib/raytrace/raytrace-mesh.so"
 grep -q -- "--region" "$prefix/share/doc/raytrace/raytrace.txt"
 test -s "$prefix/share/man/man1/raytrace.1"
 mkdir "$prefix/elsewhere"
