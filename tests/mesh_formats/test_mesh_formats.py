@@ -41,9 +41,9 @@ class MeshScene:
             json.dump(scene, f)
         return path
 
-    def info(self, mesh_file, **keys):
-        return subprocess.run([RAYTRACE, "info", self.scene(mesh_file, **keys)], capture_output=True, text=True,
-                              timeout=60)
+    def info(self, mesh_file, options=(), **keys):
+        return subprocess.run([RAYTRACE, "info", self.scene(mesh_file, **keys), *options], capture_output=True,
+                              text=True, timeout=60)
 
 
 def triangles_and_bounds(done):
@@ -136,11 +136,11 @@ class Refused(unittest.TestCase):
     def tearDown(self):
         self.s.tmp.cleanup()
 
-    def refused(self, name, data, fragment, extra_files=()):
+    def refused(self, name, data, fragment, extra_files=(), options=()):
         self.s.write(name, data)
         for other, other_data in extra_files:
             self.s.write(other, other_data)
-        done = self.s.info(name)
+        done = self.s.info(name, options)
         self.assertEqual(done.returncode, EXIT_BAD_INPUT, f"{name}: {done.stdout} {done.stderr}")
         lines = done.stderr.splitlines()
         self.assertEqual(len(lines), 1, done.stderr)
@@ -206,10 +206,15 @@ class Refused(unittest.TestCase):
         data = mf.gltf_buffer()
         self.refused("gone.gltf", json.dumps(mf.gltf_json("gone.bin", len(data))), "gone.bin: no such file")
 
+    def test_gltf_buffer_outside_the_scenes_folder(self):
+        uri = "../" * (self.s.dir.count("/") + 1) + "etc/hostname"
+        self.refused("out.gltf", json.dumps(mf.gltf_json(uri, 42)),
+                     "resolves to /etc/hostname, outside the folders this scene may read")
+
     def test_gltf_buffer_that_is_a_device(self):
-        depth = self.s.dir.count("/") + 1
-        uri = "../" * depth + "dev/zero"
-        self.refused("dev.gltf", json.dumps(mf.gltf_json(uri, 42)), "is a character device")
+        uri = "../" * (self.s.dir.count("/") + 1) + "dev/zero"
+        self.refused("dev.gltf", json.dumps(mf.gltf_json(uri, 42)), "/dev/zero: is a character device",
+                     options=["--allow-read", "/dev"])
 
     def test_no_triangles(self):
         self.refused("empty.stl", mf.stl_binary([]), "")
