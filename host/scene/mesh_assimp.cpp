@@ -138,6 +138,10 @@ bool readMesh(const MeshReadRequest& request, MeshReadResult& result, std::strin
     }
     result.cameras = scene->mNumCameras;
     result.lights = scene->mNumLights;
+    std::size_t corners = 0;  // each mesh placed once, as PLY, STL and most glTF files do
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i) corners += 3 * std::size_t(scene->mMeshes[i]->mNumFaces);
+    result.positions.reserve(corners);
+    result.normals.reserve(corners);
     Walk walk{*scene, result, error};
     if (!walkNode(walk, *scene->mRootNode, aiMatrix4x4())) return false;
     if (!result.meshWithoutNormals.empty()) result.normals.clear();
