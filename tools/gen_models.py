@@ -7,7 +7,7 @@ triangles, with per-vertex normals for smooth shading.
 geodesic_sphere.ply: an icosahedron subdivided 4 times onto the unit sphere,
 20 x 4^4 = 5 120 triangles, binary little-endian PLY with vertex normals.
 
-still_life.obj + still_life.mtl: a mirror slab, a glazed wedge and two matte
+still_life.obj + still_life.mtl: a mirror wall, a glazed wedge and two matte
 blocks (all opaque, so POV-Ray can check them), each face taking its .mtl material (for "file_materials").
 
     python3 tools/gen_models.py scenes/models
@@ -142,7 +142,7 @@ illum 2
 def write_still_life(obj_path):
     """Quads and triangles in groups, each after its usemtl; the first block, before any, has no material."""
     parts = [(None, box_faces((0.5, 0, -0.7), (1.2, 0.5, 0.0))),
-             ("mirror", box_faces((-1.6, 0, 0.6), (1.6, 0.08, 1.2))),
+             ("mirror", box_faces((-1.8, 0, 0.8), (1.8, 1.3, 0.9))),
              ("terracotta", box_faces((-1.3, 0, -0.6), (-0.5, 0.8, 0.2)))]
     lines = ["# still life, tools/gen_models.py; CC0", "mtllib still_life.mtl"]
     count, triangles = 0, 0
