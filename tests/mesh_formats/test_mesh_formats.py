@@ -127,6 +127,25 @@ class Loads(unittest.TestCase):
         self.assertNotIn("'Red'", done.stderr)
 
 
+class PaysNothingWithoutSuchAMesh(unittest.TestCase):
+    """assimp is a dlopen'ed module: never linked, loaded only for a .ply/.stl/.gltf/.glb mesh."""
+
+    def loaded_objects(self, args):
+        done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=60,
+                              env=dict(os.environ, LD_DEBUG="files"))
+        return done.stderr
+
+    def test_version_and_an_obj_scene_never_load_the_mesh_module(self):
+        s = MeshScene()
+        self.addCleanup(s.tmp.cleanup)
+        s.write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n")
+        s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
+        self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["--version"]))
+        self.assertNotIn("libassimp", self.loaded_objects(["--version"]))
+        self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("quad.obj")]))
+        self.assertIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("cube.stl")]))
+
+
 class Refused(unittest.TestCase):
     """Each bad file: exit 2, one error line that names the mesh file."""
 
