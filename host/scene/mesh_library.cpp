@@ -22,13 +22,15 @@ constexpr InputKind kLibraryMeshInput{"mesh file", "a mesh file (.ply, .stl, .gl
 constexpr InputKind kMeshPartInput{"file", "a file the mesh names (a glTF buffer)", true};
 
 // Loaded once, on the first such mesh; a process that never reads one never
-// maps assimp.
+// maps assimp. Missing or broken, it is a fault of the installation, not of
+// the scene (exit 1).
 const MeshModuleApi& meshModule(const Location& where, const std::string& name) {
     static const OpenedModule opened = openModule(kMeshModuleFile, "mesh reader module", kMeshModuleEntry,
                                                   kMeshModuleVersion);
     const auto* api = static_cast<const MeshModuleApi*>(opened.api);
     if (api == nullptr || api->read == nullptr)
-        where.fail(name + ": cannot read it: " + (api ? "the mesh reader module has no reader" : opened.error));
+        throw FailureError(where.describe(name + ": cannot read it: " +
+                                          (api ? "the mesh reader module has no reader" : opened.error)));
     return *api;
 }
 

@@ -9,6 +9,7 @@ Usage: test_mesh_formats.py RAYTRACE
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -144,6 +145,18 @@ class PaysNothingWithoutSuchAMesh(unittest.TestCase):
         self.assertNotIn("libassimp", self.loaded_objects(["--version"]))
         self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("quad.obj")]))
         self.assertIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("cube.stl")]))
+
+
+    def test_a_missing_module_is_a_failure_naming_it(self):
+        s = MeshScene()
+        self.addCleanup(s.tmp.cleanup)
+        s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
+        alone = os.path.join(s.dir, "raytrace")
+        shutil.copy(RAYTRACE, alone)  # without the raytrace-mesh.so beside it
+        done = subprocess.run([alone, "info", s.scene("cube.stl")], capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 1, done.stderr)  # an installation fault, not bad input
+        module = os.path.join(s.dir, "raytrace-mesh.so")
+        self.assertIn(f"cube.stl: cannot read it: {module}: mesh reader module not found", done.stderr)
 
 
 class Refused(unittest.TestCase):
