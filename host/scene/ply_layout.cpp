@@ -73,8 +73,16 @@ Header parseHeader(std::string_view bytes, const std::string& name, const Locati
             header.bodyLine = lineNo + 1;
             break;
         }
-        if (keyword == "format") {
+        if (lineNo == 1) {
+            if (keyword != "ply") bad("expected \"ply\"");
+        } else if (keyword == "format") {
+            if (!header.format.empty() || !header.elements.empty()) bad("a second format line");
             words >> header.format;
+        } else if (keyword == "comment" || keyword == "obj_info") {
+            // Legal anywhere by the format, but assimp 5.2 misreads the rest of
+            // the header (and can crash) after one among the elements.
+            if (!header.elements.empty())
+                bad(keyword + " after the first element is not read (only before it)");
         } else if (keyword == "element") {
             Element element;
             if (!(words >> element.name >> element.count)) bad("expected \"element NAME COUNT\"");
@@ -97,6 +105,10 @@ Header parseHeader(std::string_view bytes, const std::string& name, const Locati
                 property.bytes = scalar->bytes;
             }
             header.elements.back().properties.push_back(property);
+        } else {
+            // assimp 5.2 misreads (and can crash on) a header it does not expect.
+            bad("\"" + keyword + "\" is not a PLY header keyword (format, comment, obj_info, element, property, "
+                "end_header)");
         }
     }
     return header;

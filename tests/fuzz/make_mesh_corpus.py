@@ -25,6 +25,8 @@ seeds = {
     "ply_face_of_two_corners": (PLY, mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES[:-1] + [(0, 4)])),
     "ply_negative_index": (PLY, mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES[:-1] + [(0, 4, -1)],
                                               index_type=("i", "int"))),
+    "ply_stray_header_line": (PLY, cube_ply.replace(b"property float y", b"ply\nproperty float y", 1)),
+    "ply_comment_among_properties": (PLY, cube_ply.replace(b"property float y", b"comment y\nproperty float y", 1)),
     "stl_ascii_solids": (STL, mf.stl_ascii([("a", mf.cube_triangles()[:4]), ("b", mf.cube_triangles()[4:])])),
     "stl_binary": (STL, mf.stl_binary(mf.cube_triangles())),
     "stl_count_lies": (STL, mf.stl_binary(mf.cube_triangles(), count=13)),

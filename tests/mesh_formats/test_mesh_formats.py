@@ -209,6 +209,14 @@ class Refused(unittest.TestCase):
         line = data.decode().splitlines().index("3 0 2 4294967299") + 1
         self.refused("wrap.ply", data, f"wrap.ply:{line}: face 2 refers to vertex 4294967299, which does not exist (8 vertices)")
 
+    def test_ply_headers_assimp_would_misread(self):
+        # Found by mutating the seeds: assimp 5.2 crashed on both.
+        data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
+        self.refused("stray.ply", data.replace(b"property float y", b"ply\nproperty float y", 1),
+                     "stray.ply:6: \"ply\" is not a PLY header keyword")
+        self.refused("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
+                     "comment.ply:6: comment after the first element is not read")
+
     def test_ascii_ply_with_a_nul_byte(self):
         data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES)
         self.refused("nul.ply", data.replace(b"end_header\n0 0 0", b"end_header\n0 \0 0", 1), "nul.ply:10: NUL byte")
@@ -247,6 +255,12 @@ class Refused(unittest.TestCase):
         uri = "../" * (self.s.dir.count("/") + 1) + "dev/zero"
         self.refused("dev.gltf", json.dumps(mf.gltf_json(uri, 42)), "/dev/zero: is a character device",
                      options=["--allow-read", "/dev"])
+
+    def test_smooth_without_the_files_normals(self):
+        self.s.write("flat.ply", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES))
+        done = self.s.info("flat.ply", smooth=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn("flat.ply: \"smooth\": true needs the file's vertex normals", done.stderr)
 
     def test_no_triangles(self):
         self.refused("empty.stl", mf.stl_binary([]), "")
