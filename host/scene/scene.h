@@ -50,7 +50,6 @@ struct PointLight {
 
 struct Material {
     std::string name;
-    std::string file;  // the mesh file whose .mtl defined it ("file_materials"); empty for the scene's own
     color ka{0.1f};
     color kd{0.7f};
     color ks{0.0f};
@@ -58,6 +57,7 @@ struct Material {
     float reflectivity = 0.0f;  // kr in [0, 1]
     float transparency = 0.0f;  // kt in [0, 1]
     float ior = 1.5f;           // index of refraction against air (> 0)
+    std::string file;  // the mesh file whose .mtl defined it ("file_materials"); empty for the scene's own
 };
 
 struct Sphere {
