@@ -128,6 +128,18 @@ class Loads(unittest.TestCase):
         self.assertNotIn("'Red'", done.stderr)
 
 
+    def test_info_lists_the_files_own_materials(self):
+        self.s.write("present.mtl", mf.PRESENT_MTL)
+        self.s.write("red.obj", "mtllib present.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Red\nf 1 2 3\n")
+        done = self.s.info("red.obj", file_materials=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^materials\s+2\n  from red\.obj: Red$")
+        self.s.write("red.obj", "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Red\nf 1 2 3\n")
+        done = self.s.info("red.obj", file_materials=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn("red.obj: mtllib absent.mtl: no such material file", done.stderr)
+
+
 class PaysNothingWithoutSuchAMesh(unittest.TestCase):
     """assimp is a dlopen'ed module: never linked, loaded only for a .ply/.stl/.gltf/.glb mesh."""
 
