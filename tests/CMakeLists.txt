@@ -34,6 +34,9 @@ gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60)
 add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp render/antialias_test.cpp)
 target_link_libraries(test_render PRIVATE rt_gpu_test_env rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_render PRIVATE RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# It loads every seed scene, PLY meshes included: beside the mesh reader module, as the binary is.
+set_target_properties(test_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+add_dependencies(test_render raytrace_mesh_module)
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
 # The POV-Ray exporter, checked against an independent Python model of the
