@@ -65,11 +65,11 @@ struct OpenFile {
 };
 
 // Reads fd to its end into input.text, chunk by chunk, stopping at the first
-// chunk with a NUL byte; refuses an input past the limit or a failed read.
-// A regular file's buffer is reserved whole but filled (and so touched) one
+// chunk with a NUL byte when `stopAtNul` (text); refuses an input past the
+// limit or a failed read. A regular file's buffer is reserved whole but filled (and so touched) one
 // chunk at a time: a sparse file of gigabytes of zeros costs one chunk.
 void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure,
-             const std::string& shownAs, TextInput& input) {
+             const std::string& shownAs, bool stopAtNul, TextInput& input) {
     std::string& text = input.text;
     text.reserve(sizeHint);
     std::size_t used = 0;
@@ -81,7 +81,8 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
             refuse(shownAs, readFailure + std::strerror(errno));
         }
         if (got == 0) break;
-        if (const void* nul = std::memchr(text.data() + used, '\0', std::size_t(got))) {
+        const void* nul = stopAtNul ? std::memchr(text.data() + used, '\0', std::size_t(got)) : nullptr;
+        if (nul) {
             input.nulByte = std::size_t(static_cast<const char*>(nul) - text.data());
             used += std::size_t(got);
             break;
@@ -181,13 +182,15 @@ int openSceneInput(const std::filesystem::path& requested, const InputKind& kind
 
 std::vector<OpenedInput> takeOpenedInputs() { return std::exchange(tOpenedInputs, {}); }
 
-TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
-                        std::size_t padding) {
+namespace {
+
+TextInput readInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                    std::size_t padding, bool stopAtNul) {
     TextInput input;
     const std::uint64_t limit = inputLimit(shownAs);
     const std::string name(kind.name);
     if (path == "-") {
-        readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, input);
+        readAll(STDIN_FILENO, limit, 0, "cannot read standard input: ", shownAs, stopAtNul, input);
     } else {
         const OpenFile file{openSceneInput(path, kind, shownAs)};
         struct stat info{};
@@ -195,10 +198,21 @@ TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind
         if (S_ISREG(info.st_mode) && std::uint64_t(info.st_size) > limit)
             refuse(shownAs, "is " + std::to_string(info.st_size) + " bytes, larger than " + limitText(limit));
         const std::size_t hint = S_ISREG(info.st_mode) ? std::size_t(info.st_size) + padding + 1 : 0;
-        readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, input);
+        readAll(file.fd, limit, hint, "cannot read " + name + ": ", shownAs, stopAtNul, input);
     }
     input.text.reserve(input.text.size() + padding);
     return input;
+}
+
+}  // namespace
+
+TextInput readTextInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs,
+                        std::size_t padding) {
+    return readInput(path, kind, shownAs, padding, true);
+}
+
+std::string readBinaryInput(const std::filesystem::path& path, const InputKind& kind, const std::string& shownAs) {
+    return std::move(readInput(path, kind, shownAs, 0, false).text);
 }
 
 }  // namespace rt

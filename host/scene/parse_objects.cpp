@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "json_reader.h"
+#include "mesh_library.h"
 #include "mesh_loader.h"
 #include "scene_sections.h"
 #include "duplicate_spheres.h"
@@ -106,13 +107,16 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
     context.scene.cylinders.push_back(cylinder);
 }
 
-// type "mesh": file (OBJ, relative to the scene file), material, and optional
+// type "mesh": file (relative to the scene file; its extension chooses the
+// reader: .obj in-process, .ply/.stl/.gltf/.glb in mesh_library), material, and optional
 // scale (number or [sx, sy, sz], each > 0), rotate_deg [rx, ry, rz] (applied
 // about x, then y, then z), translate [x, y, z], smooth (interpolate the
-// OBJ's vertex normals; default false = geometric normals).
+// file's vertex normals; default false = geometric normals), file_materials
+// (OBJ only: faces take the .mtl's materials, mtl_material.h; "material" covers
+// faces without one).
 void parseMesh(const Json& entry, const Location& where, ObjectContext& context) {
     const ObjectReader reader(entry, where,
-                              {"type", "file", "material", "scale", "rotate_deg", "translate", "smooth"});
+                              {"type", "file", "material", "file_materials", "scale", "rotate_deg", "translate", "smooth"});
     const std::string file = readString(reader.require("file"), reader.at("file"));
     if (file.empty()) reader.at("file").fail("empty path; expected the path of an .obj file");
     if (file.size() > PATH_MAX)
@@ -133,8 +137,21 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     reader.read("rotate_deg", options.transform.rotateDeg);
     reader.read("translate", options.transform.translate);
     reader.read("smooth", options.smooth);
+    reader.read("file_materials", options.fileMaterials);
+    // Any other name is read as OBJ, as before there were other formats (OBJ
+    // has no signature to tell it by).
+    const MeshFormat format = meshFormatOfExtension(file).value_or(MeshFormat::Obj);
     const size_t before = context.scene.triangles.size();
-    appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene);
+    std::vector<std::string> meshWarnings;
+    if (options.fileMaterials && format != MeshFormat::Obj)
+        reader.at("file_materials").fail("takes an OBJ's .mtl materials; " + file + " is " + describeMeshFormat(format) +
+                                         ", whose meshes take \"material\"");
+    if (format == MeshFormat::Obj)
+        appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene, meshWarnings);
+    else
+        appendLibraryMesh(context.baseDir / file, format, file, reader.at("file"), options, context.scene,
+                          meshWarnings);
+    for (const std::string& warning : meshWarnings) context.warn(reader.at("file"), warning);
     size_t degenerate = 0;
     for (size_t i = before; i < context.scene.triangles.size(); ++i)
         degenerate += zeroAreaInFloat64(context.scene.triangles[i]);
