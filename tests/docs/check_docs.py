@@ -121,6 +121,9 @@ PLACEHOLDER = re.compile(r"\\\.\\\.\\\.|<[a-z]+>|\b(?:[A-Z]+(?:\\\.[a-z]+)?|mess
 # Quotes a run here cannot produce, and the test that checks each word for word.
 CHECKED_ELSEWHERE = {
     "error: out of memory": "cli_errors.endless_inputs (an address-space cap)",
+    "error: out of memory: the address-space limit ...": "cli_errors.hostile_ulimit (renders under ulimit -v)",
+    "error: interrupted again; stopped at once, no partial file left": "cli_errors.hostile_signals (a second SIGINT)",
+    "error: internal error: ...": "none: no input may reach a bug (host/main.cpp's messageOf prefixes a BugError)",
     "note: --threads sets a CPU device's threads; NAME is a discrete GPU, so it is ignored":
         "none here: it needs a GPU (host/main.cpp prints it from the device's type)",
 }
@@ -153,13 +156,18 @@ class QuotedMessages(unittest.TestCase):
 
         def file_limit():
             signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-            resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+            resource.setrlimit(resource.RLIMIT_FSIZE, (192 << 10, 192 << 10))
+        # A PNG above the limit (the 1080p showcase: 370 KiB) from device memory
+        # below it (tiles of one row: 136 KiB), which a driver that keeps its
+        # memory in a file needs within the limit too (tests/faults/test_write_faults.py).
+        over_limit = ["--width", "1920", "--height", "1080", "--tile-pixels", "16", "--quiet"]
+        showcase = os.path.join(REPO, "scenes", "showcase.json")
 
         texts = [
             self.run_raytrace(["validate", "scene.json"], out),
             self.run_raytrace(["render", scene, "-o", "x.png"], out, env={"SOURCE_DATE_EPOCH": "soon"}),
-            self.run_raytrace(["render", scene, "-o", "out.png", *small], out, preexec_fn=file_limit),
-            self.run_raytrace(["render", scene, "-o", "y.png", *small], out, preexec_fn=file_limit),
+            self.run_raytrace(["render", showcase, "-o", "out.png", *over_limit], out, preexec_fn=file_limit),
+            self.run_raytrace(["render", showcase, "-o", "y.png", *over_limit], out, preexec_fn=file_limit),
             self.run_raytrace(["render", scene, "-o", "v.png", *small], out,
                               env={"RAYTRACE_VALIDATION": "1",
                                    "VK_LAYER_ENABLES": "VK_VALIDATION_FEATURE_ENABLE_BEST_PRACTICES_EXT"}),

@@ -16,12 +16,13 @@ import sys
 ALLOWED = {
     "error": set(),
     "io": {"error"},
-    "scene": {"error"},
-    "image": {"io", "error"},
+    "module": {"error"},
+    "scene": {"module", "error"},
+    "image": {"io", "module", "error"},
     "gpu": {"scene", "error", "shaders"},
-    "vk": {"gpu", "image", "scene", "io", "error", "shaders", "generated"},
-    "cli": {"vk", "gpu", "image", "scene", "io", "error", "shaders", "generated"},
-    "main": {"cli", "vk", "gpu", "image", "scene", "io", "error", "shaders", "generated"},
+    "vk": {"gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "cli": {"vk", "gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "main": {"cli", "vk", "gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
 }
 # Headers made at build time (rt_embed_shaders, configure_file).
 GENERATED = {"embedded_shaders.h", "version.h"}

@@ -172,7 +172,7 @@ TEST(RayTree, TreeTooBigForTheDevicesLoopLimitIsAnErrorNotAWrongImage) {
 
 TEST(RayTree, ALoopLimitMessageCountsCameraRaysAndNamesWhatHelps) {
     // One pixel, one sphere, max_depth 1 and 40 000 lights: the shadow feelers
-    // alone pass llvmpipe's 65535 iterations, BVH or not. 31cd6c6 reported 8
+    // alone pass the 65535 iterations of Mesa 22.3's llvmpipe, BVH or not. 31cd6c6 reported 8
     // camera rays (its whole SIMD batch) and advised lowering max_depth.
     std::string lights;
     for (int i = 0; i < 40000; ++i)
@@ -182,7 +182,7 @@ TEST(RayTree, ALoopLimitMessageCountsCameraRaysAndNamesWhatHelps) {
       "render": {"width": 1, "height": 1, "max_depth": 1}, "lights": [)" + lights + R"(],
       "materials": {"m": {"reflectivity": 0.5}},
       "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 3, "material": "m"}]})");
-    if (gpuContext().info.name.find("llvmpipe") == std::string::npos) {
+    if (vk::loopIterationLimit(gpuContext()) == UINT64_MAX) {
         EXPECT_NO_THROW(renderScene(scene, nullptr, Accel::Bvh));
         return;
     }
