@@ -66,12 +66,12 @@ struct OpenFile {
 
 // Reads fd to its end into input.text, chunk by chunk, stopping at the first
 // chunk with a NUL byte when `stopAtNul` (text); refuses an input past the
-// limit or a failed read. A regular file's buffer is reserved whole but filled (and so touched) one
-// chunk at a time: a sparse file of gigabytes of zeros costs one chunk.
+// limit or a failed read. A regular file's buffer is reserved whole only once its first chunk
+// held no NUL, and filled (and so touched) one chunk at a time: a sparse file of gigabytes of
+// zeros costs one chunk, and reserves nothing an address-space cap (or ASan's shadow) would pay for.
 void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::string& readFailure,
              const std::string& shownAs, bool stopAtNul, TextInput& input) {
     std::string& text = input.text;
-    text.reserve(sizeHint);
     std::size_t used = 0;
     for (;;) {
         if (used == text.size()) text.resize(used + kChunkBytes);
@@ -89,6 +89,7 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
         }
         used += std::size_t(got);
         if (used > limit) refuse(shownAs, "is larger than " + limitText(limit));
+        if (text.capacity() < sizeHint) text.reserve(sizeHint);
     }
     text.resize(used);
 }

@@ -15,6 +15,10 @@ foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt 
 endforeach()
 # Timing-sensitive: it must not share the two cores with another render.
 set_tests_properties(faults.interrupt PROPERTIES RUN_SERIAL TRUE)
+if(RT_SANITIZE)
+  # The stop latency it bounds is the release build's; see test_faults.py.
+  set_tests_properties(faults.interrupt PROPERTIES ENVIRONMENT RT_SANITIZER_BUILD=1)
+endif()
 
 # Writing the output: full disk / file-size limit for every format, sidecars
 # and stats, the image writer module (missing, broken, not loaded at start) and

@@ -258,7 +258,12 @@ class Interrupt(unittest.TestCase):
             self.assertEqual(process.returncode, 130, stderr)
             self.assertIn("error: interrupted; no image written", stderr)
             print(f"stopped {latency:.3f} s after SIGINT", file=sys.stderr)
-            self.assertLess(latency, 1.0, f"took {latency:.2f} s to stop")
+            # The promise is the release build's: within a second. A sanitizer
+            # build's exit adds its own work after the stop: LeakSanitizer's
+            # scan of the driver's mappings took 1.7 s with lavapipe of Mesa 25
+            # (3.3 s to exit in all, against 0.27 s for the release build).
+            bound = 8.0 if os.environ.get("RT_SANITIZER_BUILD") == "1" else 1.0
+            self.assertLess(latency, bound, f"took {latency:.2f} s to stop")
             self.assertEqual(os.listdir(out), [], "an output or temporary file was left behind")
 
 
