@@ -31,6 +31,11 @@ obj_head() {
 # directory, so the seeds in the tree stay read-only in a scratch copy. Each
 # target gets its dictionary (tests/fuzz/NAME.dict): JSON syntax and the
 # scene's keys, OBJ tags and indices past 2^32, so mutations keep structure.
+# Leaks inside libraries that are not ours (assimp on malformed files) are
+# suppressed by name, as in .ci/sanitize.sh.
+LSAN_OPTIONS="suppressions=$(pwd)/.ci/lsan.supp:print_suppressions=0"
+export LSAN_OPTIONS
+
 fuzz() {
   name=$1
   shift
@@ -49,10 +54,13 @@ fuzz() {
   "$bin" "$corpus" $dict -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" 2>&1 | tee "$build/fuzz-$name.log"
   # tee hides the fuzzer's exit status from `set -e`; a failure leaves an artifact.
-  if ls "$artifacts"/crash-* "$artifacts"/leak-* "$artifacts"/timeout-* "$artifacts"/oom-* >/dev/null 2>&1; then
-    echo "fuzz.sh: the $name fuzzer found a failing input (see $artifacts/)" >&2
-    exit 1
-  fi
+  # (One test per kind: `ls a* b*` fails when any one pattern matches nothing.)
+  for found in "$artifacts"/crash-* "$artifacts"/leak-* "$artifacts"/timeout-* "$artifacts"/oom-*; do
+    if [ -e "$found" ]; then
+      echo "fuzz.sh: the $name fuzzer found a failing input: $found" >&2
+      exit 1
+    fi
+  done
   grep -E "stat::number_of_executed_units" "$build/fuzz-$name.log"
 }
 

@@ -80,6 +80,8 @@ const ImageModuleApi kApi{kImageModuleVersion, encodeImage};
 }  // namespace
 }  // namespace rt
 
-extern "C" __attribute__((visibility("default"))) const rt::ImageModuleApi* raytrace_image_module() {
+// The entry point has the one type openModule calls (module_file.h): a call through another
+// function type is undefined (UBSan: -fsanitize=function).
+extern "C" __attribute__((visibility("default"))) const void* raytrace_image_module() {
     return &rt::kApi;
 }

@@ -23,7 +23,7 @@ struct OpenedModule {
 };
 
 // Opens the first candidate that exists (never unloaded) and calls its C entry
-// point `entry`, which returns the module's API struct. `what` names the
+// point `entry`, a `const void* ()` returning the module's API struct. `what` names the
 // module in messages ("image writer module"). Fails, with the reason in
 // error, when none exists, dlopen refuses it, or the entry point is missing or
 // of another version.

@@ -151,7 +151,9 @@ bool readMesh(const MeshReadRequest& request, MeshReadResult& result, std::strin
 }  // namespace
 }  // namespace rt
 
-extern "C" __attribute__((visibility("default"))) const rt::MeshModuleApi* raytrace_mesh_module() {
+// The entry point has the one type openModule calls (module_file.h): a call through another
+// function type is undefined (UBSan: -fsanitize=function).
+extern "C" __attribute__((visibility("default"))) const void* raytrace_mesh_module() {
     static const rt::MeshModuleApi api{rt::kMeshModuleVersion, rt::readMesh};
     return &api;
 }
