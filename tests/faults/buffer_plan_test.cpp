@@ -177,17 +177,28 @@ TEST(BufferPlan, AllBuffersMustFitTheHostVisibleHeap) {
     EXPECT_FALSE(wholeImage(scene, 65536, limitsOf(1ull << 30, UINT64_MAX, 3 * kMiB)).problem);
 }
 
+// A width x height scene of `spheres` spheres and `lights` lights on the flat
+// path (no BVH) at `maxDepth`, and a device that stops loops as Mesa 22.3's
+// llvmpipe does.
+GpuScene flatLoopScene(uint32_t width, uint32_t height, size_t spheres, size_t lights, uint32_t maxDepth) {
+    GpuScene scene = sceneOfSize(width, height);
+    scene.spheres.resize(spheres);
+    scene.lights.resize(lights);
+    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    scene.specialization[RT_SPEC_MAX_DEPTH] = maxDepth;
+    return scene;
+}
+const DeviceLimits kLoopLimited = [] {
+    DeviceLimits limits = kLavapipe;
+    limits.maxLoopIterations = kLlvmpipeLoopIterations;
+    return limits;
+}();
+
 TEST(BufferPlan, FlatLoopBeyondTheDevicesLoopLimitIsRefused) {
     // 40 000 spheres and one light, max_depth 5, no BVH: 6 nodes x (40 000 x 2 + 2).
-    GpuScene scene = sceneOfSize(64, 48);
-    scene.spheres.resize(40000);
-    scene.lights.resize(1);
-    scene.specialization[RT_SPEC_USE_BVH] = 0;
-    scene.specialization[RT_SPEC_MAX_DEPTH] = 5;
+    GpuScene scene = flatLoopScene(64, 48, 40000, 1, 5);
     EXPECT_EQ(flatLoopIterations(scene), 6u * (40000 * 2 + 2));
-    DeviceLimits llvmpipe = kLavapipe;
-    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
-    BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    BufferPlan plan = wholeImage(scene, 0, kLoopLimited);
     EXPECT_TRUE(mentions(plan.problem, "needs up to 480012 loop iterations per camera ray")) << plan.problem.value_or("none");
     EXPECT_TRUE(mentions(plan.problem, "--accel bvh")) << *plan.problem;
     EXPECT_FALSE(wholeImage(scene, 0, kLavapipe).problem) << "a device without the limit renders it";
@@ -201,16 +212,10 @@ TEST(BufferPlan, FlatLoopBeyondTheDevicesLoopLimitIsRefused) {
 
 TEST(BufferPlan, LoopBoundsSaturateInsteadOfWrapping) {
     // A branching tree at max_depth 64 has 2^65 - 1 nodes; 31cd6c6 printed 18446744073709551612.
-    GpuScene scene = sceneOfSize(64, 48);
-    scene.spheres.resize(100);
-    scene.lights.resize(1);
-    scene.specialization[RT_SPEC_USE_BVH] = 0;
+    GpuScene scene = flatLoopScene(64, 48, 100, 1, 64);
     scene.specialization[RT_SPEC_TRANSPARENT] = 1;
-    scene.specialization[RT_SPEC_MAX_DEPTH] = 64;
     EXPECT_EQ(flatLoopIterations(scene), UINT64_MAX);
-    DeviceLimits llvmpipe = kLavapipe;
-    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
-    const BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    const BufferPlan plan = wholeImage(scene, 0, kLoopLimited);
     EXPECT_TRUE(mentions(plan.problem, "needs up to more than 2^64 loop iterations")) << plan.problem.value_or("none");
     // 100 spheres, one light: 202 per node, so 324 nodes fit: a depth of 7 (255 nodes).
     EXPECT_TRUE(mentions(plan.problem, "lower max_depth to 7 (--max-depth)")) << *plan.problem;
@@ -221,14 +226,8 @@ TEST(BufferPlan, LoopLimitAdviceNamesOnlyWhatWouldHelp) {
     // 50 000 lights, one sphere, max_depth 1: even a BVH needs 2 x (2 x 50 000 + 1)
     // iterations, and depth 0 still 100 001. Only fewer lights help: 2 nodes x
     // (2L + 1) <= 65535 with the BVH, 2 x (1 + L + L + 1) on the flat path.
-    GpuScene scene = sceneOfSize(1, 1);
-    scene.spheres.resize(1);
-    scene.lights.resize(50000);
-    scene.specialization[RT_SPEC_USE_BVH] = 0;
-    scene.specialization[RT_SPEC_MAX_DEPTH] = 1;
-    DeviceLimits llvmpipe = kLavapipe;
-    llvmpipe.maxLoopIterations = kLlvmpipeLoopIterations;
-    const BufferPlan plan = wholeImage(scene, 0, llvmpipe);
+    GpuScene scene = flatLoopScene(1, 1, 1, 50000, 1);
+    const BufferPlan plan = wholeImage(scene, 0, kLoopLimited);
     ASSERT_TRUE(plan.problem);
     EXPECT_FALSE(mentions(plan.problem, "BVH")) << *plan.problem;
     EXPECT_FALSE(mentions(plan.problem, "max_depth")) << *plan.problem;
