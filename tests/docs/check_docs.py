@@ -25,6 +25,11 @@ REPO, RAYTRACE = sys.argv[1], sys.argv[2]
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
 
 
+def read_text(path):
+    with open(path, encoding="utf-8") as f:
+        return f.read()
+
+
 def documents():
     yield os.path.join(REPO, "README.md")
     for root, _, files in os.walk(os.path.join(REPO, "docs")):
@@ -40,7 +45,7 @@ def outside_code(text):
 
 
 def readme_commands():
-    text = open(os.path.join(REPO, "README.md"), encoding="utf-8").read()
+    text = read_text(os.path.join(REPO, "README.md"))
     for block in re.findall(r"```sh\n(.*?)```", text, flags=re.S):
         for line in block.splitlines():
             line = line.split(" #", 1)[0].strip()
@@ -52,7 +57,7 @@ class Links(unittest.TestCase):
     def test_every_relative_link_resolves(self):
         broken = []
         for doc in documents():
-            for target in LINK.findall(outside_code(open(doc, encoding="utf-8").read())):
+            for target in LINK.findall(outside_code(read_text(doc))):
                 if re.match(r"[a-z]+:", target) or target.startswith("#"):
                     continue
                 path = os.path.normpath(os.path.join(os.path.dirname(doc), target.split("#", 1)[0]))
@@ -61,7 +66,7 @@ class Links(unittest.TestCase):
         self.assertEqual(broken, [])
 
     def test_the_documents_are_linked_from_the_readme(self):
-        readme = open(os.path.join(REPO, "README.md"), encoding="utf-8").read()
+        readme = read_text(os.path.join(REPO, "README.md"))
         for doc in ["docs/cli.md", "docs/scene-format.md", "docs/methods.md", "docs/testing.md",
                     "docs/bench/README_SECTION.md", "docs/stability/README_SECTION.md"]:
             self.assertIn(f"]({doc})", readme)
@@ -97,7 +102,7 @@ def help_options(command):
 
 def table_options(doc, heading):
     """The options named in the first column of the table under `## heading`."""
-    text = open(os.path.join(REPO, doc), encoding="utf-8").read()
+    text = read_text(os.path.join(REPO, doc))
     section = text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
     names = set()
     for row in re.findall(r"^\| (.*?) \|", section, flags=re.M):
@@ -131,7 +136,7 @@ CHECKED_ELSEWHERE = {
 
 def quoted_messages():
     for doc in documents():
-        text = re.sub(r"```.*?```", "", open(doc, encoding="utf-8").read(), flags=re.S)
+        text = re.sub(r"```.*?```", "", read_text(doc), flags=re.S)
         for quote in re.findall(r"`((?:error|warning|note): [^`]*)`", text):
             yield os.path.relpath(doc, REPO), " ".join(quote.split())
 
@@ -200,7 +205,7 @@ class QuotedMessages(unittest.TestCase):
 def sh_blocks(doc):
     """(heading, block) of every ```sh block, under the nearest ### or ## heading."""
     heading, blocks = "", []
-    text = open(os.path.join(REPO, doc), encoding="utf-8").read()
+    text = read_text(os.path.join(REPO, doc))
     for part in re.split(r"(```sh\n.*?```)", text, flags=re.S):
         if part.startswith("```sh\n"):
             blocks.append((heading, part[len("```sh\n"):-3]))
