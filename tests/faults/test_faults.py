@@ -192,7 +192,33 @@ class NoVulkanDriver(unittest.TestCase):
             self.assertEqual(os.listdir(out), [])
 
 
-SETTLE_SECONDS = 3.0
+# CPU seconds the device's worker threads must have spent before a test counts
+# the render as under way. Reading the scene, building its BVH and compiling the
+# pipeline run on the main thread, and with a cold shader cache (a fresh CI
+# machine) they outlast any fixed wait: a signal sent then stops the render
+# before its first tile, which is not what these tests are about.
+RENDERING_CPU_SECONDS = 0.5
+
+
+def wait_until_rendering(process, timeout=120):
+    """Returns once threads other than the main one have used RENDERING_CPU_SECONDS."""
+    ticks_per_second = os.sysconf("SC_CLK_TCK")
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and process.poll() is None:
+        ticks = 0
+        for task in os.listdir(f"/proc/{process.pid}/task"):
+            if int(task) == process.pid:
+                continue
+            try:
+                with open(f"/proc/{process.pid}/task/{task}/stat", encoding="ascii") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except FileNotFoundError:  # the thread ended meanwhile
+                continue
+            ticks += int(fields[11]) + int(fields[12])  # utime, stime (fields 14 and 15 of stat)
+        if ticks >= RENDERING_CPU_SECONDS * ticks_per_second:
+            return
+        time.sleep(0.05)
+    raise AssertionError("the render never got under way")
 
 
 def catches(pid, signum=signal.SIGINT):
@@ -233,19 +259,14 @@ class Interrupt(unittest.TestCase):
     def test_sigint_stops_within_a_second_and_leaves_nothing(self):
         with tempfile.TemporaryDirectory() as out:
             image = os.path.join(out, "long.exr")
-            # 64K-pixel tiles keep the two in-flight tiles the process must
-            # wait for well under a second on a loaded 2-core lavapipe (the
-            # default 512K tiles stopped in 0.5-0.7 s there: too little margin).
-            args = [RAYTRACE, "render", long_scene(), "-o", image, *LONG, "--tile-pixels", "65536"]
+            # 16K-pixel tiles keep the two in-flight tiles the process must
+            # wait for well under a second on a 2-core lavapipe at load 7 (64K
+            # tiles stopped in 0.9-2.1 s there, the default 512K ones in
+            # 0.5-0.7 s on an idle machine: too little margin).
+            args = [RAYTRACE, "render", long_scene(), "-o", image, *LONG, "--tile-pixels", "16384"]
             process = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
-            # Loading the shared libraries alone can take 0.5 s on a busy
-            # machine, and the pipeline compile (LLVM, under validation) that
-            # follows cannot be interrupted: wait until the CLI catches SIGINT,
-            # then long enough for tiles to be in flight.
-            deadline = time.monotonic() + 30
-            while not catches(process.pid) and time.monotonic() < deadline:
-                time.sleep(0.01)
-            time.sleep(SETTLE_SECONDS)
+            # Interrupted while tiles are in flight, not while loading.
+            wait_until_rendering(process)
             self.assertIsNone(process.poll(), "the render finished before it could be interrupted")
             sent = time.monotonic()
             process.send_signal(signal.SIGINT)
@@ -286,7 +307,7 @@ class StopSignals(unittest.TestCase):
         with tempfile.TemporaryDirectory() as out:
             # One tile of 16 M pixels: the first signal waits for it, for minutes.
             process = start_render([long_scene(), "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", str(1 << 28)])
-            time.sleep(SETTLE_SECONDS)
+            wait_until_rendering(process)
             process.send_signal(signal.SIGINT)
             time.sleep(1.0)
             self.assertIsNone(process.poll(), "the first signal must let the tile finish, not kill the process")
