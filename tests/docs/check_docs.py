@@ -84,7 +84,7 @@ class ReadmeCommands(unittest.TestCase):
                     if arg in ("-o", "--output"):
                         argv[i + 1] = os.path.join(out, os.path.basename(argv[i + 1]))
                 done = subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=300)
-                self.assertEqual(done.returncode, 0, f"{command}: {done.stderr}")
+                self.assertEqual(done.returncode, 0, f"{command} (as {argv}): {done.stdout}\n{done.stderr}")
 
 
 # --- docs/cli.md's option table against the CLI's own options -------------
@@ -134,6 +134,12 @@ CHECKED_ELSEWHERE = {
 }
 
 
+def catches_sigint(pid):
+    with open(f"/proc/{pid}/status", encoding="ascii") as f:
+        caught = next(line for line in f if line.startswith("SigCgt:"))
+    return int(caught.split()[1], 16) & (1 << (signal.SIGINT - 1)) != 0
+
+
 def quoted_messages():
     for doc in documents():
         text = re.sub(r"```.*?```", "", read_text(doc), flags=re.S)
@@ -181,7 +187,11 @@ class QuotedMessages(unittest.TestCase):
         process = subprocess.Popen([RAYTRACE, "render", os.path.join(REPO, "scenes", "mesh_knot.json"), "-o",
                                     "i.png", "--quiet", "--width", "1920", "--height", "1080"],
                                    cwd=out, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
+        # Once its handler is in place (loading the libraries can take a while
+        # on a fresh machine), and well before its first tile ends.
+        deadline = time.monotonic() + 60
+        while not catches_sigint(process.pid) and time.monotonic() < deadline:
+            time.sleep(0.01)
         process.send_signal(signal.SIGINT)
         texts.append(process.communicate(timeout=300)[1])
         return "\n".join(texts)
