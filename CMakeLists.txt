@@ -52,6 +52,8 @@ include(cmake/EmbedShaders.cmake)
 
 add_subdirectory(shaders)
 add_subdirectory(host)
+# The Embree reference of tools/bench; it skips itself where libembree-dev is missing.
+add_subdirectory(tools/bench/embree_ref)
 
 if(RT_BUILD_TESTS)
   enable_testing()

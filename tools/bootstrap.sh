@@ -12,6 +12,7 @@ packages=(
   libglm-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libtinyobjloader-dev libpng-dev libsimdjson-dev libassimp-dev
   python3 python3-matplotlib povray parallel
+  libembree-dev
 )
 tools/install_packages.sh "${packages[@]}"
 tools/install_mesa.sh
