@@ -71,6 +71,7 @@ add_subdirectory(faults)
 add_subdirectory(fuzz)
 add_subdirectory(reproducible)
 add_subdirectory(farm)
+add_subdirectory(embree)
 
 # Every test in this tree, including ones added later, runs with the Khronos
 # validation layer: the hook sets RAYTRACE_VALIDATION=1 in ctest's own
