@@ -6,9 +6,15 @@ rectangle on y = 0 seen from above at an angle), so a change in time along
 a family comes from the primitive count, not from the framing. Output is
 deterministic (seeded), so runs on different machines render the same scene.
 
+Two fixed scenes name issue 19's Embree workloads (1920x1080, mirrors to depth 5):
+"whitted_class", 3 spheres on a two-triangle floor under 2 lights, and
+"heightfield_spheres", the 131 k-triangle heightfield with 3 spheres on it.
+
 Usage:
   tools/bench/scene_gen.py spheres N -o SCENE.json
   tools/bench/scene_gen.py heightfield N -o SCENE.json     (writes SCENE.obj beside it)
+  tools/bench/scene_gen.py whitted_class -o SCENE.json
+  tools/bench/scene_gen.py heightfield_spheres -o SCENE.json   (writes SCENE.obj beside it)
 """
 
 import argparse
@@ -110,6 +116,37 @@ def heightfield_scene(obj_file):
     return dict(BASE_SCENE, objects=[{"type": "mesh", "file": obj_file, "material": "gold"}])
 
 
+# Issue 19's "Whitted-class" workload: 3 spheres (two mirrors), a reflective
+# two-triangle floor and 2 lights, framed so the spheres fill the middle.
+WHITTED_CLASS_SCENE = {
+    "version": 1,
+    "camera": {"eye": [0, 1.6, -6.5], "look_at": [0, 0.9, 0.5], "up": [0, 1, 0], "fov_y_deg": 45},
+    "render": {"width": 1920, "height": 1080, "max_depth": 5, "background": [0.2, 0.25, 0.35],
+               "ambient": [1, 1, 1]},
+    "lights": [{"type": "point", "position": [3, 6, -4], "intensity": [0.7, 0.7, 0.7]},
+               {"type": "point", "position": [-5, 4, -3], "intensity": [0.35, 0.35, 0.4]}],
+    "materials": dict(BASE_SCENE["materials"],
+                      floor={"ka": [0.06, 0.06, 0.06], "kd": [0.5, 0.5, 0.5], "reflectivity": 0.4}),
+    "objects": [
+        {"type": "triangle", "vertices": [[-8, 0, -8], [8, 0, -8], [8, 0, 12]], "material": "floor"},
+        {"type": "triangle", "vertices": [[-8, 0, -8], [8, 0, 12], [-8, 0, 12]], "material": "floor"},
+        {"type": "sphere", "center": [-1.1, 1, 0.8], "radius": 1, "material": "mirror"},
+        {"type": "sphere", "center": [1.1, 1, 0.8], "radius": 1, "material": "gold"},
+        {"type": "sphere", "center": [0, 0.5, -1], "radius": 0.5, "material": "red"},
+    ],
+}
+
+# Issue 19's height field: 131 k triangles (2 x 363 x 181 quads).
+HEIGHTFIELD_SPHERES_TRIANGLES = 131_072
+
+
+def heightfield_spheres_scene(obj_file):
+    """The heightfield with 3 spheres resting above its crests (it spans y = -1.1 .. 1.1)."""
+    spheres = [{"type": "sphere", "center": [x, 1.1 + r, z], "radius": r, "material": m}
+               for x, z, r, m in ((-5, 1, 1.6, "mirror"), (1, -1, 1.2, "red"), (6, 2, 1.8, "blue"))]
+    return dict(heightfield_scene(obj_file), objects=heightfield_scene(obj_file)["objects"] + spheres)
+
+
 def write_scene(scene, path):
     with open(path, "w", encoding="utf-8") as f:
         json.dump(scene, f, separators=(",", ":"))
@@ -130,13 +167,35 @@ def write_heightfield_scene(triangle_count, path, extension=".obj"):
     return triangles
 
 
+def write_whitted_class_scene(path):
+    write_scene(WHITTED_CLASS_SCENE, path)
+    return len(WHITTED_CLASS_SCENE["objects"])
+
+
+def write_heightfield_spheres_scene(path):
+    """Scene JSON plus its OBJ (same name); returns the primitive count, spheres included."""
+    mesh_path = os.path.splitext(path)[0] + ".obj"
+    triangles = write_heightfield_obj(HEIGHTFIELD_SPHERES_TRIANGLES, mesh_path)
+    scene = heightfield_spheres_scene(os.path.basename(mesh_path))
+    write_scene(scene, path)
+    return triangles + len(scene["objects"]) - 1
+
+
+# The fixed scenes by name: {name: write(path) -> primitive count}.
+NAMED_SCENES = {"whitted_class": write_whitted_class_scene, "heightfield_spheres": write_heightfield_spheres_scene}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("family", choices=["spheres", "heightfield", "heightfield_ply"])
-    parser.add_argument("count", type=int, help="number of spheres, or about how many triangles")
+    parser.add_argument("family", choices=["spheres", "heightfield", "heightfield_ply", *NAMED_SCENES])
+    parser.add_argument("count", type=int, nargs="?", help="number of spheres, or about how many triangles")
     parser.add_argument("-o", "--output", required=True, help="scene JSON to write")
     args = parser.parse_args()
-    if args.family == "spheres":
+    if (args.count is None) != (args.family in NAMED_SCENES):
+        parser.error(f"{args.family}: " + ("takes no count" if args.family in NAMED_SCENES else "needs a count"))
+    if args.family in NAMED_SCENES:
+        count = NAMED_SCENES[args.family](args.output)
+    elif args.family == "spheres":
         count = write_sphere_scene(args.count, args.output)
     else:
         count = write_heightfield_scene(args.count, args.output, ".ply" if args.family.endswith("ply") else ".obj")
