@@ -6,7 +6,9 @@
 // build_s or before it. tools/bench/peer.py and scaling.py run it beside
 // raytrace and POV-Ray; tests/embree compares its images and counts with ours.
 //
-// Usage: embree_ref SCENE.json [-o IMAGE.png] [--mode single|packet16]
+// (also written to --stats-json PATH, as `raytrace render` writes its stats).
+//
+// Usage: embree_ref SCENE.json [-o IMAGE.png] [--stats-json PATH] [--mode single|packet16]
 //                   [--threads K] [--width W] [--height H] [--max-depth D]
 #include <chrono>
 #include <cstdio>
@@ -31,6 +33,7 @@ namespace {
 struct Options {
     std::string scene;
     std::string output;
+    std::string statsJson;
     embree_ref::TraceMode mode = embree_ref::TraceMode::Packet16;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
     std::optional<int> width, height, maxDepth;
@@ -73,12 +76,28 @@ void writePng(const std::string& path, const rt::Image& image) {
     rt::writeFilesAtomically(rt::encodeImageFiles({file}, options, nullptr));
 }
 
+std::string reportLine(const Options& o, const rt::Scene& scene, const embree_ref::RenderResult& result,
+                       double buildSeconds) {
+    const embree_ref::RayCounts& r = result.rays;
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "{\"rays\": %llu, \"primary\": %llu, \"shadow\": %llu, \"reflection\": %llu, "
+                  "\"refraction\": %llu, \"trace_s\": %.6f, \"build_s\": %.6f, \"mode\": \"%s\", "
+                  "\"threads\": %u, \"width\": %d, \"height\": %d, \"max_depth\": %d, \"embree\": \"%s\"}\n",
+                  (unsigned long long)r.total(), (unsigned long long)r.primary, (unsigned long long)r.shadow,
+                  (unsigned long long)r.reflection, (unsigned long long)r.refraction, result.traceSeconds,
+                  buildSeconds, modeName(o.mode).c_str(), o.threads, scene.render.width, scene.render.height,
+                  scene.render.maxDepth, RTC_VERSION_STRING);
+    return line;
+}
+
 int run(const Options& o) {
     if (!o.output.empty()) {
         rt::checkOutputPath(o.output);
         if (std::filesystem::path(o.output).extension() != ".png")
             throw rt::InputError(o.output + ": embree_ref writes .png only");
     }
+    if (!o.statsJson.empty()) rt::checkWritablePath(o.statsJson);
     rt::LoadedScene loaded = rt::loadSceneFile(o.scene);
     rt::Scene& scene = loaded.scene;
     applyOverrides(o, scene);
@@ -93,14 +112,10 @@ int run(const Options& o) {
         double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
         embree_ref::RenderResult result = embree_ref::render(scene, accel, o.mode, o.threads);
         if (!o.output.empty()) writePng(o.output, result.image);
-        const embree_ref::RayCounts& r = result.rays;
-        std::printf("{\"rays\": %llu, \"primary\": %llu, \"shadow\": %llu, \"reflection\": %llu, "
-                    "\"refraction\": %llu, \"trace_s\": %.6f, \"build_s\": %.6f, \"mode\": \"%s\", "
-                    "\"threads\": %u, \"width\": %d, \"height\": %d, \"max_depth\": %d, \"embree\": \"%s\"}\n",
-                    (unsigned long long)r.total(), (unsigned long long)r.primary, (unsigned long long)r.shadow,
-                    (unsigned long long)r.reflection, (unsigned long long)r.refraction, result.traceSeconds,
-                    buildSeconds, modeName(o.mode).c_str(), o.threads, scene.render.width, scene.render.height,
-                    scene.render.maxDepth, RTC_VERSION_STRING);
+        std::string line = reportLine(o, scene, result, buildSeconds);
+        std::fputs(line.c_str(), stdout);
+        if (!o.statsJson.empty())
+            rt::writeFilesAtomically({{o.statsJson, std::vector<uint8_t>(line.begin(), line.end())}});
     }
     rtcReleaseDevice(device);
     return rt::kExitOk;
@@ -113,6 +128,7 @@ int main(int argc, char** argv) {
     Options o;
     app.add_option("scene", o.scene, "Scene file (JSON, version 1)")->required();
     app.add_option("-o,--output", o.output, "Image to write (.png)");
+    app.add_option("--stats-json", o.statsJson, "Write the JSON line to this file too");
     app.add_option("--mode", o.mode, "single: rtcIntersect1; packet16: 4x4 pixel packets, rtcIntersect16")
         ->transform(CLI::CheckedTransformer(kModes));
     app.add_option("--threads", o.threads, "Threads tracing (default: every core)")->check(CLI::Range(1u, 4096u));
