@@ -4,12 +4,14 @@
 For each family (a sphere field; an OBJ heightfield once the renderer loads
 meshes) and each size, generated into a temporary folder: renders with
 `--accel none` and `--accel bvh` (plain renders when the binary has no
---accel yet) and POV-Ray 3.7 on the same scene, interleaved per size. A
+--accel yet), POV-Ray 3.7 and, where it was built, the Embree reference
+(tools/bench/embree_ref, single rays and 16-ray packets) on the same scene,
+interleaved per size. A
 series is dropped at the first size whose estimated time (the previous size's
 time scaled linearly by the count) exceeds --cap-s, with a printed note.
 Writes docs/bench/scaling.csv, scaling.md and the log-log chart scaling.png.
 
-Usage: tools/bench/scaling.py [--size 1920x1080] [--counts 10 100 ...] [--rounds K] [--cap-s S]
+Usage: tools/bench/scaling.py [--size 1920x1080] [--counts 10 100 ...] [--rounds K] [--cap-s S] [--embree BINARY]
 """
 
 import argparse
@@ -17,6 +19,7 @@ import math
 import os
 import tempfile
 
+import embree_cli
 import povray_export
 import report
 import scene_gen
@@ -52,13 +55,13 @@ def estimated_seconds(history, count):
     return base + max(0.0, last_seconds - base) * count / last_count
 
 
-def measure_family(raytrace, family, args, series, notes, work_dir):
+def measure_family(raytrace, family, args, series, embree, notes, work_dir):
     rows, history, dropped = [], {}, set()
     for requested in args.counts:
         scene = os.path.join(work_dir, f"{family}_{requested}.json")
         count = FAMILIES[family](requested, scene)
         contenders = {}
-        for name in list(series) + [POVRAY]:
+        for name in list(series) + list(embree) + [POVRAY]:
             if name in dropped:
                 continue
             if name in history and estimated_seconds(history[name], count) > args.cap_s:
@@ -69,6 +72,9 @@ def measure_family(raytrace, family, args, series, notes, work_dir):
                 print("note: " + notes[-1])
             elif name == POVRAY:
                 contenders[name] = povray_contender(scene, args, work_dir)
+            elif name in embree:
+                contenders[name] = embree_cli.contender(args.embree, embree[name], scene,
+                                                        size_flags(*args.size, args.max_depth), work_dir)
             else:
                 contenders[name] = ours_contender(raytrace, scene, series[name], args, work_dir)
         if not contenders:
@@ -148,13 +154,32 @@ def targets(rows):
         povray = {r["primitives"]: r for r in rows if r["family"] == family and r["method"] == POVRAY}
         best = {}
         for r in rows:
-            if r["family"] == family and r["method"] not in (POVRAY, "none"):
+            if r["family"] == family and r["method"] not in (POVRAY, "none", *embree_cli.SERIES):
                 best[r["primitives"]] = min(best.get(r["primitives"], math.inf), r["whole_s"])
         threshold = 10_000 if family == "spheres" else 100_000
         for n in sorted(n for n in best if n >= threshold and n in povray):
             lines.append(f"- {family}, {n} primitives: whole command {best[n]:.2f} s against POV-Ray "
                          f"{povray[n]['whole_s']:.2f} s, ratio {best[n] / povray[n]['whole_s']:.2f} "
                          "(target: at most 1/3).")
+    return lines
+
+
+def against_embree(rows):
+    """Our best series' throughput over each Embree series', size by size."""
+    lines = []
+    for family in FAMILIES:
+        ours, theirs = {}, {}
+        for r in rows:
+            if r["family"] != family or r["mrays_per_s"] == "" or r["method"] == POVRAY:
+                continue
+            if r["method"] in embree_cli.SERIES:
+                theirs.setdefault(r["primitives"], {})[r["method"]] = r["mrays_per_s"]
+            elif r["method"] != "none":
+                ours[r["primitives"]] = max(ours.get(r["primitives"], 0.0), r["mrays_per_s"])
+        for n in sorted(set(ours) & set(theirs)):
+            ratios = ", ".join(f"{embree_cli.LABELS[s]} {m:.1f} (ours / it {ours[n] / m:.2f})"
+                               for s, m in sorted(theirs[n].items()))
+            lines.append(f"- {family}, {n} primitives: ours {ours[n]:.1f} Mrays/s; {ratios}.")
     return lines
 
 
@@ -170,11 +195,15 @@ def markdown(rows, args, device, notes):
     return "\n".join([
         "### How cost grows with the scene", "",
         f"{width}x{height}, depth {args.max_depth}, ours on {device}, POV-Ray 3.7 with +WT{args.povray_threads} -A. "
-        "Render = GPU time (time_s.render) for ours, POV-Ray's own trace time for POV-Ray; whole command = "
+        "Render = GPU time (time_s.render) for ours, POV-Ray's own trace time for POV-Ray, Embree's trace time "
+        "(build excluded; embree1 = rtcIntersect1, embree16 = rtcIntersect16 on 4x4 pixel packets, every core) "
+        "for Embree; whole command = "
         "process wall time including scene parsing and image writing. " + report.noisy_machine_note(args.rounds,
                                                                                                      args.warmup),
         "", "![time against primitive count](scaling.png)", "",
         *[sentence + "\n" for sentence in crossovers(rows)], *targets(rows), "",
+        *(["Throughput against Embree 3 on the same rays (rays / render time, medians):", "",
+           *against_embree(rows), ""] if against_embree(rows) else []),
         *[f"- {note}" for note in notes], "", table])
 
 
@@ -194,11 +223,13 @@ def main():
     parser.add_argument("--cap-s", type=float, default=60.0, help="skip a series once one run would take longer")
     parser.add_argument("--povray-threads", type=int, default=povray_export.DEFAULT_POVRAY_THREADS)
     add_out_dir_argument(parser)
+    embree_cli.add_embree_argument(parser)
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)
     notes, rows = [], []
     series = ours_series(raytrace, notes)
+    embree = embree_cli.series(args.embree, notes)
     families = args.family or sorted(FAMILIES)
     if "mesh" in families and not raytrace.supports_meshes():
         families.remove("mesh")
@@ -207,7 +238,7 @@ def main():
         print("note: " + note)
     for family in families:
         with tempfile.TemporaryDirectory(prefix=f"bench_scaling_{family}_") as work_dir:
-            rows += measure_family(raytrace, family, args, series, notes, work_dir)
+            rows += measure_family(raytrace, family, args, series, embree, notes, work_dir)
     device = raytrace.device_name()
     report.write_csv(os.path.join(args.out_dir, "scaling.csv"), rows, COLUMNS)
     width, height = args.size
@@ -216,6 +247,7 @@ def main():
     report.write_text(os.path.join(args.out_dir, "scaling.md"), markdown(rows, args, device, notes))
     print("\n".join(crossovers(rows)))
     print("\n".join(targets(rows)))
+    print("\n".join(against_embree(rows)))
     print(f"wrote {args.out_dir}/scaling.csv, .md, .png")
 
 

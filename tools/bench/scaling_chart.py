@@ -7,7 +7,7 @@ import matplotlib
 matplotlib.use("Agg")  # headless: no display on the benchmark machines
 import matplotlib.pyplot as plt  # noqa: E402
 
-PANELS = [("render_s", "render time (s): GPU for ours, trace for POV-Ray"),
+PANELS = [("render_s", "render time (s): GPU for ours, trace for POV-Ray and Embree"),
           ("whole_s", "whole command wall time (s)")]
 
 
