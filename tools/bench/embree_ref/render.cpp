@@ -71,7 +71,9 @@ template <int W> using RayPacket = std::conditional_t<W == 1, RTCRay, RTCRay16>;
 template <int W> RTCRayN* raysOf(RayHitPacket<W>& p) { return RTCRayHitN_RayN(reinterpret_cast<RTCRayHitN*>(&p), W); }
 template <int W> RTCHitN* hitsOf(RayHitPacket<W>& p) { return RTCRayHitN_HitN(reinterpret_cast<RTCRayHitN*>(&p), W); }
 
-void setRay(RTCRayN* rays, unsigned n, unsigned i, const Ray& ray, float tfar) {
+// W is a constant, so each store's SoA offset folds away.
+template <int W> inline void setRay(RTCRayN* rays, unsigned i, const Ray& ray, float tfar) {
+    constexpr unsigned n = W;
     RTCRayN_org_x(rays, n, i) = ray.origin.x;
     RTCRayN_org_y(rays, n, i) = ray.origin.y;
     RTCRayN_org_z(rays, n, i) = ray.origin.z;
@@ -166,7 +168,7 @@ template <int W> void traceLanes(const Frame& f, std::array<Lane, W>& lanes, Ray
         RTCHitN* hits = hitsOf<W>(packet);
         for (unsigned i = 0; i < W; ++i) {
             valid[i] = lanes[i].active ? -1 : 0;
-            setRay(rays, W, i, lanes[i].ray, lanes[i].active ? INFINITY : -INFINITY);
+            setRay<W>(rays, i, lanes[i].ray, lanes[i].active ? INFINITY : -INFINITY);
             RTCHitN_geomID(hits, W, i) = RTC_INVALID_GEOMETRY_ID;
             RTCHitN_instID(hits, W, i, 0) = RTC_INVALID_GEOMETRY_ID;
         }
@@ -188,7 +190,7 @@ template <int W> void traceLanes(const Frame& f, std::array<Lane, W>& lanes, Ray
             for (unsigned i = 0; i < W; ++i) {
                 const Shaded& sh = shaded[i];
                 feeling[i] = sh.hit && glm::dot(sh.n, light.position - sh.geometry.p) > 0.0f ? -1 : 0;
-                setRay(feelerRays, W, i, {sh.feelerFrom, light.position - sh.feelerFrom}, feeling[i] ? 1.0f : -INFINITY);
+                setRay<W>(feelerRays, i, {sh.feelerFrom, light.position - sh.feelerFrom}, feeling[i] ? 1.0f : -INFINITY);
             }
             if (std::none_of(feeling.begin(), feeling.end(), [](int k) { return k != 0; })) continue;
             occluded<W>(handle, &context, feeling.data(), feelers);
