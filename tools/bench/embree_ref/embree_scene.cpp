@@ -57,7 +57,12 @@ EmbreeScene::EmbreeScene(RTCDevice device, const rt::Scene& scene) {
     if (!scene.spheres.empty()) sphereGeom_ = attach(scene_, sphereGeometry(device, scene.spheres));
     if (!scene.cylinders.empty()) cylinderGeom_ = attach(scene_, cylinderGeometry(device, scene.cylinders));
     rtcCommitScene(scene_);
-    checkDevice(device, "building the scene");
+    try {
+        checkDevice(device, "building the scene");
+    } catch (...) {
+        rtcReleaseScene(scene_);  // no destructor runs for a constructor that throws
+        throw;
+    }
 }
 
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }

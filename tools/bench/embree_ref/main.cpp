@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -103,21 +104,19 @@ int run(const Options& o) {
     applyOverrides(o, scene);
     checkMirrored(scene, o.scene);
 
-    RTCDevice device = rtcNewDevice(nullptr);
+    // Released on every path out, errors included.
+    std::unique_ptr<RTCDeviceTy, decltype(&rtcReleaseDevice)> device(rtcNewDevice(nullptr), rtcReleaseDevice);
     if (!device) throw rt::FailureError("Embree: rtcNewDevice failed (RTCError " +
                                         std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
-    {
-        auto buildStart = std::chrono::steady_clock::now();
-        embree_ref::EmbreeScene accel(device, scene);
-        double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
-        embree_ref::RenderResult result = embree_ref::render(scene, accel, o.mode, o.threads);
-        if (!o.output.empty()) writePng(o.output, result.image);
-        std::string line = reportLine(o, scene, result, buildSeconds);
-        std::fputs(line.c_str(), stdout);
-        if (!o.statsJson.empty())
-            rt::writeFilesAtomically({{o.statsJson, std::vector<uint8_t>(line.begin(), line.end())}});
-    }
-    rtcReleaseDevice(device);
+    auto buildStart = std::chrono::steady_clock::now();
+    embree_ref::EmbreeScene accel(device.get(), scene);
+    double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
+    embree_ref::RenderResult result = embree_ref::render(scene, accel, o.mode, o.threads);
+    if (!o.output.empty()) writePng(o.output, result.image);
+    std::string line = reportLine(o, scene, result, buildSeconds);
+    std::fputs(line.c_str(), stdout);
+    if (!o.statsJson.empty())
+        rt::writeFilesAtomically({{o.statsJson, std::vector<uint8_t>(line.begin(), line.end())}});
     return rt::kExitOk;
 }
 
