@@ -60,7 +60,7 @@ void checkMirrored(const rt::Scene& scene, const std::string& path) {
     };
     if (m.triangle != defaults.triangle || m.sphere != defaults.sphere || m.cylinder != defaults.cylinder ||
         m.offset != defaults.offset || m.precision != defaults.precision)
-        refuse("the default numerical methods (render.methods)");
+        refuse("the default numerical methods; its \"methods\" section asks for others");
     if (scene.render.samples != 1 || scene.render.aaThreshold) refuse("one camera ray per pixel (render.samples 1)");
 }
 
