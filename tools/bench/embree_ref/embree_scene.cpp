@@ -12,7 +12,8 @@ namespace {
 void checkDevice(RTCDevice device, const char* what) {
     RTCError error = rtcGetDeviceError(device);
     if (error != RTC_ERROR_NONE)
-        throw rt::FailureError(std::string("Embree: ") + what + " failed (RTCError " + std::to_string(int(error)) + ")");
+        throw rt::FailureError(std::string("Embree: ") + what + " failed (RTCError " + std::to_string(int(error)) +
+                               ")");
 }
 
 // Zero-area triangles are left out: the kernel never hits them either

@@ -190,14 +190,15 @@ template <int W> void traceLanes(const Frame& f, std::array<Lane, W>& lanes, Ray
             for (unsigned i = 0; i < W; ++i) {
                 const Shaded& sh = shaded[i];
                 feeling[i] = sh.hit && glm::dot(sh.n, light.position - sh.geometry.p) > 0.0f ? -1 : 0;
-                setRay<W>(feelerRays, i, {sh.feelerFrom, light.position - sh.feelerFrom}, feeling[i] ? 1.0f : -INFINITY);
+                Ray feeler{sh.feelerFrom, light.position - sh.feelerFrom};  // reaches the light at t = 1
+                setRay<W>(feelerRays, i, feeler, feeling[i] ? 1.0f : -INFINITY);
             }
             if (std::none_of(feeling.begin(), feeling.end(), [](int k) { return k != 0; })) continue;
             occluded<W>(handle, &context, feeling.data(), feelers);
             for (unsigned i = 0; i < W; ++i) {
                 if (!feeling[i]) continue;
                 ++counts.shadow;
-                if (RTCRayN_tfar(feelerRays, W, i) < 0.0f) continue;  // Embree marks an occluded ray so
+                if (RTCRayN_tfar(feelerRays, W, i) < 0.0f) continue;  // occluded: Embree set tfar to -inf
                 Shaded& sh = shaded[i];
                 vec3 v = -glm::normalize(lanes[i].ray.dir);
                 sh.local += phongDirectTerm(sh.nf, glm::normalize(light.position - sh.geometry.p), v, sh.m->kd,

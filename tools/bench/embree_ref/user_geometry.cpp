@@ -166,8 +166,12 @@ auto cylinderTest(const void* user, unsigned primID) {
     };
 }
 
-void sphereIntersect(const RTCIntersectFunctionNArguments* a) { intersectUser(a, sphereTest(a->geometryUserPtr, a->primID)); }
-void sphereOccluded(const RTCOccludedFunctionNArguments* a) { occludedUser(a, sphereTest(a->geometryUserPtr, a->primID)); }
+void sphereIntersect(const RTCIntersectFunctionNArguments* a) {
+    intersectUser(a, sphereTest(a->geometryUserPtr, a->primID));
+}
+void sphereOccluded(const RTCOccludedFunctionNArguments* a) {
+    occludedUser(a, sphereTest(a->geometryUserPtr, a->primID));
+}
 void cylinderIntersect(const RTCIntersectFunctionNArguments* a) {
     intersectUser(a, cylinderTest(a->geometryUserPtr, a->primID));
 }
