@@ -18,7 +18,7 @@ using uint = uint32_t;
 // Descriptor set 0 bindings of the render kernel. The scene arrays are read
 // as uniform texel buffers: RGBA32F texels, one per vec4 member of the std430
 // struct (RT_TEXELS_* per element; uint members read back with
-// floatBitsToUint), except the primitive list (R32_UINT). lavapipe (Mesa 22.3)
+// floatBitsToUint). lavapipe (Mesa 22.3)
 // reads a storage buffer lane by lane with a bounds check per lane; a texel
 // fetch is a gather: the BVH path renders 1.5x faster (docs/bench/ablation.md).
 #define RT_BINDING_FRAME 0      // uniform FrameParams
@@ -29,8 +29,8 @@ using uint = uint32_t;
 #define RT_BINDING_LIGHTS 5     // texels of GpuLight[]
 #define RT_BINDING_OUTPUT 6     // writeonly vec4[] (linear RGBA, one tile)
 #define RT_BINDING_COUNTERS 7   // RayCounters (atomics, only when counting)
-#define RT_BINDING_BVH_NODES 8  // texels of GpuBvh4Node[] (one dummy node without a BVH)
-#define RT_BINDING_BVH_PRIMS 9  // R32_UINT texels: RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
+#define RT_BINDING_BVH_NODES 8  // texels of GpuBvh4QuantizedNode[] (one dummy node without a BVH)
+#define RT_BINDING_BVH_PRIMS 9  // texels of GpuBvhLeafEntry[]: the leaves' primitives, in leaf order
 #define RT_BINDING_NORMALS 10   // texels of GpuVertexNormals[] of smooth-shaded triangles
 #define RT_BINDING_AOVS 11      // writeonly vec4[RT_AOV_VEC4S * tile pixels], only when writing AOVs
 #define RT_BINDING_PIXEL_LIST 12  // readonly uint[]: y * width + x of each pixel a listed pass renders
@@ -43,6 +43,8 @@ using uint = uint32_t;
 #define RT_TEXELS_MATERIAL 4
 #define RT_TEXELS_LIGHT 2
 #define RT_TEXELS_BVH4_NODE 7
+#define RT_TEXELS_BVH4_QUANTIZED_NODE 4
+#define RT_TEXELS_BVH_LEAF_ENTRY 3
 #define RT_TEXELS_VERTEX_NORMALS 3
 
 // Specialization constant ids. The host derives every value from the scene,
@@ -190,6 +192,31 @@ struct GpuBvh4Node {
     vec4 maxY;
     vec4 maxZ;
     uvec4 child;  // component c: RT_BVH4_* link of child c
+};
+
+// The GpuBvh4Node the kernel walks, its child boxes stored in 8 bits a plane
+// (Ylitie, Karras & Laine, "Efficient Incoherent Ray Traversal on GPUs
+// Through Compressed Wide BVHs", HPG 2017): four texel fetches a node instead
+// of seven. A plane decodes as origin + q * scale, with scale a power of two so
+// that q * scale is exact and the sum rounds once, alike on host and device;
+// the host picks each q so the decoded box contains the child's box.
+struct GpuBvh4QuantizedNode {
+    vec4 originScaleX;  // xyz the node's box minimum, w the x scale
+    uvec4 planesMin;    // x, y, z: minX, minY, minZ codes of children 0..3 (child c in bits 8c..8c+7); w maxX
+    uvec4 planesMax;    // x maxY, y maxZ codes; z, w the y and z scales (float bits)
+    uvec4 child;        // component c: RT_BVH4_* link of child c
+};
+
+// One entry of a BVH leaf: a copy of its primitive's geometry, so that a leaf
+// test fetches it in place instead of through an index. c.w holds the
+// primitive's reference (RT_PRIM_* << RT_PRIM_KIND_SHIFT | index) as float bits.
+//   sphere:   a centre + radius (GpuSphere.centerRadius)
+//   triangle: a, b, c.xyz the vertices (a.w the zero-area flags, as GpuTriangle)
+//   cylinder: a base + radius, b top + caps (as GpuCylinder)
+struct GpuBvhLeafEntry {
+    vec4 a;
+    vec4 b;
+    vec4 c;
 };
 
 struct GpuLight {

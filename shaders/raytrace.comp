@@ -46,7 +46,7 @@ layout(binding = RT_BINDING_LIGHTS) uniform textureBuffer lightTexels;
 layout(std430, binding = RT_BINDING_OUTPUT) writeonly buffer OutputBlock { vec4 pixels[]; };
 layout(std430, binding = RT_BINDING_COUNTERS) buffer CounterBlock { RayCounters counters; };
 layout(binding = RT_BINDING_BVH_NODES) uniform textureBuffer bvhNodeTexels;
-layout(binding = RT_BINDING_BVH_PRIMS) uniform utextureBuffer bvhPrimitiveTexels;
+layout(binding = RT_BINDING_BVH_PRIMS) uniform textureBuffer bvhLeafTexels;
 layout(binding = RT_BINDING_NORMALS) uniform textureBuffer normalTexels;
 layout(std430, binding = RT_BINDING_AOVS) writeonly buffer AovBlock { vec4 aovs[]; };
 layout(std430, binding = RT_BINDING_PIXEL_LIST) readonly buffer PixelListBlock { uint pixelList[]; };
@@ -78,9 +78,8 @@ GpuMaterial material(uint i) {
     m.transmission = TRANSPARENT != 0 ? texel(materialTexels, RT_TEXELS_MATERIAL, i, 3) : vec4(0.0);
     return m;
 }
-vec4 bvh4Bounds(uint i, uint k) { return texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, k); }  // minX..maxZ
-uvec4 bvh4Children(uint i) { return floatBitsToUint(texel(bvhNodeTexels, RT_TEXELS_BVH4_NODE, i, 6)); }
-uint bvhPrimitive(uint k) { return texelFetch(bvhPrimitiveTexels, int(k)).x; }
+vec4 bvh4Texel(uint i, uint k) { return texel(bvhNodeTexels, RT_TEXELS_BVH4_QUANTIZED_NODE, i, k); }
+vec4 bvhLeafEntry(uint k, uint t) { return texel(bvhLeafTexels, RT_TEXELS_BVH_LEAF_ENTRY, k, t); }
 
 // The specialized kernel sees the scene's counts and depth as constants; the
 // general kernel (for measuring what specialization gains) reads them.

@@ -112,8 +112,8 @@ std::vector<PlannedBuffer> planSceneBuffers(const GpuScene& scene) {
             sceneArray("cylinders", RT_BINDING_CYLINDERS, scene.cylinders),
             sceneArray("materials", RT_BINDING_MATERIALS, scene.materials),
             sceneArray("lights", RT_BINDING_LIGHTS, scene.lights),
-            sceneArray("BVH nodes", RT_BINDING_BVH_NODES, scene.bvh4Nodes),
-            sceneArray("BVH primitive indices", RT_BINDING_BVH_PRIMS, scene.bvhPrimitives),
+            sceneArray("BVH nodes", RT_BINDING_BVH_NODES, scene.bvh4Quantized),
+            sceneArray("BVH leaf entries", RT_BINDING_BVH_PRIMS, scene.bvhLeaves),
             sceneArray("vertex normals", RT_BINDING_NORMALS, scene.normals)};
 }
 

@@ -1,6 +1,8 @@
 #include "bvh_wide.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -68,7 +70,73 @@ struct Collapser {
     }
 };
 
+// Decoding as the kernel does: one rounding of an exact product's sum.
+float decode(float origin, uint32_t code, float scale) { return origin + float(code) * scale; }
+
+// The power-of-two scale at which code 255 reaches `hi` from `lo`.
+float planeScale(float lo, float hi) {
+    float scale = 0x1p-100f;
+    if (hi > lo) scale = std::max(scale, std::exp2(std::ceil(std::log2((hi - lo) / 255.0f))));
+    while (decode(lo, 255, scale) < hi) scale *= 2.0f;
+    if (!std::isfinite(decode(lo, 255, scale)))
+        throw InputError("the scene spans more than a float can hold for its BVH; render a smaller scene");
+    return scale;
+}
+
+// The largest code whose plane lies at or below v, or the smallest at or above.
+uint32_t codeBelow(float lo, float scale, float v) {
+    auto q = uint32_t(std::clamp(std::floor((v - lo) / scale), 0.0f, 255.0f));
+    while (q > 0 && decode(lo, q, scale) > v) --q;
+    return q;
+}
+uint32_t codeAbove(float lo, float scale, float v) {
+    auto q = uint32_t(std::clamp(std::ceil((v - lo) / scale), 0.0f, 255.0f));
+    while (q < 255 && decode(lo, q, scale) < v) ++q;
+    return q;
+}
+
+gpu::GpuBvh4QuantizedNode quantize(const gpu::GpuBvh4Node& n) {
+    const gpu::vec4* mins[3] = {&n.minX, &n.minY, &n.minZ};
+    const gpu::vec4* maxs[3] = {&n.maxX, &n.maxY, &n.maxZ};
+    gpu::GpuBvh4QuantizedNode q{};
+    q.child = n.child;
+    float origin[3] = {0, 0, 0}, scale[3] = {1, 1, 1};
+    uint32_t codesMin[3] = {0, 0, 0}, codesMax[3] = {0, 0, 0};
+    for (int axis = 0; axis < 3; ++axis) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int c = 0; c < 4; ++c) {
+            if (n.child[c] == RT_BVH4_EMPTY) continue;
+            lo = std::min(lo, (*mins[axis])[c]);
+            hi = std::max(hi, (*maxs[axis])[c]);
+        }
+        if (lo > hi) lo = hi = 0.0f;  // no child at all
+        origin[axis] = lo;
+        scale[axis] = planeScale(lo, hi);
+        for (int c = 0; c < 4; ++c) {
+            // An empty slot decodes to an inverted box; the kernel skips it by its link.
+            uint32_t qMin = 255, qMax = 0;
+            if (n.child[c] != RT_BVH4_EMPTY) {
+                qMin = codeBelow(lo, scale[axis], (*mins[axis])[c]);
+                qMax = codeAbove(lo, scale[axis], (*maxs[axis])[c]);
+            }
+            codesMin[axis] |= qMin << (8 * c);
+            codesMax[axis] |= qMax << (8 * c);
+        }
+    }
+    q.originScaleX = {origin[0], origin[1], origin[2], scale[0]};
+    q.planesMin = {codesMin[0], codesMin[1], codesMin[2], codesMax[0]};
+    q.planesMax = {codesMax[1], codesMax[2], std::bit_cast<uint32_t>(scale[1]), std::bit_cast<uint32_t>(scale[2])};
+    return q;
+}
+
 }  // namespace
+
+std::vector<gpu::GpuBvh4QuantizedNode> quantizeBvh4(const std::vector<gpu::GpuBvh4Node>& nodes) {
+    std::vector<gpu::GpuBvh4QuantizedNode> out;
+    out.reserve(nodes.size());
+    for (const gpu::GpuBvh4Node& n : nodes) out.push_back(quantize(n));
+    return out;
+}
 
 Bvh4 collapseToBvh4(const std::vector<gpu::GpuBvhNode>& binary) {
     Bvh4 wide;

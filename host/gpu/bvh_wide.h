@@ -21,4 +21,8 @@ struct Bvh4 {
 // keeps as they are.
 Bvh4 collapseToBvh4(const std::vector<gpu::GpuBvhNode>& binary);
 
+// The same nodes with 8-bit planes (GpuBvh4QuantizedNode): each decoded box
+// contains the child's box, links unchanged.
+std::vector<gpu::GpuBvh4QuantizedNode> quantizeBvh4(const std::vector<gpu::GpuBvh4Node>& nodes);
+
 }  // namespace rt

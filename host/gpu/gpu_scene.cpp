@@ -1,5 +1,6 @@
 #include "gpu_scene.h"
 
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -9,6 +10,7 @@
 
 #include "bvh.h"
 #include "bvh_wide.h"
+#include "error.h"
 #include "methods.h"
 #include "zero_area.h"
 
@@ -30,6 +32,8 @@ static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::Gpu
               sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT &&
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
 static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
+static_assert(sizeof(gpu::GpuBvh4QuantizedNode) == 16 * RT_TEXELS_BVH4_QUANTIZED_NODE);
+static_assert(sizeof(gpu::GpuBvhLeafEntry) == 16 * RT_TEXELS_BVH_LEAF_ENTRY);
 static_assert(sizeof(gpu::TileParams) == 32);
 static_assert(sizeof(gpu::RayCounters) == 48);
 static_assert(RT_MAX_DEPTH_LIMIT == kMaxReflectionDepth, "the kernel's ray stack holds the deepest tree a scene may ask for");
@@ -65,6 +69,33 @@ Accel chooseAccel(const Scene& scene, Accel requested) {
     if (primitives == 0) return Accel::None;  // nothing to build a tree over
     if (requested != Accel::Auto) return requested;
     return primitives >= kBvhCrossoverPrimitives ? Accel::Bvh : Accel::None;
+}
+
+std::vector<gpu::GpuBvhLeafEntry> leafEntries(const GpuScene& scene) {
+    std::vector<gpu::GpuBvhLeafEntry> entries;
+    entries.reserve(scene.bvhPrimitives.size());
+    for (uint32_t ref : scene.bvhPrimitives) {
+        const uint32_t index = ref & RT_PRIM_INDEX_MASK;
+        gpu::GpuBvhLeafEntry e{};
+        switch (ref >> RT_PRIM_KIND_SHIFT) {
+            case RT_PRIM_SPHERE: e.a = scene.spheres.at(index).centerRadius; break;
+            case RT_PRIM_TRIANGLE: {
+                const gpu::GpuTriangle& t = scene.triangles.at(index);
+                e = {t.v0, t.v1, t.v2};
+                break;
+            }
+            case RT_PRIM_CYLINDER: {
+                const gpu::GpuCylinder& c = scene.cylinders.at(index);
+                e.a = c.baseRadius;
+                e.b = c.topCaps;
+                break;
+            }
+            default: throw BugError("BVH primitive reference of no kind");
+        }
+        e.c.w = std::bit_cast<float>(ref);
+        entries.push_back(e);
+    }
+    return entries;
 }
 
 GpuScene packScene(const Scene& scene, const PackOptions& options) {
@@ -120,6 +151,8 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
         out.bvhPrimitives = std::move(bvh.primitives);
         out.bvhDepth = bvh.depth;
         out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
+        out.bvh4Quantized = quantizeBvh4(out.bvh4Nodes);
+        out.bvhLeaves = leafEntries(out);
     }
 
     const uint32_t depth = anyReflective || anyTransparent ? uint32_t(r.maxDepth) : 0u;

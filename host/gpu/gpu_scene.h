@@ -29,8 +29,10 @@ struct GpuScene {
     std::vector<gpu::GpuVertexNormals> normals;
     std::vector<gpu::GpuCylinder> cylinders;
     std::vector<gpu::GpuBvhNode> bvhNodes;    // the binary tree; empty without a BVH
-    std::vector<gpu::GpuBvh4Node> bvh4Nodes;  // the 4-wide tree the kernel walks, collapsed from it
-    std::vector<uint32_t> bvhPrimitives;
+    std::vector<gpu::GpuBvh4Node> bvh4Nodes;  // the 4-wide tree, collapsed from it
+    std::vector<gpu::GpuBvh4QuantizedNode> bvh4Quantized;  // what the kernel walks: bvh4Nodes quantized
+    std::vector<uint32_t> bvhPrimitives;             // RT_PRIM_* << RT_PRIM_KIND_SHIFT | index, leaf order
+    std::vector<gpu::GpuBvhLeafEntry> bvhLeaves;     // those primitives themselves (leafEntries), what the kernel reads
     uint32_t bvhDepth = 0;
     double bvhBuildSeconds = 0.0;
     std::vector<gpu::GpuMaterial> materials;
@@ -51,6 +53,10 @@ struct PackOptions {
 Accel chooseAccel(const Scene& scene, Accel requested);
 
 GpuScene packScene(const Scene& scene, const PackOptions& options);
+
+// The geometry of each primitive bvhPrimitives refers to, copied from the
+// packed arrays in the same order.
+std::vector<gpu::GpuBvhLeafEntry> leafEntries(const GpuScene& scene);
 
 // Camera basis as the scene format defines it (forward, right, up'), scaled
 // by the field of view; exposed for tests and tools.

@@ -29,9 +29,8 @@ vec4 cylinderBaseRadius(uint i);
 vec4 cylinderTopCaps(uint i);           // xyz top, w 1 = caps
 uint cylinderMaterial(uint i);
 vec3 vertexNormal(uint i, uint k);
-vec4 bvh4Bounds(uint i, uint k);        // k: minX, minY, minZ, maxX, maxY, maxZ of the four children
-uvec4 bvh4Children(uint i);             // RT_BVH4_* links
-uint bvhPrimitive(uint k);              // RT_PRIM_* << RT_PRIM_KIND_SHIFT | index
+vec4 bvh4Texel(uint i, uint k);         // texel k of GpuBvh4QuantizedNode i
+vec4 bvhLeafEntry(uint k, uint t);      // texel t of GpuBvhLeafEntry k
 
 struct SceneHit {
     real t;
@@ -51,9 +50,9 @@ SceneHit noHit(real tMax) {
     return hit;
 }
 
-// One primitive against (tMin, tMax); on a hit, fills hit with it.
-bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 cr = sphereCenterRadius(i);
+// One primitive against (tMin, tMax), from its geometry (fetched by the
+// caller: from its own array, or from a BVH leaf entry); on a hit, fills hit.
+bool testSphereAt(Ray ray, vec4 cr, uint i, real tMin, real tMax, inout SceneHit hit) {
     real t;
     bool found = intersectSphere(SPHERE_METHOD, ray, rvec3(cr.xyz), real(cr.w), tMin, tMax, t);
     if (found) {
@@ -64,12 +63,12 @@ bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
     return found;
 }
 
-bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
+bool testTriangleAt(Ray ray, WatertightRay wr, vec4 v0, vec4 v1, vec4 v2, uint i, real tMin, real tMax,
+                    inout SceneHit hit) {
     real t;
     rvec2 bary;
-    vec4 v0 = triangleVertex(i, 0);
-    bool found = intersectTriangle(TRIANGLE_METHOD, ray, wr, rvec3(v0.xyz), rvec3(triangleVertex(i, 1).xyz),
-                                   rvec3(triangleVertex(i, 2).xyz), tMin, tMax, t, bary);
+    bool found = intersectTriangle(TRIANGLE_METHOD, ray, wr, rvec3(v0.xyz), rvec3(v1.xyz), rvec3(v2.xyz), tMin, tMax, t,
+                                   bary);
     // The watertight test skips zero-area triangles by the host's verdict (v0.w).
 #if RT_REAL_DOUBLE
     const uint zeroArea = RT_TRIANGLE_ZERO_AREA_F64;
@@ -86,9 +85,7 @@ bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout
     return found;
 }
 
-bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
-    vec4 br = cylinderBaseRadius(i);
-    vec4 tc = cylinderTopCaps(i);
+bool testCylinderAt(Ray ray, vec4 br, vec4 tc, uint i, real tMin, real tMax, inout SceneHit hit) {
     real t;
     int part;
     bool found = intersectCylinder(CYLINDER_METHOD, ray, rvec3(br.xyz), rvec3(tc.xyz), real(br.w), tc.w != 0.0, tMin,
@@ -100,6 +97,18 @@ bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
         hit.cylinderPart = part;
     }
     return found;
+}
+
+bool testSphere(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    return testSphereAt(ray, sphereCenterRadius(i), i, tMin, tMax, hit);
+}
+
+bool testTriangle(Ray ray, WatertightRay wr, uint i, real tMin, real tMax, inout SceneHit hit) {
+    return testTriangleAt(ray, wr, triangleVertex(i, 0), triangleVertex(i, 1), triangleVertex(i, 2), i, tMin, tMax, hit);
+}
+
+bool testCylinder(Ray ray, uint i, real tMin, real tMax, inout SceneHit hit) {
+    return testCylinderAt(ray, cylinderBaseRadius(i), cylinderTopCaps(i), i, tMin, tMax, hit);
 }
 
 WatertightRay watertightRayFor(Ray ray) {
@@ -150,6 +159,11 @@ void orderPair(inout real dA, inout uint cA, inout real dB, inout uint cB) {
     cB = swap ? c : cB;
 }
 
+// The four children's planes of one quantized plane word (GpuBvh4QuantizedNode).
+vec4 decodePlane(uint codes, float origin, float scale) {
+    return origin + vec4((uvec4(codes) >> uvec4(0, 8, 16, 24)) & 0xFFu) * scale;
+}
+
 // Walk of the 4-wide BVH with a fixed stack: at an interior node all four
 // child boxes are tested at once, the children hit are visited nearest first
 // (the others pushed, farthest first), and a subtree whose box starts beyond
@@ -168,11 +182,18 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     uint link = 0;  // the root, an interior node
     while (true) {
         if ((link & RT_BVH4_LEAF) == 0) {
+            vec4 originScaleX = bvh4Texel(link, 0);
+            uvec4 planesMin = floatBitsToUint(bvh4Texel(link, 1));
+            uvec4 planesMax = floatBitsToUint(bvh4Texel(link, 2));
+            uvec4 child = floatBitsToUint(bvh4Texel(link, 3));
+            vec3 origin = originScaleX.xyz;
+            vec3 scale = vec3(originScaleX.w, uintBitsToFloat(planesMax.z), uintBitsToFloat(planesMax.w));
             rvec4 tEnter;
-            bvec4 boxHit = intersectAabb4(ray.origin, invDir, rvec4(bvh4Bounds(link, 0)), rvec4(bvh4Bounds(link, 1)),
-                                          rvec4(bvh4Bounds(link, 2)), rvec4(bvh4Bounds(link, 3)),
-                                          rvec4(bvh4Bounds(link, 4)), rvec4(bvh4Bounds(link, 5)), tMin, hit.t, tEnter);
-            uvec4 child = bvh4Children(link);
+            bvec4 boxHit = intersectAabb4(
+                ray.origin, invDir, rvec4(decodePlane(planesMin.x, origin.x, scale.x)),
+                rvec4(decodePlane(planesMin.y, origin.y, scale.y)), rvec4(decodePlane(planesMin.z, origin.z, scale.z)),
+                rvec4(decodePlane(planesMin.w, origin.x, scale.x)), rvec4(decodePlane(planesMax.x, origin.y, scale.y)),
+                rvec4(decodePlane(planesMax.y, origin.z, scale.z)), tMin, hit.t, tEnter);
             bvec4 visit = bvec4(uvec4(boxHit) & uvec4(notEqual(child, uvec4(RT_BVH4_EMPTY))));
             // Sorting network on the entry distances, children missed last.
             real d0 = visit.x ? tEnter.x : REAL_MAX, d1 = visit.y ? tEnter.y : REAL_MAX;
@@ -209,18 +230,22 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
             uint count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
             real tLimit = nextUp(hit.t);
             for (uint k = first; k < first + count; ++k) {
-                uint ref = bvhPrimitive(k);
+                // The entry holds the primitive itself: no fetch waits on an index.
+                vec4 c = bvhLeafEntry(k, 2);
+                vec4 a = bvhLeafEntry(k, 0);
+                vec4 b = triangleCount() > 0 || cylinderCount() > 0 ? bvhLeafEntry(k, 1) : vec4(0.0);
+                uint ref = floatBitsToUint(c.w);
                 uint kind = ref >> RT_PRIM_KIND_SHIFT;
                 uint index = ref & RT_PRIM_INDEX_MASK;
                 SceneHit candidate = noHit(tLimit);
                 bool found;
                 // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
                 if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
-                    found = testSphere(ray, index, tMin, tLimit, candidate);
+                    found = testSphereAt(ray, a, index, tMin, tLimit, candidate);
                 else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
-                    found = testTriangle(ray, wr, index, tMin, tLimit, candidate);
+                    found = testTriangleAt(ray, wr, a, b, c, index, tMin, tLimit, candidate);
                 else if (cylinderCount() > 0)
-                    found = testCylinder(ray, index, tMin, tLimit, candidate);
+                    found = testCylinderAt(ray, a, b, index, tMin, tLimit, candidate);
                 else
                     found = false;
                 if (!found) continue;

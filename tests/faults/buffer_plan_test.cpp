@@ -13,8 +13,8 @@ namespace {
 
 constexpr uint64_t kMiB = 1ull << 20;
 
-// The scene arrays are texel buffers of 16-byte texels (the primitive list of
-// 4-byte ones): their texel limit is set to give them the same bytes.
+// The scene arrays are texel buffers of 16-byte texels: their texel limit is
+// set to give them the same bytes.
 DeviceLimits limitsOf(uint64_t storageRange, uint64_t allocation = UINT64_MAX, uint64_t heap = UINT64_MAX) {
     return DeviceLimits{storageRange, 65536, allocation, heap, storageRange / 16};
 }
@@ -145,9 +145,9 @@ TEST(BufferPlan, ASceneArrayBeyondTheRangeIsRefusedNamingArraySizeAndLimit) {
 
 TEST(BufferPlan, TheAllocationLimitIsNamedWhenItIsTheSmallerOne) {
     GpuScene scene = sceneOfSize(64, 48);
-    scene.bvh4Nodes.resize(100);  // 11200 B
+    scene.bvh4Quantized.resize(175);  // 11200 B
     BufferPlan plan = wholeImage(scene, 0, limitsOf(1ull << 20, 4096));
-    EXPECT_TRUE(mentions(plan.problem, "scene array BVH nodes (100 x 112 B) needs")) << plan.problem.value_or("no problem");
+    EXPECT_TRUE(mentions(plan.problem, "scene array BVH nodes (175 x 64 B) needs")) << plan.problem.value_or("no problem");
     EXPECT_TRUE(mentions(plan.problem, "maxMemoryAllocationSize is 0.00 MiB (4096 bytes)")) << *plan.problem;
 }
 

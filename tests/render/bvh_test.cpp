@@ -2,6 +2,8 @@
 // equal flat-loop renders pixel for pixel (the same nearest hit, ties resolved
 // the same way), including hand-built trees.
 #include <cstring>
+#include <bit>
+#include <cfloat>
 #include <functional>
 #include <random>
 #include <set>
@@ -138,6 +140,59 @@ TEST(BvhStructure, WideTreeKeepsEveryEntryOnceInsideItsBoxes) {
     for (size_t k = 0; k < reached.size(); ++k) EXPECT_EQ(reached[k], 1) << "entry " << k;
 }
 
+// The kernel walks the quantized nodes: every child box they decode to (as the
+// kernel decodes it, origin + code * scale) must contain the exact one, and lie
+// within one step of the scale of it, or the walk would miss or waste. Checked
+// on a random scene, on one far from the origin and on one flat in y.
+TEST(BvhStructure, QuantizedNodesHoldEveryChildBoxWithinOneStep) {
+    auto check = [](const Scene& s, const char* what) {
+        Bvh4 wide = collapseToBvh4(buildBvh(s).nodes);
+        std::vector<gpu::GpuBvh4QuantizedNode> quantized = quantizeBvh4(wide.nodes);
+        ASSERT_EQ(quantized.size(), wide.nodes.size());
+        for (size_t i = 0; i < wide.nodes.size(); ++i) {
+            const gpu::GpuBvh4Node& n = wide.nodes[i];
+            const gpu::GpuBvh4QuantizedNode& q = quantized[i];
+            EXPECT_EQ(q.child, n.child);
+            const float origin[3] = {q.originScaleX.x, q.originScaleX.y, q.originScaleX.z};
+            const float scale[3] = {q.originScaleX.w, std::bit_cast<float>(q.planesMax.z),
+                                    std::bit_cast<float>(q.planesMax.w)};
+            const uint32_t codesMin[3] = {q.planesMin.x, q.planesMin.y, q.planesMin.z};
+            const uint32_t codesMax[3] = {q.planesMin.w, q.planesMax.x, q.planesMax.y};
+            const gpu::vec4 mins[3] = {n.minX, n.minY, n.minZ}, maxs[3] = {n.maxX, n.maxY, n.maxZ};
+            for (int c = 0; c < 4; ++c) {
+                if (n.child[c] == RT_BVH4_EMPTY) continue;
+                for (int a = 0; a < 3; ++a) {
+                    const float lo = origin[a] + float((codesMin[a] >> (8 * c)) & 0xFF) * scale[a];
+                    const float hi = origin[a] + float((codesMax[a] >> (8 * c)) & 0xFF) * scale[a];
+                    EXPECT_LE(lo, mins[a][c]) << what << " node " << i << " child " << c << " axis " << a;
+                    EXPECT_GE(hi, maxs[a][c]) << what << " node " << i << " child " << c << " axis " << a;
+                    // One step, plus the one rounding of the sum.
+                    const float slack = scale[a] + 2 * std::abs(origin[a] + 255 * scale[a]) * FLT_EPSILON;
+                    EXPECT_LE(mins[a][c] - lo, slack) << what << " node " << i << " child " << c << " axis " << a;
+                    EXPECT_LE(hi - maxs[a][c], slack) << what << " node " << i << " child " << c << " axis " << a;
+                }
+            }
+        }
+    };
+    Scene random = randomScene(11, 200, 200, 50);
+    check(random, "random scene");
+    Scene far = random;
+    for (Sphere& sp : far.spheres) sp.center += vec3(1e5f, -3e4f, 7e5f);
+    for (Triangle& t : far.triangles) {
+        t.v0 += vec3(1e5f, -3e4f, 7e5f);
+        t.v1 += vec3(1e5f, -3e4f, 7e5f);
+        t.v2 += vec3(1e5f, -3e4f, 7e5f);
+    }
+    for (Cylinder& c : far.cylinders) {
+        c.base += vec3(1e5f, -3e4f, 7e5f);
+        c.top += vec3(1e5f, -3e4f, 7e5f);
+    }
+    check(far, "far from the origin");
+    Scene flat = randomScene(12, 0, 300, 0);
+    for (Triangle& t : flat.triangles) t.v0.y = t.v1.y = t.v2.y = 0.5f;
+    check(flat, "flat in y");
+}
+
 // The build splits its top levels on one thread and hands the subtrees below
 // to as many threads as asked for: the flattened tree must not depend on how
 // many there are or which finished first.
@@ -250,13 +305,16 @@ TEST(BvhHandBuilt, SingleLeafAndMissedRoot) {
     Aabb box = bounds(s.spheres[0]);
     g.bvhNodes = {{{box.lo.x, box.lo.y, box.lo.z, 0}, {box.hi.x, box.hi.y, box.hi.z, 0}, 0, 1}};
     g.bvhPrimitives = {RT_PRIM_SPHERE << RT_PRIM_KIND_SHIFT};
-    g.bvh4Nodes = collapseToBvh4(g.bvhNodes).nodes;  // the tree the kernel walks
+    g.bvhLeaves = leafEntries(g);
+    g.bvh4Nodes = collapseToBvh4(g.bvhNodes).nodes;
+    g.bvh4Quantized = quantizeBvh4(g.bvh4Nodes);  // the tree the kernel walks
     g.specialization[RT_SPEC_USE_BVH] = 1;
     expectIdentical(renderPacked(g), flat, "one leaf");
 
     g.bvhNodes[0].boundsMin = {100, 100, 100, 0};
     g.bvhNodes[0].boundsMax = {101, 101, 101, 0};
     g.bvh4Nodes = collapseToBvh4(g.bvhNodes).nodes;
+    g.bvh4Quantized = quantizeBvh4(g.bvh4Nodes);
     Image culled = renderPacked(g);
     for (size_t i = 0; i < culled.rgba.size(); i += 4) ASSERT_EQ(culled.rgba[i], s.render.background.x);
 }
