@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <glm/common.hpp>
@@ -47,29 +48,57 @@ struct Fragment {
 };
 
 constexpr uint32_t kMaxBins = 64;
+// Nodes of at least this many primitives are binned by several threads.
+constexpr uint32_t kParallelBinPrims = 1u << 16;
+
+// Inline growth of a box (Aabb::grow lives in another translation unit, and
+// the build grows boxes several times per primitive and level).
+inline void grow(Aabb& a, const Aabb& b) {
+    a.lo = glm::min(a.lo, b.lo);
+    a.hi = glm::max(a.hi, b.hi);
+}
+inline void grow(Aabb& a, const vec3& p) {
+    a.lo = glm::min(a.lo, p);
+    a.hi = glm::max(a.hi, p);
+}
+
+// The box and the centroids' box of a range of primitives.
+struct Extent {
+    Aabb box, centroids;
+};
+
+Extent extentOf(const std::vector<BuildPrim>& prims, uint32_t first, uint32_t count) {
+    Extent e;
+    for (uint32_t i = first; i < first + count; ++i) {
+        grow(e.box, prims[i].box);
+        grow(e.centroids, prims[i].centroid);
+    }
+    return e;
+}
 
 // The split decision at one node and the partition it makes; a pure function
 // of prims[first, first + count) and the depth, so the tree is the same
-// whichever thread builds which subtree.
+// whichever thread builds which subtree. A node's extent comes from its
+// parent's bins (the same unions a loop over its primitives gives), so each
+// level reads every primitive once to bin it and once to partition it.
 struct Splitter {
     const BvhOptions& options;
     std::vector<BuildPrim>& prims;
+    unsigned binThreads = 1;  // threads that bin a large node's primitives (the top levels)
 
     struct Node {
-        Aabb box;
         uint32_t split;  // size of the left part; 0 = leaf
+        Extent left, right;
     };
 
-    Node split(uint32_t first, uint32_t count, uint32_t depth) {
-        Aabb box, centroids;
-        for (uint32_t i = first; i < first + count; ++i) {
-            box.grow(prims[i].box);
-            centroids.grow(prims[i].centroid);
+    Node split(uint32_t first, uint32_t count, uint32_t depth, const Extent& extent) {
+        if (count <= options.maxLeafSize) return {0, {}, {}};
+        uint32_t left = depth >= kSahDepthLimit ? medianSplit(first, count, extent.centroids) : 0;
+        if (depth < kSahDepthLimit) {
+            if (std::optional<Node> sah = findSplit(first, count, extent)) return *sah;
+            left = count / 2;  // all centroids coincide: split by order so leaves stay small
         }
-        uint32_t split = count <= options.maxLeafSize ? 0
-                         : depth >= kSahDepthLimit ? medianSplit(first, count, centroids)
-                                                   : findSplit(first, count, box, centroids);
-        return {box, split};
+        return {left, extentOf(prims, first, left), extentOf(prims, first + left, count - left)};
     }
 
     // Past kSahDepthLimit, object-median splits bound the remaining depth by
@@ -83,38 +112,78 @@ struct Splitter {
         return half;
     }
 
+    struct Bin {
+        Extent extent;
+        uint32_t count = 0;
+    };
+    using Bins = std::array<std::array<Bin, kMaxBins>, 3>;
+    Bins binned;  // scratch of findSplit; each thread has its own Splitter
+
     // Partitions prims[first, first + count) at the cheapest binned SAH plane
-    // and returns the size of the left part; 0 means a leaf is cheaper.
-    uint32_t findSplit(uint32_t first, uint32_t count, const Aabb& box, const Aabb& centroids) {
+    // (all three axes binned in one pass) and returns the left part's size
+    // with both parts' extents, or split 0 where a leaf is cheaper; nothing
+    // where no plane separates the centroids (they all coincide).
+    std::optional<Node> findSplit(uint32_t first, uint32_t count, const Extent& extent) {
         const uint32_t bins = options.bins;
+        const Aabb& centroids = extent.centroids;
+        for (auto& axisBins : binned) std::fill_n(axisBins.begin(), bins, Bin{});
+        float scale[3], lo[3];
+        bool splittable[3];
+        for (int axis = 0; axis < 3; ++axis) {
+            lo[axis] = centroids.lo[axis];
+            const float width = centroids.hi[axis] - lo[axis];
+            splittable[axis] = width > 0.0f;
+            scale[axis] = splittable[axis] ? float(bins) / width : 0.0f;
+        }
+        auto binRange = [&](Bins& into, uint32_t from, uint32_t to) {
+            for (uint32_t i = from; i < to; ++i) {
+                const BuildPrim& p = prims[i];
+                for (int axis = 0; axis < 3; ++axis) {
+                    Bin& bin = into[axis][std::min(bins - 1, uint32_t((p.centroid[axis] - lo[axis]) * scale[axis]))];
+                    grow(bin.extent.box, p.box);
+                    grow(bin.extent.centroids, p.centroid);
+                    ++bin.count;
+                }
+            }
+        };
+        const unsigned parts = count >= kParallelBinPrims ? std::max(1u, binThreads) : 1u;
+        if (parts == 1) {
+            binRange(binned, first, first + count);
+        } else {
+            // Each part bins its own slice; unions and sums are the same in any order.
+            std::vector<Bins> partial(parts - 1);  // constructed empty, all kMaxBins of them
+            std::vector<std::thread> helpers;
+            auto slice = [&](unsigned k) { return first + uint32_t(uint64_t(count) * k / parts); };
+            for (unsigned k = 1; k < parts; ++k)
+                helpers.emplace_back([&, k] { binRange(partial[k - 1], slice(k), slice(k + 1)); });
+            binRange(binned, slice(0), slice(1));
+            for (std::thread& helper : helpers) helper.join();
+            for (const Bins& part : partial)
+                for (int axis = 0; axis < 3; ++axis)
+                    for (uint32_t b = 0; b < bins; ++b) {
+                        grow(binned[axis][b].extent.box, part[axis][b].extent.box);
+                        grow(binned[axis][b].extent.centroids, part[axis][b].extent.centroids);
+                        binned[axis][b].count += part[axis][b].count;
+                    }
+        }
         float bestCost = INFINITY;
         int bestAxis = -1;
         uint32_t bestBin = 0;
-        std::array<Aabb, kMaxBins> binBox;
-        std::array<uint32_t, kMaxBins> binCount;
         std::array<float, kMaxBins> rightArea;
         for (int axis = 0; axis < 3; ++axis) {
-            float lo = centroids.lo[axis], extent = centroids.hi[axis] - lo;
-            if (!(extent > 0.0f)) continue;
-            std::fill_n(binBox.begin(), bins, Aabb{});
-            std::fill_n(binCount.begin(), bins, 0u);
-            float scale = float(bins) / extent;
-            for (uint32_t i = first; i < first + count; ++i) {
-                uint32_t b = std::min(bins - 1, uint32_t((prims[i].centroid[axis] - lo) * scale));
-                binBox[b].grow(prims[i].box);
-                ++binCount[b];
-            }
+            if (!splittable[axis]) continue;
+            const std::array<Bin, kMaxBins>& bin = binned[axis];
             // Sweep from the right for the areas, then from the left for the cost.
             Aabb acc;
             for (uint32_t b = bins - 1; b > 0; --b) {
-                acc.grow(binBox[b]);
+                grow(acc, bin[b].extent.box);
                 rightArea[b] = acc.surfaceArea();
             }
             Aabb leftBox;
             uint32_t leftCount = 0;
             for (uint32_t b = 0; b + 1 < bins; ++b) {
-                leftBox.grow(binBox[b]);
-                leftCount += binCount[b];
+                grow(leftBox, bin[b].extent.box);
+                leftCount += bin[b].count;
                 uint32_t rightCount = count - leftCount;
                 if (leftCount == 0 || rightCount == 0) continue;
                 float cost = leftBox.surfaceArea() * float(leftCount) + rightArea[b + 1] * float(rightCount);
@@ -125,22 +194,25 @@ struct Splitter {
                 }
             }
         }
+        if (bestAxis < 0) return std::nullopt;
         // SAH with traversal cost 1 and intersection cost 1 per primitive,
         // relative to this node's area.
         float leafCost = float(count);
-        float splitCost = 1.0f + bestCost / std::max(box.surfaceArea(), 1e-30f);
-        if (bestAxis < 0) {
-            // All centroids coincide: no plane separates them; split by order
-            // so leaves stay small.
-            return count > options.maxLeafSize ? count / 2 : 0;
+        float splitCost = 1.0f + bestCost / std::max(extent.box.surfaceArea(), 1e-30f);
+        if (splitCost >= leafCost && count <= 4 * options.maxLeafSize) return Node{0, {}, {}};
+        Node node{0, {}, {}};
+        const std::array<Bin, kMaxBins>& bin = binned[bestAxis];
+        for (uint32_t b = 0; b < bins; ++b) {
+            Extent& side = b <= bestBin ? node.left : node.right;
+            grow(side.box, bin[b].extent.box);
+            grow(side.centroids, bin[b].extent.centroids);
         }
-        if (splitCost >= leafCost && count <= 4 * options.maxLeafSize) return 0;
-        float lo = centroids.lo[bestAxis];
-        float scale = float(bins) / (centroids.hi[bestAxis] - lo);
+        const float axisLo = lo[bestAxis], axisScale = scale[bestAxis];
         auto middle = std::partition(prims.begin() + first, prims.begin() + first + count, [&](const BuildPrim& p) {
-            return std::min(bins - 1, uint32_t((p.centroid[bestAxis] - lo) * scale)) <= bestBin;
+            return std::min(bins - 1, uint32_t((p.centroid[bestAxis] - axisLo) * axisScale)) <= bestBin;
         });
-        return uint32_t(middle - (prims.begin() + first));
+        node.split = uint32_t(middle - (prims.begin() + first));
+        return node;
     }
 };
 
@@ -152,10 +224,11 @@ void setBounds(gpu::GpuBvhNode& node, const Aabb& box) {
 // Builds the subtree over prims[first, first + count) at node index `node`
 // (already allocated); children are appended depth-first, the first child
 // directly after its parent, which stores the index of the second.
-void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t first, uint32_t count, uint32_t depth) {
+void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t first, uint32_t count, uint32_t depth,
+                  const Extent& extent) {
     out.depth = std::max(out.depth, depth);
-    const Splitter::Node decided = splitter.split(first, count, depth);
-    setBounds(out.nodes[node], decided.box);
+    const Splitter::Node decided = splitter.split(first, count, depth, extent);
+    setBounds(out.nodes[node], extent.box);
     if (decided.split == 0) {
         out.nodes[node].childOrFirst = uint32_t(out.primitives.size());
         out.nodes[node].count = count;
@@ -164,10 +237,10 @@ void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t fir
     }
     uint32_t left = uint32_t(out.nodes.size());
     out.nodes.emplace_back();
-    buildSubtree(splitter, out, left, first, decided.split, depth + 1);
+    buildSubtree(splitter, out, left, first, decided.split, depth + 1, decided.left);
     uint32_t right = uint32_t(out.nodes.size());
     out.nodes.emplace_back();
-    buildSubtree(splitter, out, right, first + decided.split, count - decided.split, depth + 1);
+    buildSubtree(splitter, out, right, first + decided.split, count - decided.split, depth + 1, decided.right);
     out.nodes[node].childOrFirst = right;
     out.nodes[node].count = 0;
 }
@@ -181,6 +254,7 @@ struct TopNode {
 };
 struct Subtree {
     uint32_t first, count, depth;
+    Extent extent;
     Fragment fragment;
 };
 
@@ -190,23 +264,21 @@ constexpr uint32_t kParallelLevels = 5;
 constexpr uint32_t kMinParallelPrims = 4096;
 
 int splitTop(Splitter& splitter, std::vector<TopNode>& top, std::vector<Subtree>& subtrees, uint32_t first,
-             uint32_t count, uint32_t depth) {
+             uint32_t count, uint32_t depth, const Extent& extent) {
     const int index = int(top.size());
     top.emplace_back();
-    if (depth > kParallelLevels || count < kMinParallelPrims) {
+    auto asSubtree = [&] {
         top[index].subtree = int(subtrees.size());
-        subtrees.push_back({first, count, depth, {}});
+        subtrees.push_back({first, count, depth, extent, {}});
         return index;
-    }
-    const Splitter::Node decided = splitter.split(first, count, depth);
-    top[index].box = decided.box;
-    if (decided.split == 0) {
-        top[index].subtree = int(subtrees.size());
-        subtrees.push_back({first, count, depth, {}});
-        return index;
-    }
-    const int left = splitTop(splitter, top, subtrees, first, decided.split, depth + 1);
-    const int right = splitTop(splitter, top, subtrees, first + decided.split, count - decided.split, depth + 1);
+    };
+    if (depth > kParallelLevels || count < kMinParallelPrims) return asSubtree();
+    const Splitter::Node decided = splitter.split(first, count, depth, extent);
+    top[index].box = extent.box;
+    if (decided.split == 0) return asSubtree();
+    const int left = splitTop(splitter, top, subtrees, first, decided.split, depth + 1, decided.left);
+    const int right =
+        splitTop(splitter, top, subtrees, first + decided.split, count - decided.split, depth + 1, decided.right);
     top[index].left = left;
     top[index].right = right;
     return index;
@@ -258,10 +330,11 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     Bvh bvh;
     if (prims.empty()) return bvh;
     if (options.bins < 2 || options.bins > kMaxBins) throw BugError("BVH bins must be in [2, 64]");
-    Splitter splitter{options, prims};
+    const unsigned threads = options.threads != 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    Splitter splitter{options, prims, threads};
     std::vector<TopNode> top;
     std::vector<Subtree> subtrees;
-    splitTop(splitter, top, subtrees, 0, uint32_t(prims.size()), 1);
+    splitTop(splitter, top, subtrees, 0, uint32_t(prims.size()), 1, extentOf(prims, 0, uint32_t(prims.size())));
 
     // Subtrees own disjoint ranges of prims, so threads need no locks; the
     // largest go first so the last to finish is a small one.
@@ -279,7 +352,7 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
                 Subtree& subtree = subtrees[order[k]];
                 subtree.fragment.nodes.reserve(2 * subtree.count / options.maxLeafSize + 1);
                 subtree.fragment.nodes.emplace_back();
-                buildSubtree(local, subtree.fragment, 0, subtree.first, subtree.count, subtree.depth);
+                buildSubtree(local, subtree.fragment, 0, subtree.first, subtree.count, subtree.depth, subtree.extent);
             }
         } catch (...) {
             next = order.size();
@@ -287,7 +360,6 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
             if (!failure) failure = std::current_exception();
         }
     };
-    const unsigned threads = options.threads != 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::thread> helpers;
     for (unsigned t = 1; t < std::min<size_t>(threads, subtrees.size()); ++t) helpers.emplace_back(work);
     work();
