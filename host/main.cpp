@@ -18,6 +18,7 @@
 
 #include "aov_files.h"
 #include "atomic_write.h"
+#include "band_identity.h"
 #include "cli_options.h"
 #include "context.h"
 #include "cpu_threads.h"
@@ -26,6 +27,7 @@
 #include "gpu_scene.h"
 #include "image.h"
 #include "image_module.h"
+#include "kept_tiles.h"
 #include "methods.h"
 #include "output_clash.h"
 #include "preflight.h"
@@ -37,6 +39,7 @@
 #include "scene_info.h"
 #include "scene_loader.h"
 #include "source_date.h"
+#include "stitch.h"
 #include "temp_files.h"
 #include "version.h"
 
@@ -200,10 +203,11 @@ std::future<rt::ImageModule> loadImageModuleIfNeeded(const rt::RenderArgs& a, co
 // refused (exit 2) before anything renders.
 rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
                          const rt::PixelRect& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
-                         rt::AovImages& aovImages, rt::ProgressDisplay& progress) {
+                         rt::AovImages& aovImages, rt::ProgressDisplay& progress, rt::vk::FinishedPart& finished) {
     rt::vk::RenderOptions options;
     options.region = window;
     options.cancel = &gCancel;
+    options.finished = &finished;
     options.maxTilePixels = a.tilePixels;
     options.countProgress = progress.countsWithinTiles();
     options.onProgress = [&](double fraction) { progress.update(fraction); };
@@ -213,18 +217,70 @@ rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, co
 // The image and its AOV files, encoded in memory.
 std::vector<rt::FileBytes> encodeOutputs(const rt::RenderArgs& a, const rt::Image& image,
                                          const rt::AovImages& aovImages, const rt::AovSelection& aovs,
-                                         const std::string& description, const std::string& dateTime,
-                                         std::future<rt::ImageModule>& imageModule) {
-    rt::WriteOptions options;
-    options.jpegQuality = a.quality;
-    options.exrHalf = a.exrHalf;
-    options.software = rt::kVersionText;
-    options.description = description;
-    options.dateTime = dateTime;
+                                         const rt::ImageMetadata& metadata, std::future<rt::ImageModule>& imageModule) {
+    const rt::WriteOptions options = rt::writeOptions(a.quality, a.exrHalf, metadata);
     std::optional<rt::ImageModule> module;
     if (imageModule.valid()) module = imageModule.get();
     return rt::encodeImageFiles(rt::outputFiles(a.output, image, aovImages, aovs, options), options,
                                 module ? &*module : nullptr);
+}
+
+// What the kept tiles of this render must match, and the fingerprint that
+// goes into them and into its EXR files' band identity.
+rt::KeptIdentity keptIdentity(const rt::Scene& scene, const rt::PixelRect& window, const rt::AovSelection& aovs) {
+    return rt::KeptIdentity{rt::renderFingerprint(scene), uint32_t(scene.render.width),
+                            uint32_t(scene.render.height), window, aovs};
+}
+
+// --continue: the rows an interrupted run of this output kept, if they are of this render.
+std::optional<rt::KeptTiles> keptTilesToContinue(const rt::RenderArgs& a, const rt::KeptIdentity& identity) {
+    const std::filesystem::path path = rt::keptTilesPath(a.output);
+    std::optional<rt::KeptTiles> kept = rt::readKeptTiles(path);
+    if (kept) rt::checkKeptTilesBelong(*kept, identity, path);
+    else if (!a.quiet)
+        std::cerr << "note: no kept tiles in " << path.string() << "; rendering every row\n";
+    return kept;
+}
+
+// An interrupted render keeps its finished rows, with those of the run it
+// continued, beside the output for --continue (written all or none like any
+// output); the stop then goes on to exit 128 + the signal.
+[[noreturn]] void keepFinishedRows(const rt::RenderArgs& a, const rt::KeptIdentity& identity,
+                                   const std::optional<rt::KeptTiles>& kept, const rt::vk::FinishedPart& finished) {
+    const std::string path = rt::keptTilesPath(a.output).string();
+    const uint32_t rowsBefore = kept ? kept->rows : 0;
+    const std::string total = " of " + std::to_string(identity.window.height()) + " rows kept in " + path;
+    if (finished.rows == 0) {
+        if (rowsBefore == 0) throw rt::vk::RenderCancelled();
+        throw rt::Error(rt::ErrorKind::Cancelled, "interrupted; no image written; " + std::to_string(rowsBefore) + total);
+    }
+    rt::KeptTiles now;
+    now.identity = identity;
+    now.rows = rowsBefore + finished.rows;
+    auto joined = [&](const rt::Image& before, const rt::Image& image) {
+        rt::Image top = rt::topRows(image, finished.rows);
+        return kept ? rt::stacked(before, top) : top;
+    };
+    now.color = joined(kept ? kept->color : rt::Image{}, finished.image);
+    if (identity.aovs.any()) {
+        now.aovImages.normalDepth = joined(kept ? kept->aovImages.normalDepth : rt::Image{}, finished.aovs.normalDepth);
+        now.aovImages.albedo = joined(kept ? kept->aovImages.albedo : rt::Image{}, finished.aovs.albedo);
+    }
+    try {
+        rt::writeFilesAtomically({{path, rt::keptTilesBytes(now)}});
+    } catch (const rt::FileError& e) {
+        throw rt::Error(rt::ErrorKind::Cancelled,
+                        std::string("interrupted; no image written, and the finished rows could not be kept: ") + e.what());
+    }
+    throw rt::Error(rt::ErrorKind::Cancelled, "interrupted; no image written; " + std::to_string(now.rows) + total);
+}
+
+// After a successful render its kept tiles, if any, are spent.
+void removeKeptTiles(const rt::RenderArgs& a) {
+    const std::filesystem::path path = rt::keptTilesPath(a.output);
+    std::error_code ec;
+    if (!std::filesystem::remove(path, ec) && ec)
+        std::cerr << "warning: " << path.string() << ": cannot remove the spent kept tiles: " << ec.message() << "\n";
 }
 
 // The summary line and --stats, once the files are written.
@@ -261,6 +317,12 @@ void runRender(const rt::RenderArgs& a) {
     if (capped) device.get();
     const rt::Scene scene = loadScene(a, aovs);
     const rt::PixelRect window = renderWindow(a, scene);
+    const rt::KeptIdentity identity = keptIdentity(scene, window, aovs);
+    const std::optional<rt::KeptTiles> kept =
+        a.continueRender ? keptTilesToContinue(a, identity) : std::optional<rt::KeptTiles>();
+    // The rows this run renders: the window, below those kept.
+    rt::PixelRect remaining = window;
+    if (kept) remaining.y0 += kept->rows;
     report.times.load = secondsSince(start);
     device.waitForDeviceChoice();
 
@@ -293,7 +355,20 @@ void runRender(const rt::RenderArgs& a) {
     rt::AovImages aovImages;
     const rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
     rt::ProgressDisplay progress(rt::ProgressDisplay::modeFor(a.quiet));
-    const rt::Image image = renderOnDevice(a, ctx, gpuScene, window, sampling, report.stats, aovImages, progress);
+    rt::vk::FinishedPart finished;
+    rt::Image image;
+    try {
+        image = renderOnDevice(a, ctx, gpuScene, remaining, sampling, report.stats, aovImages, progress, finished);
+    } catch (const rt::vk::RenderCancelled&) {
+        keepFinishedRows(a, identity, kept, finished);
+    }
+    if (kept) {
+        image = rt::stacked(kept->color, image);
+        if (aovs.any()) {
+            aovImages.normalDepth = rt::stacked(kept->aovImages.normalDepth, aovImages.normalDepth);
+            aovImages.albedo = rt::stacked(kept->aovImages.albedo, aovImages.albedo);
+        }
+    }
     // The device's work is over: a validation message from any of it fails
     // the run before a file is touched.
     const rt::vk::DeviceInfo deviceInfo = ctx.info;
@@ -305,16 +380,19 @@ void runRender(const rt::RenderArgs& a) {
     phase = Clock::now();
     progress.setPhase(rt::RenderPhase::Encoding);
     // With $SOURCE_DATE_EPOCH nothing that varies from run to run goes into the metadata.
-    const std::string description =
-        rt::imageDescription(report, sourceDate ? std::nullopt : std::optional<double>(secondsSince(start)));
-    std::vector<rt::FileBytes> files = encodeOutputs(
-        a, image, aovImages, aovs, description, rt::exifDateTime(sourceDate.value_or(std::time(nullptr))), imageModule);
+    const std::optional<double> seconds = sourceDate ? std::nullopt : std::optional<double>(secondsSince(start));
+    const rt::BandIdentity band{identity.fingerprint, identity.fullWidth, identity.fullHeight, window,
+                                report.sceneFile, deviceInfo.name, seconds};
+    const rt::ImageMetadata metadata{rt::imageDescription(report, seconds),
+                                     rt::exifDateTime(sourceDate.value_or(std::time(nullptr))), rt::bandAttributes(band)};
+    std::vector<rt::FileBytes> files = encodeOutputs(a, image, aovImages, aovs, metadata, imageModule);
     // The statistics are written with the images, so their write time is the encoding's.
     report.times.write = secondsSince(phase);
     report.times.total = secondsSince(start);
     if (!a.statsJson.empty()) files.push_back({a.statsJson, rt::statsJsonBytes(report)});
     progress.setPhase(rt::RenderPhase::Writing);
     rt::writeFilesAtomically(files);
+    removeKeptTiles(a);
     progress.finish();
     reportRender(a, report);
 }
@@ -359,7 +437,6 @@ void runDevices() {
 
 // The line after "error: ".
 std::string messageOf(const rt::Error& e) {
-    if (e.kind() == rt::ErrorKind::Cancelled) return "interrupted; no image written";
     if (e.kind() == rt::ErrorKind::Bug) return std::string("internal error: ") + e.what();
     return e.what();
 }
@@ -368,6 +445,7 @@ std::string messageOf(const rt::Error& e) {
 void runCommand(const rt::CommandLine& line) {
     switch (line.command) {
         case rt::Command::Render: return runRender(line.render);
+        case rt::Command::Stitch: return rt::runStitch(line.stitch);
         case rt::Command::Validate: return runSceneCommand(line.sceneFile, false);
         case rt::Command::Info: return runSceneCommand(line.sceneFile, true);
         case rt::Command::Devices: return runDevices();

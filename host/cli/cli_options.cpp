@@ -29,6 +29,7 @@ struct Subcommand {
 // Every subcommand, in the order help lists them.
 constexpr Subcommand kSubcommands[] = {
     {Command::Render, "render", "Render a scene file to an image"},
+    {Command::Stitch, "stitch", "Assemble the .exr bands of --tile or --region renders into the whole image"},
     {Command::Validate, "validate", "Check a scene file without rendering (exit 0 and \"ok\", or 2)"},
     {Command::Info, "info", "Print a scene's primitive, light and material counts and bounds"},
     {Command::Devices, "devices", "List Vulkan devices and whether the renderer can use them"},
@@ -78,6 +79,24 @@ CLI::Validator finiteNumber(float min, bool strictly) {
         bound, "finite");
 }
 
+// How the image is encoded, shared by render and stitch.
+void addEncodingOptions(CLI::App* command, int& quality, bool& exrHalf) {
+    quality = WriteOptions{}.jpegQuality;
+    command->add_option("--quality", quality, "JPEG quality (default " + std::to_string(quality) + ")")
+        ->transform(kDecimalInteger)
+        ->check(CLI::Range(1, 100));
+    command->add_flag("--exr-half", exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
+}
+
+void addStitchOptions(CLI::App* stitch, StitchArgs& s) {
+    stitch->add_option("bands", s.bands, "The bands: .exr files of --tile or --region renders of one scene")
+        ->required();
+    stitch->add_option("-o,--output", s.output, "Output image, any format render writes (AOVs as render writes them)")
+        ->required();
+    addEncodingOptions(stitch, s.quality, s.exrHalf);
+    stitch->add_flag("-q,--quiet", s.quiet, "Print nothing but errors");
+}
+
 void addRenderOptions(CLI::App* render, RenderArgs& r) {
     render->add_option("scene", r.scene, "Scene file (JSON, version 1); - reads standard input")->required();
     render->add_option("-o,--output", r.output, "Output image: .png .jpg .tif .ppm (8-bit sRGB), .exr .hdr (linear float)")
@@ -108,10 +127,7 @@ void addRenderOptions(CLI::App* render, RenderArgs& r) {
     render->add_option("--epsilon", r.epsilon, "Offset distance of the fixed/normal/scaled offsets")
         ->check(finiteNumber(0.0f, true));
     render->add_option("--precision", r.precision, "Intersection precision")->check(CLI::IsMember(precisionNames()));
-    r.quality = WriteOptions{}.jpegQuality;
-    render->add_option("--quality", r.quality, "JPEG quality (default " + std::to_string(r.quality) + ")")
-        ->transform(kDecimalInteger)
-        ->check(CLI::Range(1, 100));
+    addEncodingOptions(render, r.quality, r.exrHalf);
     render->add_option("--threads", r.threads,
                        "CPU threads of a software device such as lavapipe (default: every core this process may "
                        "use); ignored, with a note, on a GPU")
@@ -121,7 +137,6 @@ void addRenderOptions(CLI::App* render, RenderArgs& r) {
                            "); smaller tiles react to Ctrl-C sooner")
         ->transform(kDecimalInteger)
         ->check(CLI::Range(1u, kMaxPixels));
-    render->add_flag("--exr-half", r.exrHalf, "Write EXR colour channels as half floats (AOVs stay float32)");
     render->add_option("--accel", r.accel, "Acceleration: auto (BVH from " +
                                            std::to_string(kBvhCrossoverPrimitives) +
                                            " primitives), none (test every primitive), bvh")
@@ -137,6 +152,8 @@ void addRenderOptions(CLI::App* render, RenderArgs& r) {
     CLI::Option* region = render->add_option("--region", r.region, "Render only pixels x0,y0,x1,y1 (x1, y1 exclusive)");
     render->add_option("--tile", r.tile, "Render band i of n horizontal bands, i/n with i from 0 (top)")
         ->excludes(region);
+    render->add_flag("--continue", r.continueRender,
+                     "Render only the rows an interrupted render of the same output did not keep (in .NAME.partial)");
 }
 
 }  // namespace
@@ -154,9 +171,10 @@ CommandLine parseCommandLine(int argc, char** argv) {
         CLI::App* sub = app.add_subcommand(s.name, s.description);
         parsers.emplace_back(s.command, sub);
         if (s.command == Command::Render) addRenderOptions(sub, line.render);
+        if (s.command == Command::Stitch) addStitchOptions(sub, line.stitch);
         if (s.command == Command::Validate || s.command == Command::Info)
             sub->add_option("scene", line.sceneFile, "Scene file; - reads standard input")->required();
-        if (s.command != Command::Devices)
+        if (s.command != Command::Devices && s.command != Command::Stitch)
             sub->add_option("--allow-read", line.allowRead,
                             "Let the scene read files under DIR too (repeatable; also $RAYTRACE_ALLOW_READ, a "
                             "colon-separated list); by default it reads only under its own folder")

@@ -31,13 +31,24 @@ struct RenderArgs {
     bool noSpecialize = false;
     std::vector<std::string> aovs;
     std::string region, tile;
+    bool continueRender = false;  // --continue: render only what an interrupted run did not keep
 };
 
-enum class Command { Render, Validate, Info, Devices };
+// The stitch command's: bands of one render in, the whole image out.
+struct StitchArgs {
+    std::vector<std::string> bands;
+    std::string output;
+    int quality;  // as RenderArgs'
+    bool exrHalf = false;
+    bool quiet = false;
+};
+
+enum class Command { Render, Stitch, Validate, Info, Devices };
 
 struct CommandLine {
     Command command = Command::Devices;
     RenderArgs render;      // Command::Render
+    StitchArgs stitch;      // Command::Stitch
     std::string sceneFile;  // Command::Validate and Command::Info
     std::vector<std::filesystem::path> allowRead;  // --allow-read, for every command that reads a scene
     // --help or --version: the text is printed, exit with this code.

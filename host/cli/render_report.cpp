@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "version.h"
+
 
 namespace rt {
 namespace {
@@ -36,6 +38,17 @@ std::string imageText(const RenderReport& r) {
 std::string imageDescription(const RenderReport& r, std::optional<double> renderSeconds) {
     const std::string time = renderSeconds ? ", " + format("%.3f", *renderSeconds) + " s" : "";
     return "raytrace render of " + r.sceneFile + ", " + imageText(r) + time + " on " + r.device->name;
+}
+
+WriteOptions writeOptions(int jpegQuality, bool exrHalf, const ImageMetadata& metadata) {
+    WriteOptions options;
+    options.jpegQuality = jpegQuality;
+    options.exrHalf = exrHalf;
+    options.software = kVersionText;
+    options.description = metadata.description;
+    options.dateTime = metadata.dateTime;
+    options.exrAttributes = metadata.exrAttributes;
+    return options;
 }
 
 std::string summaryLine(const RenderReport& r) {

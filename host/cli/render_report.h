@@ -10,6 +10,7 @@
 
 #include "context.h"
 #include "gpu_scene.h"
+#include "image.h"
 #include "renderer.h"
 
 namespace rt {
@@ -36,6 +37,15 @@ std::string statsText(const RenderReport& report);
 // The image's description metadata: scene, window, device and render time
 // (left out when nullopt, so that the metadata is reproducible).
 std::string imageDescription(const RenderReport& report, std::optional<double> renderSeconds);
+// What an image file says of itself besides its pixels.
+struct ImageMetadata {
+    std::string description;  // imageDescription
+    std::string dateTime;     // exifDateTime
+    std::vector<std::pair<std::string, std::string>> exrAttributes;  // bandAttributes (band_identity.h)
+};
+// The writers' options for it: this program as Software, and how to encode.
+WriteOptions writeOptions(int jpegQuality, bool exrHalf, const ImageMetadata& metadata);
+
 // The --stats-json file's bytes, written in one set with the images.
 std::vector<uint8_t> statsJsonBytes(const RenderReport& report);
 

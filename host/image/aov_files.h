@@ -39,4 +39,12 @@ std::vector<std::filesystem::path> aovSidecarPaths(const std::filesystem::path& 
 std::vector<ImageFile> outputFiles(const std::filesystem::path& output, const Image& color, const AovImages& aovs,
                                    const AovSelection& selection, const WriteOptions& options);
 
+// The channels of a colour EXR with these AOVs, in the order outputFiles writes them.
+std::vector<std::string> layeredChannels(const AovSelection& selection);
+
+// A colour EXR's pixels read back (outputFiles' layout, decoded into
+// `file`): its colour (alpha 1) and AOV images, and which AOVs it holds.
+// InputError "PATH: ..." when its channels are not such a file's.
+AovSelection readLayeredFile(const ImageFile& file, Image& color, AovImages& aovs);
+
 }  // namespace rt

@@ -1,5 +1,6 @@
 // The image writer module (raytrace-image.so): the only code that links
-// OpenImageIO, for every format but PNG (encode_png.cpp). It encodes into
+// OpenImageIO, for every format but PNG (encode_png.cpp), and the reader of
+// the bands `raytrace stitch` assembles. It encodes into
 // memory through an IOProxy and never opens a file, because OpenImageIO's
 // JPEG writer (like its PNG writer) does not report a short write (a full
 // disk); the caller writes the bytes with checked calls. It links nothing of
@@ -47,6 +48,8 @@ OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions
     // required ImageLength"); without the EXIF block (whose only entry would
     // be ColorSpace = 1, sRGB) the file is whole.
     if (ext == ".tif" || ext == ".tiff") spec.attribute("tiff:write_exif", 0);
+    if (ext == ".exr")
+        for (const auto& [name, value] : options.exrAttributes) spec.attribute(name, value);
     spec.attribute("oiio:ColorSpace", eightBit ? "sRGB" : "linear");
     return spec;
 }
@@ -75,7 +78,38 @@ bool encodeImage(const ImageFile& file, const std::vector<uint8_t>& srgb8, const
     return true;
 }
 
-const ImageModuleApi kApi{kImageModuleVersion, encodeImage};
+Storage storageOf(OIIO::TypeDesc type) {
+    if (type == OIIO::TypeDesc::UINT8) return Storage::Srgb8;
+    return type == OIIO::TypeDesc::HALF ? Storage::Half : Storage::Float;
+}
+
+bool decodeImage(const std::filesystem::path& path, const std::string& prefix, ImageFile& file,
+                 std::vector<std::pair<std::string, std::string>>& attributes, std::string& error) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) {
+        error = "cannot read: " + OIIO::geterror();
+        return false;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    file.path = path;
+    file.width = uint32_t(spec.width);
+    file.height = uint32_t(spec.height);
+    file.channels = spec.channelnames;
+    file.storage.clear();
+    for (int c = 0; c < spec.nchannels; ++c) file.storage.push_back(storageOf(spec.channelformat(c)));
+    file.values.resize(size_t(file.width) * file.height * file.channels.size());
+    attributes.clear();
+    for (const OIIO::ParamValue& p : spec.extra_attribs)
+        if (p.type() == OIIO::TypeDesc::STRING && p.name().string().starts_with(prefix))
+            attributes.emplace_back(p.name().string(), p.get_string());
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, file.values.data())) {
+        error = "cannot read: " + in->geterror();
+        return false;
+    }
+    return in->close();
+}
+
+const ImageModuleApi kApi{kImageModuleVersion, encodeImage, decodeImage};
 
 }  // namespace
 }  // namespace rt

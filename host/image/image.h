@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "error.h"
@@ -38,6 +39,8 @@ struct WriteOptions {
     std::string software;  // written as metadata where the format has a place for it
     std::string description;
     std::string dateTime;  // EXIF DateTime "YYYY:MM:DD HH:MM:SS" (exifDateTime in source_date.h)
+    // Named string attributes an EXR keeps (a band's identity, band_file.h); other formats have no place.
+    std::vector<std::pair<std::string, std::string>> exrAttributes;
 };
 
 // How a channel is stored: 8-bit sRGB-encoded, or linear half / float32.

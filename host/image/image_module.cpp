@@ -14,9 +14,10 @@ bool needsImageModule(const std::vector<std::filesystem::path>& outputs) {
 ImageModule loadImageModule() {
     const OpenedModule opened = openModule(kImageModuleFile, "image writer module", kImageModuleEntry, kImageModuleVersion);
     const auto* api = static_cast<const ImageModuleApi*>(opened.api);
-    if (!api || !api->encode)
-        throw ImageError(api ? opened.path.string() + ": the image writer module has no encoder" : opened.error);
-    return ImageModule{opened.path, api->encode};
+    if (!api || !api->encode || !api->decode)
+        throw ImageError(api ? opened.path.string() + ": the image writer module has no encoder or decoder"
+                             : opened.error);
+    return ImageModule{opened.path, api->encode, api->decode};
 }
 
 std::future<ImageModule> loadImageModuleAsync() { return std::async(std::launch::async, loadImageModule); }

@@ -1,4 +1,4 @@
-// The OpenImageIO encoder lives in its own shared module, raytrace-image.so,
+// The OpenImageIO encoder (and the decoder `raytrace stitch` reads bands with) lives in its own shared module, raytrace-image.so,
 // loaded with dlopen only when a render writes a file other than a PNG (those
 // go through libpng, encode_png.h): OpenImageIO pulls in ~260 shared
 // libraries, which would otherwise cost every process (even --version) about
@@ -23,14 +23,21 @@ namespace rt {
 using EncodeImageFunction = bool (*)(const ImageFile& file, const std::vector<uint8_t>& srgb8,
                                      const WriteOptions& options, std::vector<uint8_t>& bytes, std::string& error);
 
+// Reads an image file into `file` (every channel as float, its storage as
+// written) and its string attributes whose names start with `prefix`. Returns
+// false and sets `error` when the file cannot be read.
+using DecodeImageFunction = bool (*)(const std::filesystem::path& path, const std::string& prefix, ImageFile& file,
+                                     std::vector<std::pair<std::string, std::string>>& attributes, std::string& error);
+
 // What the module exports, by the C name kImageModuleEntry. The version
 // changes whenever ImageFile, WriteOptions or the function's signature does,
 // so a stale module is refused instead of misread.
 struct ImageModuleApi {
     uint32_t version;
     EncodeImageFunction encode;
+    DecodeImageFunction decode;
 };
-constexpr uint32_t kImageModuleVersion = 2;
+constexpr uint32_t kImageModuleVersion = 3;
 constexpr const char* kImageModuleEntry = "raytrace_image_module";
 constexpr const char* kImageModuleFile = "raytrace-image.so";
 
@@ -40,6 +47,7 @@ bool needsImageModule(const std::vector<std::filesystem::path>& outputs);
 struct ImageModule {
     std::filesystem::path path;
     EncodeImageFunction encode = nullptr;
+    DecodeImageFunction decode = nullptr;
 };
 
 // Loads the first of moduleCandidates (module_file.h) that exists. Throws ImageError naming the file:

@@ -60,16 +60,10 @@ struct Staged {
 
 }  // namespace
 
-std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag) {
+std::filesystem::path hiddenSibling(const std::filesystem::path& path, const std::string& suffix) {
     std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    const std::string ext = lowerExtension(path);
-    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
-    std::string suffix = ".";
-    suffix += tag;
-    suffix += std::to_string(::getpid());
-    suffix += ext;
     std::string stem = path.stem().string();
-    // A legal name of up to NAME_MAX bytes must still have a temporary that fits:
+    // A legal name of up to NAME_MAX bytes must still have a sibling that fits:
     // a long stem keeps its start and a hash of the whole (two long names of one
     // render, image and AOV sidecar, differ in it).
     if (1 + stem.size() + suffix.size() > NAME_MAX) {
@@ -82,6 +76,15 @@ std::filesystem::path stagingPath(const std::filesystem::path& path, const char*
     name += stem;
     name += suffix;
     return dir / name;
+}
+
+std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag) {
+    // Appends rather than operator+ chains, which trip GCC 12's false -Wrestrict (GCC bug 105329).
+    std::string suffix = ".";
+    suffix += tag;
+    suffix += std::to_string(::getpid());
+    suffix += lowerExtension(path);
+    return hiddenSibling(path, suffix);
 }
 
 void checkWritablePath(const std::filesystem::path& path) {

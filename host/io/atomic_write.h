@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "error.h"
@@ -29,6 +30,11 @@ struct FileBytes {
 // extension still finds it when cleaning up by hand). Never longer than
 // NAME_MAX: a stem too long for that is cut and ends in "~" and a hash.
 std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag);
+
+// ".STEM<suffix>" beside `path`, cut and hashed as stagingPath's is when too
+// long: where stagingPath and the kept tiles of an interrupted render
+// (kept_tiles.h) live.
+std::filesystem::path hiddenSibling(const std::filesystem::path& path, const std::string& suffix);
 
 // Refuses (InputError "PATH: reason"), before any work, a path that cannot be
 // written: a directory, a missing or unwritable directory, an unwritable

@@ -33,6 +33,18 @@ Image crop(const Image& image, PixelRect outer, PixelRect inner) {
     return out;
 }
 
+// Runs `pass`; if a stop request cancels it, `keep` records what the render
+// keeps before the cancellation goes on up.
+template <class Keep, class Pass>
+void cancelled(Keep keep, Pass pass) {
+    try {
+        pass();
+    } catch (const RenderCancelled&) {
+        keep();
+        throw;
+    }
+}
+
 }  // namespace
 
 Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptions& options, const Sampling& sampling,
@@ -63,13 +75,25 @@ Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptio
 
     const UploadedScene uploaded(ctx, scene);
     stats.uploadSeconds = uploaded.uploadSeconds();
+    // A stop request keeps only rows that every pass has finished: none in a
+    // first pass whose rows a second pass has yet to complete.
+    FinishedPart* const finished = options.finished;
+    centre.finished = nullptr;
+    auto keepNothing = [&] {
+        if (finished) finished->rows = 0;
+    };
     if (!adaptive) {
         RenderStats centreStats;
         if (centreAovs) {
             if (options.onProgress) centre.onProgress = [&](double f) { options.onProgress(f / (1.0 + sampling.samples * sampling.samples)); };
-            renderPass(ctx, uploaded, centrePlan, centre, centreStats, aovs);
+            cancelled(keepNothing, [&] { renderPass(ctx, uploaded, centrePlan, centre, centreStats, aovs); });
         }
-        Image image = renderPass(ctx, uploaded, sampledPlan, sampled, stats, centreAovs ? nullptr : aovs);
+        Image image;
+        cancelled(
+            [&] {
+                if (finished && centreAovs) finished->aovs = *aovs;
+            },
+            [&] { image = renderPass(ctx, uploaded, sampledPlan, sampled, stats, centreAovs ? nullptr : aovs); });
         if (centreAovs) addPass(stats, centreStats);
         stats.supersampledPixels = sampling.samples > 1 ? regionPixels : 0;
         return image;
@@ -78,7 +102,9 @@ Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptio
     // First pass: centre rays over the region and its neighbours.
     if (options.onProgress) centre.onProgress = [&](double f) { options.onProgress(0.5 * f); };
     AovImages coveredAovs;
-    Image firstPass = renderPass(ctx, uploaded, centrePlan, centre, stats, aovs ? &coveredAovs : nullptr);
+    Image firstPass;
+    cancelled(keepNothing,
+              [&] { firstPass = renderPass(ctx, uploaded, centrePlan, centre, stats, aovs ? &coveredAovs : nullptr); });
     Image image = crop(firstPass, covered, region);
     if (aovs && !coveredAovs.normalDepth.rgba.empty()) {
         aovs->normalDepth = crop(coveredAovs.normalDepth, covered, region);
@@ -94,7 +120,18 @@ Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptio
         sampled.listTarget = &image;
         if (options.onProgress) sampled.onProgress = [&](double f) { options.onProgress(0.5 + 0.5 * f); };
         RenderStats passStats;
-        renderPass(ctx, uploaded, planRender(ctx, scene, sampled), sampled, passStats);
+        FinishedPart listed;
+        sampled.finished = finished ? &listed : nullptr;
+        // The list runs row by row: the rows above its first unfinished pixel are complete.
+        auto keepRowsAbove = [&] {
+            if (!finished) return;
+            finished->rows = listed.listedPixels < chosen.size()
+                                 ? chosen[listed.listedPixels] / scene.width - region.y0
+                                 : region.height();
+            finished->image = std::move(image);
+            if (aovs) finished->aovs = *aovs;
+        };
+        cancelled(keepRowsAbove, [&] { renderPass(ctx, uploaded, planRender(ctx, scene, sampled), sampled, passStats); });
         addPass(stats, passStats);
     }
     if (options.onProgress) options.onProgress(1.0);

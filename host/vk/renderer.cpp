@@ -361,6 +361,19 @@ void collectTile(const Context& ctx, const Resources& res, uint32_t slotIndex, R
     }
 }
 
+// The collected tiles' rows (a listed pass's pixels), all from the top of the
+// region (the list's start), and the images they went into.
+void keepFinished(std::span<const gpu::TileParams> collected, Readback& out, FinishedPart& finished) {
+    finished.rows = finished.listedPixels = 0;
+    if (out.pass.listed()) {
+        for (const gpu::TileParams& tile : collected) finished.listedPixels += tile.size.x;
+        return;
+    }
+    for (const gpu::TileParams& tile : collected) finished.rows += tile.size.y;
+    finished.image = std::move(out.image);
+    if (out.aovs) finished.aovs = *out.aovs;
+}
+
 // Every tile dispatched in order with kTilesInFlight in flight: a slot's
 // previous tile is collected just before the slot is reused, so one tile
 // renders while the other is read back. Progress is the fraction of the
@@ -383,14 +396,24 @@ void renderTiles(const Context& ctx, Resources& res, const std::vector<gpu::Tile
         tally.collected(slotIndex);
         if (options.onProgress) options.onProgress(tally.fraction());
     };
+    // The tiles in flight when tile `next` would be dispatched, collected in order.
+    auto collectInFlight = [&](size_t next) {
+        for (size_t t = next; t < next + kTilesInFlight; ++t) collect(uint32_t(t % kTilesInFlight));
+    };
     for (size_t t = 0; t < tiles.size(); ++t) {
-        if (options.cancel && options.cancel->load()) throw RenderCancelled();
+        if (options.cancel && options.cancel->load()) {
+            if (options.finished) {
+                collectInFlight(t);
+                keepFinished(std::span(tiles).first(t), out, *options.finished);
+            }
+            throw RenderCancelled();
+        }
         const uint32_t slotIndex = uint32_t(t % kTilesInFlight);
         collect(slotIndex);
         dispatchTile(ctx, res, slotIndex, tiles[t], out.pass, tally);
         ++stats.tiles;
     }
-    for (size_t t = tiles.size(); t < tiles.size() + kTilesInFlight; ++t) collect(uint32_t(t % kTilesInFlight));
+    collectInFlight(tiles.size());
 }
 
 }  // namespace

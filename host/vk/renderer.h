@@ -21,6 +21,16 @@
 
 namespace rt::vk {
 
+// What a render finished before a stop request: an image of the region (and
+// its AOVs, when the render writes them) whose top `rows` rows are complete;
+// a listed pass counts the first `listedPixels` of its list instead.
+struct FinishedPart {
+    Image image;
+    AovImages aovs;
+    uint32_t rows = 0;
+    uint32_t listedPixels = 0;
+};
+
 struct RenderOptions {
     PixelRect region;              // default = the whole image (windowOrWholeImage)
     uint32_t maxTilePixels = 0;    // 0 = kDefaultTilePixels; the device's limits may lower it
@@ -32,6 +42,9 @@ struct RenderOptions {
     std::function<void(double)> onProgress;
     bool countProgress = false;
     const std::atomic<bool>* cancel = nullptr;  // checked between tiles
+    // When set, a cancelled render first collects its tiles in flight and
+    // leaves what it finished here (the rows a render keeps for --continue).
+    FinishedPart* finished = nullptr;
     uint32_t samples = 1;          // N: each pixel the mean of N x N camera rays
     // A listed pass: renders only these pixels (y * width + x of the full
     // image, inside region) into *listTarget, an image of the region.
@@ -58,7 +71,7 @@ struct RenderStats {
 // options.cancel was set: the render stopped between tiles.
 class RenderCancelled : public Error {
 public:
-    RenderCancelled() : Error(ErrorKind::Cancelled, "render cancelled") {}
+    RenderCancelled() : Error(ErrorKind::Cancelled, "interrupted; no image written") {}
 };
 
 // The SPIR-V variant for a precision on this device; FailureError if unavailable.
