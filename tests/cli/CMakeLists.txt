@@ -25,6 +25,7 @@ add_executable(test_cli
   cli_formats_test.cpp
   cli_aov_test.cpp
   cli_region_test.cpp
+  cli_stitch_test.cpp
   cli_commands_test.cpp
   png_encode_test.cpp)
 target_link_libraries(test_cli PRIVATE PkgConfig::OIIO rt_image nlohmann_json::nlohmann_json glm::glm

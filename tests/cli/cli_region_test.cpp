@@ -1,7 +1,9 @@
 // --region and --tile: a window's pixels must be bit-identical to the same
 // crop of a full render, and n tiles rendered by GNU parallel and stitched by
-// oiiotool must equal the full render exactly. Compared as float32 EXR.
+// raytrace stitch must equal the full render exactly (pixels and bytes).
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -57,30 +59,35 @@ TEST(CliRegion, RegionEqualsTheCropOfAFullRender) {
 TEST(CliRegion, TilesRenderedByGnuParallelStitchToTheFullRender) {
     TempDir dir;
     const int n = 3;
-    ASSERT_EQ(runRaytrace(renderArgs("full.exr"), dir.path).exitCode, 0);
+    // Fixed metadata, so that the stitched file can be the full render's bytes.
+    const std::string fixedDate = "SOURCE_DATE_EPOCH=1700000000";
+    ASSERT_EQ(runRaytrace(renderArgs("full.exr"), dir.path, fixedDate).exitCode, 0);
     std::vector<std::string> words = {RT_GNU_PARALLEL, "--halt", "now,fail=1", raytraceBinary().string()};
     for (const std::string& a : renderArgs("tile_{}.exr")) words.push_back(a);
     words.insert(words.end(), {"--tile", "{}/3", ":::", "0", "1", "2"});
-    CliResult par = runShell(shellWords(words), dir.path);
+    CliResult par = runShell(fixedDate + " " + shellWords(words), dir.path);
     ASSERT_EQ(par.exitCode, 0) << par.err;
-    // Band i holds rows [floor(i*H/n), floor((i+1)*H/n)). oiiotool's --paste
-    // puts the second image from the top onto the top one, hence --swap.
-    std::string stitch = std::string(RT_OIIOTOOL) + " --create " + std::to_string(kW) + "x" + std::to_string(kH) + " 3";
+    // Band i holds rows [floor(i*H/n), floor((i+1)*H/n)).
+    std::vector<std::string> stitch = {"stitch", "-o", "stitched.exr"};
     for (int i = 0; i < n; ++i) {
         int y0 = i * kH / n, y1 = (i + 1) * kH / n;
         ReadImage tile = readImage(dir.path / ("tile_" + std::to_string(i) + ".exr"));
         EXPECT_EQ(tile.width, kW);
         EXPECT_EQ(tile.height, y1 - y0) << "tile " << i;
-        stitch += " tile_" + std::to_string(i) + ".exr --swap --paste +0+" + std::to_string(y0);
+        stitch.push_back("tile_" + std::to_string(i) + ".exr");
     }
-    stitch += " -d float -o stitched.exr";
-    CliResult st = runShell(stitch, dir.path);
+    CliResult st = runRaytrace(stitch, dir.path, fixedDate);
     ASSERT_EQ(st.exitCode, 0) << st.err;
     ReadImage stitched = readImage(dir.path / "stitched.exr");
     ReadImage full = readImage(dir.path / "full.exr");
     ASSERT_EQ(stitched.width, kW);
     ASSERT_EQ(stitched.height, kH);
     expectCropEquals(full, stitched, 0, 0);
+    auto bytes = [&](const char* name) {
+        std::ifstream in(dir.path / name, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_TRUE(bytes("stitched.exr") == bytes("full.exr")) << "the stitched file is not the full render's bytes";
 }
 
 struct BadWindow {
