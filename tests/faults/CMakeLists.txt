@@ -7,7 +7,7 @@ target_link_libraries(test_faults PRIVATE rt_cli rt_io GTest::gtest_main rt_warn
 gtest_discover_tests(test_faults)
 
 foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt stop_signals aov_tiles_within_range
-             scene_array_beyond_range)
+             scene_array_beyond_range continue)
   add_test(NAME faults.${name}
     COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py" $<TARGET_FILE:raytrace>
             "${CMAKE_CURRENT_SOURCE_DIR}/scenes" "${PROJECT_SOURCE_DIR}/scenes" ${name})

@@ -2,7 +2,7 @@
 storage buffer, AOV tiles within the device's buffer range, a scene array
 beyond it, bit-identical output across runs, thread counts and tile splits,
 the memory preflight, a missing Vulkan driver, Ctrl-C and the other stop
-signals.
+signals, and the finished rows they keep for --continue.
 
 Usage: test_faults.py RAYTRACE SCENE_DIR REPO_SCENE_DIR TEST_NAME
 """
@@ -11,6 +11,7 @@ import json
 import math
 import os
 import re
+import resource
 import signal
 import subprocess
 import sys
@@ -230,7 +231,7 @@ LONG = ["--width", "4096", "--height", "4096", "--max-depth", "64"]
 
 
 class Interrupt(unittest.TestCase):
-    def test_sigint_stops_within_a_second_and_leaves_nothing(self):
+    def test_sigint_stops_within_a_second_and_keeps_only_its_finished_rows(self):
         with tempfile.TemporaryDirectory() as out:
             image = os.path.join(out, "long.exr")
             # 64K-pixel tiles keep the two in-flight tiles the process must
@@ -249,14 +250,24 @@ class Interrupt(unittest.TestCase):
             self.assertIsNone(process.poll(), "the render finished before it could be interrupted")
             sent = time.monotonic()
             process.send_signal(signal.SIGINT)
+            # The render stops when its tiles in flight are done: then it
+            # exits, or first writes the rows it finished (the kept file's
+            # temporary appears), which takes as long as their bytes take.
+            stopped = None
+            while stopped is None and time.monotonic() - sent < 10:
+                if process.poll() is not None or os.listdir(out):
+                    stopped = time.monotonic()
+                time.sleep(0.002)
             try:
-                _, stderr = process.communicate(timeout=10)
+                _, stderr = process.communicate(timeout=60)
             except subprocess.TimeoutExpired:
                 process.kill()
                 raise
-            latency = time.monotonic() - sent
+            latency = (stopped or time.monotonic()) - sent
             self.assertEqual(process.returncode, 130, stderr)
-            self.assertIn("error: interrupted; no image written", stderr)
+            kept = os.path.join(out, ".long.exr.partial")
+            self.assertRegex(stderr, "error: interrupted; no image written; [0-9]+ of 4096 rows kept in " +
+                             re.escape(kept) + "\n")
             print(f"stopped {latency:.3f} s after SIGINT", file=sys.stderr)
             # The promise is the release build's: within a second. A sanitizer
             # build's exit adds its own work after the stop: LeakSanitizer's
@@ -264,11 +275,11 @@ class Interrupt(unittest.TestCase):
             # (3.3 s to exit in all, against 0.27 s for the release build).
             bound = 8.0 if os.environ.get("RT_SANITIZER_BUILD") == "1" else 1.0
             self.assertLess(latency, bound, f"took {latency:.2f} s to stop")
-            self.assertEqual(os.listdir(out), [], "an output or temporary file was left behind")
+            self.assertEqual(os.listdir(out), [".long.exr.partial"], "an output or temporary file was left behind")
 
 
 class StopSignals(unittest.TestCase):
-    def test_each_signal_exits_128_plus_its_number_and_leaves_nothing(self):
+    def test_each_signal_exits_128_plus_its_number_and_keeps_only_finished_rows(self):
         scene = long_scene()
         for signum, code in ((signal.SIGHUP, 129), (signal.SIGINT, 130), (signal.SIGTERM, 143)):
             self.assertEqual(code, 128 + signum)
@@ -280,7 +291,9 @@ class StopSignals(unittest.TestCase):
                 stderr = finish(process, 60)
                 self.assertEqual(process.returncode, code, stderr)
                 self.assertIn("error: interrupted; no image written", stderr)
-                self.assertEqual(os.listdir(out), [])
+                # Stopped at once: rows already finished, if any, are kept, and nothing else.
+                kept = "rows kept in " + os.path.join(out, ".x.exr.partial") in stderr
+                self.assertEqual(os.listdir(out), [".x.exr.partial"] if kept else [])
 
     def test_second_signal_ends_a_long_tile_at_once(self):
         with tempfile.TemporaryDirectory() as out:
@@ -298,6 +311,22 @@ class StopSignals(unittest.TestCase):
             self.assertEqual(process.returncode, 143, stderr)
             self.assertLess(latency, 2.0, f"took {latency:.2f} s to stop")
             self.assertEqual(os.listdir(out), [])
+
+    def test_second_signal_while_keeping_rows_removes_the_temporary_file(self):
+        with tempfile.TemporaryDirectory() as out:
+            # Some 800 finished rows of 4096 pixels: a kept file of ~50 MB, written and synced for a while.
+            process = start_render([long_scene(), "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"])
+            time.sleep(SETTLE_SECONDS)
+            process.send_signal(signal.SIGINT)
+            deadline = time.monotonic() + 30
+            while not os.listdir(out) and process.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.002)
+            self.assertTrue(any(".tmp" in n for n in os.listdir(out)), "the kept rows' temporary did not appear")
+            process.send_signal(signal.SIGTERM)
+            stderr = finish(process, 10)
+            self.assertEqual(process.returncode, 143, stderr)
+            self.assertIn("error: interrupted again; stopped at once, no partial file left", stderr)
+            self.assertEqual(os.listdir(out), [], "the temporary of the kept rows was left behind")
 
     def test_second_signal_while_writing_removes_the_temporary_file(self):
         with tempfile.TemporaryDirectory() as out:
@@ -325,10 +354,159 @@ class StopSignals(unittest.TestCase):
             self.assertEqual(os.listdir(out), [], "the temporary file or a partial image was left behind")
 
 
+def stop_after(args, pause, signum=signal.SIGINT, preexec_fn=None):
+    """A render stopped by `signum` `pause` seconds after it catches it; (exit code, stderr)."""
+    process = subprocess.Popen([RAYTRACE, "render", *args], stderr=subprocess.PIPE, text=True,
+                               preexec_fn=preexec_fn)
+    deadline = time.monotonic() + 30
+    while not catches(process.pid, signum) and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.01)
+    time.sleep(pause)
+    if process.poll() is None:
+        process.send_signal(signum)
+    return process.wait(timeout=300), process.stderr.read()
+
+
+KEPT_ROWS = re.compile(r"error: interrupted; no image written; ([0-9]+) of ([0-9]+) rows kept in (.*)\n")
+FIXED_DATE = {"SOURCE_DATE_EPOCH": "1700000000"}
+
+
+def read_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+class Continue(unittest.TestCase):
+    """--continue: the rows an interrupted render kept, and only the rest rendered."""
+
+    def setUp(self):
+        os.environ.update(FIXED_DATE)  # fixed metadata: two renders of one image write the same bytes
+
+    def tearDown(self):
+        del os.environ["SOURCE_DATE_EPOCH"]
+
+    def interrupted_until_done(self, args, out):
+        """Stops the render again and again, each run continuing the last, until one finishes
+        after at least one stop kept rows; returns the kept rows after each stop that kept any."""
+        kept_rows, pause = [], 1.0
+        for attempt in range(12):
+            signum = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)[attempt % 3]
+            code, stderr = stop_after([*args, *(["--continue"] if attempt else [])], pause, signum)
+            if code == 0 and not kept_rows:  # done before any stop kept rows: again, stopped sooner
+                for name in os.listdir(out):
+                    os.remove(os.path.join(out, name))
+                pause /= 2
+                continue
+            if code == 0:
+                return kept_rows
+            self.assertEqual(code, 128 + signum, stderr)
+            match = KEPT_ROWS.search(stderr)
+            if match:
+                rows = int(match.group(1))
+                self.assertGreaterEqual(rows, kept_rows[-1] if kept_rows else 1, "kept rows were lost")
+                kept_rows.append(rows)
+                self.assertEqual(os.listdir(out), [os.path.basename(match.group(3))],
+                                 "only the kept file may be left after a stop")
+            else:
+                self.assertIn("error: interrupted; no image written\n", stderr)
+                pause += 0.5  # the first tiles may not be done yet on a loaded machine
+        self.fail("the render never finished")
+
+    def check_continued_equals_whole(self, name, args, outputs):
+        with tempfile.TemporaryDirectory() as whole, tempfile.TemporaryDirectory() as out:
+            done = render([*args, "-o", os.path.join(whole, name), "--quiet"])
+            self.assertEqual(done.returncode, 0, done.stderr)
+            kept_rows = self.interrupted_until_done([*args, "-o", os.path.join(out, name), "--quiet"], out)
+            self.assertTrue(kept_rows, "no stop kept any rows: the test proved nothing")
+            self.assertEqual(sorted(os.listdir(out)), sorted(outputs), "the kept file or a temporary was left")
+            for output in outputs:
+                self.assertEqual(read_bytes(os.path.join(out, output)), read_bytes(os.path.join(whole, output)),
+                                 f"{output} of the continued render differs from the uninterrupted one")
+
+    def test_continued_render_is_the_uninterrupted_renders_bytes(self):
+        args = [long_scene(), "--width", "768", "--height", "768", "--max-depth", "64", "--tile-pixels", "16384",
+                "--aov", "depth,normal"]
+        self.check_continued_equals_whole("c.png", args, ["c.png", "c.depth.exr", "c.normal.exr"])
+
+    def test_continued_adaptive_band_is_the_uninterrupted_bands_bytes(self):
+        # A band of an adaptive render with AOVs: two passes, the second a
+        # list of pixels; the rows kept are those both passes finished.
+        args = [os.path.join(REPO_SCENES, "showcase.json"), "--width", "640", "--height", "360", "--samples", "6",
+                "--aa-threshold", "0.0", "--aov", "albedo", "--tile", "1/2", "--tile-pixels", "4096"]
+        self.check_continued_equals_whole("c.exr", args, ["c.exr"])
+
+    def kept_file(self, out, args):
+        """An interrupted render's kept file in `out`."""
+        for pause in (1.0, 2.0, 3.0):
+            code, stderr = stop_after([*args, "-o", os.path.join(out, "k.png")], pause)
+            self.assertEqual(code, 130, stderr)
+            if KEPT_ROWS.search(stderr):
+                return os.path.join(out, ".k.png.partial")
+        self.fail("no stop kept any rows")
+
+    def test_kept_tiles_of_another_render_are_refused(self):
+        options = {"--width": "512", "--height": "512", "--max-depth": "64", "--tile-pixels": "8192"}
+
+        def args(**changes):
+            changed = dict(options, **{"--" + k.replace("_", "-"): v for k, v in changes.items()})
+            return [long_scene(), "--quiet", *(word for pair in changed.items() for word in pair)]
+        with tempfile.TemporaryDirectory() as out:
+            kept = self.kept_file(out, args())
+            before = read_bytes(kept)
+            for change, message in (
+                    ({"max_depth": "3"}, ": the kept tiles are of another scene or other options (fingerprint "),
+                    ({"epsilon": "0.001"}, ": the kept tiles are of another scene or other options (fingerprint "),
+                    ({"width": "256"}, ": the kept tiles are of a 512x512 image, this render is 256x512"),
+                    ({"tile": "0/2"}, ": the kept tiles are of the window 0,0,512,512, this render's is 0,0,512,256"),
+                    ({"aov": "depth"}, ": the kept tiles are of AOVs none, this render's are depth")):
+                with self.subTest(change=change):
+                    done = render([*args(**change), "-o", os.path.join(out, "k.png"), "--continue"])
+                    self.assertEqual(done.returncode, 2, done.stderr)
+                    self.assertIn("error: " + kept + message, done.stderr)
+                    self.assertIn("; remove the file or render without --continue\n", done.stderr)
+                    self.assertEqual(os.listdir(out), [".k.png.partial"])
+                    self.assertEqual(read_bytes(kept), before)
+            with open(kept, "wb") as f:
+                f.write(before[:len(before) // 2])
+            done = render([*args(), "-o", os.path.join(out, "k.png"), "--continue"])
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(f"error: {kept}: not a whole kept-tiles file (pixels cut short); remove it to render "
+                          "from the start\n", done.stderr)
+
+    def test_continue_with_nothing_kept_renders_every_row(self):
+        args = [os.path.join(REPO_SCENES, "showcase.json"), "--width", "96", "--height", "64"]
+        with tempfile.TemporaryDirectory() as out:
+            whole, continued = os.path.join(out, "whole.png"), os.path.join(out, "c.png")
+            self.assertEqual(render([*args, "-o", whole, "--quiet"]).returncode, 0)
+            done = render([*args, "-o", continued, "--continue"])
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertIn(f"note: no kept tiles in {os.path.join(out, '.c.png.partial')}; rendering every row\n",
+                          done.stderr)
+            self.assertEqual(read_bytes(continued), read_bytes(whole))
+
+    def test_kept_rows_that_cannot_be_written_leave_nothing(self):
+        def file_limit():
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (1 << 20, 1 << 20))
+        # The showcase's arrays and one-row tiles fit the 1 MiB limit (a driver
+        # that keeps device memory in a file needs them to); its kept rows,
+        # 30 KiB each, pass it within a second.
+        args = [os.path.join(REPO_SCENES, "showcase.json"), "--width", "1920", "--height", "1080", "--samples", "2",
+                "--tile-pixels", "4096"]
+        with tempfile.TemporaryDirectory() as out:
+            image = os.path.join(out, "f.png")
+            code, stderr = stop_after([*args, "-o", image], 3.0, preexec_fn=file_limit)
+            self.assertEqual(code, 130, stderr)
+            self.assertIn("error: interrupted; no image written, and the finished rows could not be kept: " +
+                          os.path.join(out, ".f.png.partial") + ": File too large\n", stderr)
+            self.assertEqual(os.listdir(out), [], "a partial kept file or temporary was left")
+
+
 if __name__ == "__main__":
     RAYTRACE, SCENES, REPO_SCENES, name = sys.argv[1:5]
     case = {"big_image": BigImageInTiles, "reproducible": Reproducible, "memory_preflight": MemoryPreflight,
             "no_vulkan_driver": NoVulkanDriver, "interrupt": Interrupt, "stop_signals": StopSignals,
-            "aov_tiles_within_range": AovTilesWithinRange, "scene_array_beyond_range": SceneArrayBeyondRange}[name]
+            "aov_tiles_within_range": AovTilesWithinRange, "scene_array_beyond_range": SceneArrayBeyondRange,
+            "continue": Continue}[name]
     result = unittest.TextTestRunner(verbosity=2).run(unittest.defaultTestLoader.loadTestsFromTestCase(case))
     sys.exit(0 if result.wasSuccessful() else 1)
