@@ -129,6 +129,8 @@ CHECKED_ELSEWHERE = {
     "error: out of memory: the address-space limit ...": "cli_errors.hostile_ulimit (renders under ulimit -v)",
     "error: interrupted again; stopped at once, no partial file left": "cli_errors.hostile_signals (a second SIGINT)",
     "error: internal error: ...": "none: no input may reach a bug (host/main.cpp's messageOf prefixes a BugError)",
+    "error: interrupted; no image written, and the finished rows could not be kept: PATH: ...":
+        "faults.continue (a stop under a file-size limit)",
     "note: --threads sets a CPU device's threads; NAME is a discrete GPU, so it is ignored":
         "none here: it needs a GPU (host/main.cpp prints it from the device's type)",
 }
@@ -177,13 +179,24 @@ class QuotedMessages(unittest.TestCase):
                               env={"RAYTRACE_VALIDATION": "1",
                                    "VK_LAYER_ENABLES": "VK_VALIDATION_FEATURE_ENABLE_BEST_PRACTICES_EXT"}),
         ]
-        # Interrupted: a render long enough to be stopped at its first tile.
-        process = subprocess.Popen([RAYTRACE, "render", os.path.join(REPO, "scenes", "mesh_knot.json"), "-o",
-                                    "i.png", "--quiet", "--width", "1920", "--height", "1080"],
-                                   cwd=out, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
-        process.send_signal(signal.SIGINT)
-        texts.append(process.communicate(timeout=300)[1])
+        # Interrupted: a render long enough to be stopped at its first tile,
+        # and one stopped later, which keeps its finished rows; continued with
+        # other options, and where nothing is kept.
+        knot = [os.path.join(REPO, "scenes", "mesh_knot.json"), "--quiet", "--width", "1920", "--height", "1080"]
+        for name, pause in (("i.png", 1.0), ("k.png", 4.0)):
+            process = subprocess.Popen([RAYTRACE, "render", *knot, "-o", name, "--tile-pixels", "65536"],
+                                       cwd=out, stderr=subprocess.PIPE, text=True)
+            time.sleep(pause)
+            process.send_signal(signal.SIGINT)
+            texts.append(process.communicate(timeout=300)[1])
+        texts.append(self.run_raytrace(["render", *knot, "-o", "k.png", "--continue", "--max-depth", "1"], out))
+        texts.append(self.run_raytrace(["render", scene, "-o", "c.png", "--continue", *small[:-1]], out))
+        # Bands that do not belong together.
+        for band, more in (("b0.exr", ["--tile", "0/2"]), ("b1.exr", ["--tile", "1/2"]),
+                           ("x.exr", ["--tile", "1/2", "--samples", "2"]), ("p.png", [])):
+            self.run_raytrace(["render", scene, "-o", band, *small, *more], out)
+        for bands in (["b0.exr", "x.exr"], ["b1.exr"], ["b0.exr", "b0.exr"], ["b0.exr", "p.png"]):
+            texts.append(self.run_raytrace(["stitch", *bands, "-o", "s.png"], out))
         return "\n".join(texts)
 
     def test_every_quoted_message_is_printed_word_for_word(self):
@@ -230,9 +243,9 @@ def checkout_like_root(into):
 
 
 class CliCommandBlocks(unittest.TestCase):
-    def run_block(self, block, cwd, home):
+    def run_block(self, block, cwd, home, env=None):
         done = subprocess.run(["bash", "-e", "-c", block], cwd=cwd, capture_output=True, text=True, timeout=900,
-                              env=dict(os.environ, HOME=home))
+                              env=dict(os.environ, HOME=home, **(env or {})))
         self.assertEqual(done.returncode, 0, f"{block}\n{done.stdout}\n{done.stderr}")
 
     def test_every_block_is_run(self):
@@ -244,17 +257,17 @@ class CliCommandBlocks(unittest.TestCase):
 
     def test_gnu_parallel_recipe_stitches_the_whole_render(self):
         [block] = [b for h, b in sh_blocks("docs/cli.md") if h.startswith("GNU parallel")]
+        fixed_date = {"SOURCE_DATE_EPOCH": "1700000000"}  # so that the whole render's bytes are fixed
         with tempfile.TemporaryDirectory() as root, tempfile.TemporaryDirectory() as home:
             checkout_like_root(root)
-            self.run_block(block, root, home)
+            self.run_block(block, root, home, fixed_date)
             width, height = (re.search(rf"\b{v}=(\d+)", block).group(1) for v in ("W", "H"))
-            whole = subprocess.run([RAYTRACE, "render", "scenes/showcase.json", "-o", "whole.exr", "--quiet",
-                                    "--width", width, "--height", height], cwd=root, capture_output=True, text=True)
+            whole = subprocess.run([RAYTRACE, "render", "scenes/showcase.json", "-o", "whole.png", "--quiet",
+                                    "--width", width, "--height", height], cwd=root, capture_output=True, text=True,
+                                   env=dict(os.environ, **fixed_date))
             self.assertEqual(whole.returncode, 0, whole.stderr)
-            diff = subprocess.run(["oiiotool", "--fail", "0", "--failpercent", "0", "whole.exr", "showcase.exr",
-                                   "--diff"], cwd=root, capture_output=True, text=True)
-            self.assertEqual(diff.returncode, 0, diff.stdout + diff.stderr)
-            self.assertTrue(os.path.getsize(os.path.join(root, "showcase.png")) > 0)
+            with open(os.path.join(root, "whole.png"), "rb") as a, open(os.path.join(root, "showcase.png"), "rb") as b:
+                self.assertTrue(a.read() == b.read(), "the stitched showcase.png is not the whole render's bytes")
 
     def test_install_block_installs_a_binary_that_runs(self):
         [block] = [b for h, b in sh_blocks("docs/cli.md") if h == "Install"]

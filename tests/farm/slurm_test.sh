@@ -3,8 +3,8 @@
 # one-node cluster on this machine (munged, slurmctld and slurmd on free
 # localhost ports, from a slurm.conf in a temporary directory), the
 # documented render.sbatch, stitch.sbatch and submit lines taken from the
-# document itself, and the stitched showcase.exr compared bit for bit with one
-# whole render. The daemons are stopped on every exit.
+# document itself, and the stitched showcase.png compared byte for byte with
+# one whole render (both with SOURCE_DATE_EPOCH, so their metadata agree). The daemons are stopped on every exit.
 #
 # Needs slurm-wlm and munge (.ci/run installs them) and root or passwordless
 # sudo to start the daemons; without them it says so loudly and exits 77,
@@ -22,7 +22,7 @@ loud_skip() {
     exit $skip
 }
 
-for tool in munged mungekey slurmctld slurmd sbatch sinfo oiiotool idiff; do
+for tool in munged mungekey slurmctld slurmd sbatch sinfo; do
     command -v "$tool" >/dev/null || PATH=$PATH:/usr/sbin:/sbin
     command -v "$tool" >/dev/null || loud_skip "$tool is not installed (apt-get install slurm-wlm munge)"
 done
@@ -135,7 +135,7 @@ mkdir -p "$jobs"
 ln -s "$repo/scenes" "$jobs/scenes"
 block 1 >"$jobs/render.sbatch"
 block 2 >"$jobs/stitch.sbatch"
-grep -q -- '--array=' "$jobs/render.sbatch" && grep -q 'oiiotool --create' "$jobs/stitch.sbatch" ||
+grep -q -- '--array=' "$jobs/render.sbatch" && grep -q 'raytrace stitch' "$jobs/stitch.sbatch" ||
     { echo "FAIL: docs/cli.md's Slurm section no longer has render.sbatch and stitch.sbatch blocks" >&2; exit 1; }
 # The submit lines, with --wait so that the test can wait, and one CPU per
 # task: a small node cannot give the document's eight.
@@ -147,7 +147,7 @@ cat "$jobs/submit.sh"
 as_root chmod -R a+rX "$work"
 (
     cd "$jobs"
-    PATH=$(dirname "$raytrace"):$PATH timeout 600 sh -e submit.sh
+    SOURCE_DATE_EPOCH=1700000000 PATH=$(dirname "$raytrace"):$PATH timeout 600 sh -e submit.sh
 ) || {
     status=$?
     echo "FAIL: the documented jobs failed (exit $status); job output:" >&2
@@ -156,9 +156,11 @@ as_root chmod -R a+rX "$work"
     exit 1
 }
 
-# 4. The stitched image against one whole render, bit for bit.
-[ -f "$jobs/showcase.exr" ] || { echo "FAIL: stitch.sbatch wrote no showcase.exr" >&2; exit 1; }
+# 4. The stitched image against one whole render, byte for byte.
+[ -f "$jobs/showcase.png" ] || { echo "FAIL: stitch.sbatch wrote no showcase.png" >&2; exit 1; }
 ls "$jobs/tiles"
-"$raytrace" render "$repo/scenes/showcase.json" -o "$work/whole.exr" --quiet --width 3840 --height 2160
-idiff -fail 0 -failpercent 0 -warn 0 "$work/whole.exr" "$jobs/showcase.exr"
-echo "PASS: the documented Slurm array job stitches to the whole render bit for bit"
+SOURCE_DATE_EPOCH=1700000000 "$raytrace" render "$repo/scenes/showcase.json" -o "$work/whole.png" --quiet \
+    --width 3840 --height 2160
+cmp "$work/whole.png" "$jobs/showcase.png" ||
+    { echo "FAIL: the stitched showcase.png is not the whole render's bytes" >&2; exit 1; }
+echo "PASS: the documented Slurm array job stitches to the whole render's bytes"
