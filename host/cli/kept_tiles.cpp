@@ -33,7 +33,8 @@ std::vector<const Image*> pixelBlocks(const KeptTiles& kept) {
 }  // namespace
 
 std::filesystem::path keptTilesPath(const std::filesystem::path& output) {
-    return hiddenSibling(output, output.extension().string() + ".partial");
+    // In the output's folder as the command line names it: "out.png" -> ".out.png.partial".
+    return output.parent_path() / hiddenSibling(output, output.extension().string() + ".partial").filename();
 }
 
 std::vector<uint8_t> keptTilesBytes(const KeptTiles& kept) {

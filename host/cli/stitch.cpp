@@ -5,12 +5,15 @@
 #include <ctime>
 #include <iostream>
 
+#include <sys/stat.h>
+
 #include "aov_files.h"
 #include "atomic_write.h"
 #include "band_identity.h"
 #include "context.h"
 #include "image.h"
 #include "image_module.h"
+#include "output_clash.h"
 #include "render_report.h"
 #include "source_date.h"
 
@@ -144,7 +147,18 @@ void runStitch(const StitchArgs& args) {
     checkBandsBelong(bands);
     checkBandsCover(bands);
     const AovSelection aovs = bands.front().aovs;
-    for (const std::filesystem::path& sidecar : aovSidecarPaths(args.output, aovs)) checkOutputPath(sidecar);
+    // Every output a file of its own, and none of them a band.
+    std::vector<NamedOutput> outputs = {{args.output, "--output " + args.output}};
+    for (const std::filesystem::path& sidecar : aovSidecarPaths(args.output, aovs)) {
+        checkOutputPath(sidecar);
+        outputs.push_back({sidecar, "AOV file " + sidecar.string()});
+    }
+    std::vector<OpenedInput> inputs;
+    for (const Band& b : bands) {
+        struct stat st {};
+        if (::stat(b.name.c_str(), &st) == 0) inputs.push_back({uint64_t(st.st_dev), uint64_t(st.st_ino), "band " + b.name});
+    }
+    refuseClashingOutputs(outputs, inputs);
 
     const BandIdentity& first = bands.front().identity;
     Image whole = blank(first.fullWidth, first.fullHeight);

@@ -61,6 +61,7 @@ struct Staged {
 }  // namespace
 
 std::filesystem::path hiddenSibling(const std::filesystem::path& path, const std::string& suffix) {
+    std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
     std::string stem = path.stem().string();
     // A legal name of up to NAME_MAX bytes must still have a sibling that fits:
     // a long stem keeps its start and a hash of the whole (two long names of one
@@ -74,7 +75,7 @@ std::filesystem::path hiddenSibling(const std::filesystem::path& path, const std
     std::string name = ".";
     name += stem;
     name += suffix;
-    return path.parent_path() / name;  // "out.png" -> ".out.png.partial", as messages name it
+    return dir / name;
 }
 
 std::filesystem::path stagingPath(const std::filesystem::path& path, const char* tag) {

@@ -1,7 +1,7 @@
 # Pure CLI logic (no device): progress text and steps, --region/--tile parsing,
 # device choice, scene bounds, sRGB encoding and the all-or-none file writer.
 add_executable(test_cli_logic progress_test.cpp render_window_test.cpp scene_info_test.cpp srgb_test.cpp
-                              device_choice_test.cpp atomic_write_test.cpp)
+                              device_choice_test.cpp atomic_write_test.cpp kept_tiles_test.cpp)
 target_link_libraries(test_cli_logic PRIVATE rt_cli rt_image GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_cli_logic)
 

@@ -2,6 +2,7 @@
 // the very bytes a whole render writes (the independent oracle: that render),
 // in every format and with every AOV; bands that do not belong together are
 // refused with exit 2, naming the band, and nothing is written.
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
@@ -116,8 +117,9 @@ TEST_P(CliStitchRefuses, BandsThatDoNotBelongTogether) {
     if (misfit == "overlap") band("x.exr", "showcase.json", {"--region", "0,20," + std::to_string(kW) + ",30"});
     if (misfit == "png") band("x.png", "showcase.json", {"--tile", "1/2"});
     const auto before = std::distance(std::filesystem::directory_iterator(dir.path), {});
-    std::vector<std::string> args = {"stitch", "-o", "out.png"};
+    std::vector<std::string> args = {"stitch"};
     args.insert(args.end(), GetParam().bands.begin(), GetParam().bands.end());
+    if (std::find(args.begin(), args.end(), "-o") == args.end()) args.insert(args.end(), {"-o", "out.png"});
     CliResult r = runRaytrace(args, dir.path, kFixedDate);
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
@@ -137,7 +139,9 @@ INSTANTIATE_TEST_SUITE_P(
         Misfit{"twice", {"b0.exr", "b1.exr", "b1.exr"}, "b1.exr: overlaps b1.exr in 0,23,61,47"},
         Misfit{"overlap", {"b0.exr", "b1.exr", "x.exr"}, "x.exr: overlaps b0.exr in 0,20,61,23"},
         Misfit{"png", {"b0.exr", "x.png"}, "x.png: no raytrace:fingerprint attribute: not a band"},
-        Misfit{"unreadable", {"b0.exr", "nothing.exr"}, "nothing.exr: cannot read"}),
+        Misfit{"unreadable", {"b0.exr", "nothing.exr"}, "nothing.exr: cannot read"},
+        Misfit{"output", {"b0.exr", "b1.exr", "-o", "./b1.exr"},
+               "--output ./b1.exr is the band b1.exr; an output must not replace an input"}),
     [](const auto& testInfo) { return testInfo.param.name; });
 
 }  // namespace
