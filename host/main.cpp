@@ -445,7 +445,10 @@ std::string messageOf(const rt::Error& e) {
 void runCommand(const rt::CommandLine& line) {
     switch (line.command) {
         case rt::Command::Render: return runRender(line.render);
-        case rt::Command::Stitch: return rt::runStitch(line.stitch);
+        case rt::Command::Stitch:
+            // As a render's writes: a first signal lets the files be written, a second removes their temporaries.
+            installStopSignalHandlers();
+            return rt::runStitch(line.stitch);
         case rt::Command::Validate: return runSceneCommand(line.sceneFile, false);
         case rt::Command::Info: return runSceneCommand(line.sceneFile, true);
         case rt::Command::Devices: return runDevices();
