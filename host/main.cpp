@@ -254,18 +254,7 @@ std::optional<rt::KeptTiles> keptTilesToContinue(const rt::RenderArgs& a, const 
         if (rowsBefore == 0) throw rt::vk::RenderCancelled();
         throw rt::Error(rt::ErrorKind::Cancelled, "interrupted; no image written; " + std::to_string(rowsBefore) + total);
     }
-    rt::KeptTiles now;
-    now.identity = identity;
-    now.rows = rowsBefore + finished.rows;
-    auto joined = [&](const rt::Image& before, const rt::Image& image) {
-        rt::Image top = rt::topRows(image, finished.rows);
-        return kept ? rt::stacked(before, top) : top;
-    };
-    now.color = joined(kept ? kept->color : rt::Image{}, finished.image);
-    if (identity.aovs.any()) {
-        now.aovImages.normalDepth = joined(kept ? kept->aovImages.normalDepth : rt::Image{}, finished.aovs.normalDepth);
-        now.aovImages.albedo = joined(kept ? kept->aovImages.albedo : rt::Image{}, finished.aovs.albedo);
-    }
+    const rt::KeptTiles now = rt::keptAfter(kept, identity, finished.image, finished.aovs, finished.rows);
     try {
         rt::writeFilesAtomically({{path, rt::keptTilesBytes(now)}});
     } catch (const rt::FileError& e) {
@@ -362,13 +351,7 @@ void runRender(const rt::RenderArgs& a) {
     } catch (const rt::vk::RenderCancelled&) {
         keepFinishedRows(a, identity, kept, finished);
     }
-    if (kept) {
-        image = rt::stacked(kept->color, image);
-        if (aovs.any()) {
-            aovImages.normalDepth = rt::stacked(kept->aovImages.normalDepth, aovImages.normalDepth);
-            aovImages.albedo = rt::stacked(kept->aovImages.albedo, aovImages.albedo);
-        }
-    }
+    if (kept) rt::putKeptRowsOnTop(*kept, image, aovImages);
     // The device's work is over: a validation message from any of it fails
     // the run before a file is touched.
     const rt::vk::DeviceInfo deviceInfo = ctx.info;

@@ -30,6 +30,24 @@ std::vector<const Image*> pixelBlocks(const KeptTiles& kept) {
     return blocks;
 }
 
+// The top `rows` rows of an image.
+Image topRows(const Image& image, uint32_t rows) {
+    Image top;
+    top.width = image.width;
+    top.height = rows;
+    top.rgba.assign(image.rgba.begin(), image.rgba.begin() + std::ptrdiff_t(size_t(image.width) * rows * 4));
+    return top;
+}
+
+// `top` with `bottom`'s rows below it (both of one width).
+Image stacked(const Image& top, const Image& bottom) {
+    if (top.width != bottom.width) throw BugError("stacking images of different widths");
+    Image out = top;
+    out.height = top.height + bottom.height;
+    out.rgba.insert(out.rgba.end(), bottom.rgba.begin(), bottom.rgba.end());
+    return out;
+}
+
 }  // namespace
 
 std::filesystem::path keptTilesPath(const std::filesystem::path& output) {
@@ -116,20 +134,28 @@ void checkKeptTilesBelong(const KeptTiles& kept, const KeptIdentity& expected, c
                          "; remove the file or render without --continue");
 }
 
-Image topRows(const Image& image, uint32_t rows) {
-    Image top;
-    top.width = image.width;
-    top.height = rows;
-    top.rgba.assign(image.rgba.begin(), image.rgba.begin() + std::ptrdiff_t(size_t(image.width) * rows * 4));
-    return top;
+KeptTiles keptAfter(const std::optional<KeptTiles>& before, const KeptIdentity& identity, const Image& rendered,
+                    const AovImages& aovs, uint32_t rows) {
+    KeptTiles now;
+    now.identity = identity;
+    now.rows = (before ? before->rows : 0) + rows;
+    auto joined = [&](const Image* kept, const Image& image) {
+        Image top = topRows(image, rows);
+        return kept ? stacked(*kept, top) : top;
+    };
+    now.color = joined(before ? &before->color : nullptr, rendered);
+    if (identity.aovs.any()) {
+        now.aovImages.normalDepth = joined(before ? &before->aovImages.normalDepth : nullptr, aovs.normalDepth);
+        now.aovImages.albedo = joined(before ? &before->aovImages.albedo : nullptr, aovs.albedo);
+    }
+    return now;
 }
 
-Image stacked(const Image& top, const Image& bottom) {
-    if (top.width != bottom.width) throw BugError("stacking images of different widths");
-    Image out = top;
-    out.height = top.height + bottom.height;
-    out.rgba.insert(out.rgba.end(), bottom.rgba.begin(), bottom.rgba.end());
-    return out;
+void putKeptRowsOnTop(const KeptTiles& kept, Image& image, AovImages& aovs) {
+    image = stacked(kept.color, image);
+    if (!kept.identity.aovs.any()) return;
+    aovs.normalDepth = stacked(kept.aovImages.normalDepth, aovs.normalDepth);
+    aovs.albedo = stacked(kept.aovImages.albedo, aovs.albedo);
 }
 
 }  // namespace rt

@@ -55,9 +55,12 @@ std::optional<KeptTiles> readKeptTiles(const std::filesystem::path& path);
 // render than `expected`.
 void checkKeptTilesBelong(const KeptTiles& kept, const KeptIdentity& expected, const std::filesystem::path& path);
 
-// The top `rows` rows of an image.
-Image topRows(const Image& image, uint32_t rows);
-// `top` with `bottom`'s rows below it (both of one width).
-Image stacked(const Image& top, const Image& bottom);
+// What a render stopped again keeps: the rows kept `before` (if any), then
+// the top `rows` rows of the image (and AOVs) it rendered below them.
+KeptTiles keptAfter(const std::optional<KeptTiles>& before, const KeptIdentity& identity, const Image& rendered,
+                    const AovImages& aovs, uint32_t rows);
+
+// A continued render's window: the kept rows, then those rendered now.
+void putKeptRowsOnTop(const KeptTiles& kept, Image& image, AovImages& aovs);
 
 }  // namespace rt

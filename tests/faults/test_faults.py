@@ -435,14 +435,27 @@ class Continue(unittest.TestCase):
                 "--aa-threshold", "0.0", "--aov", "albedo", "--tile", "1/2", "--tile-pixels", "4096"]
         self.check_continued_equals_whole("c.exr", args, ["c.exr"])
 
+    def stopped_with_rows_done(self, args, out, preexec_fn=None):
+        """stderr of a render stopped once some rows were done: sooner when one
+        finished first (its files removed), later when one kept none."""
+        pause = 1.0
+        for _ in range(10):
+            code, stderr = stop_after(args, pause, preexec_fn=preexec_fn)
+            if code == 0:
+                for name in os.listdir(out):
+                    os.remove(os.path.join(out, name))
+                pause /= 2
+                continue
+            self.assertEqual(code, 130, stderr)
+            if "rows kept in" in stderr or "rows could not be kept" in stderr:
+                return stderr
+            pause += 0.5
+        self.fail("no stop came after some rows were done")
+
     def kept_file(self, out, args):
         """An interrupted render's kept file in `out`."""
-        for pause in (1.0, 2.0, 3.0):
-            code, stderr = stop_after([*args, "-o", os.path.join(out, "k.png")], pause)
-            self.assertEqual(code, 130, stderr)
-            if KEPT_ROWS.search(stderr):
-                return os.path.join(out, ".k.png.partial")
-        self.fail("no stop kept any rows")
+        self.stopped_with_rows_done([*args, "-o", os.path.join(out, "k.png")], out)
+        return os.path.join(out, ".k.png.partial")
 
     def test_kept_tiles_of_another_render_are_refused(self):
         options = {"--width": "512", "--height": "512", "--max-depth": "64", "--tile-pixels": "8192"}
@@ -490,13 +503,18 @@ class Continue(unittest.TestCase):
             resource.setrlimit(resource.RLIMIT_FSIZE, (1 << 20, 1 << 20))
         # The showcase's arrays and one-row tiles fit the 1 MiB limit (a driver
         # that keeps device memory in a file needs them to); its kept rows,
-        # 30 KiB each, pass it within a second.
-        args = [os.path.join(REPO_SCENES, "showcase.json"), "--width", "1920", "--height", "1080", "--samples", "2",
+        # 64 KiB each, pass it at the 17th.
+        args = [os.path.join(REPO_SCENES, "showcase.json"), "--width", "4096", "--height", "1024", "--samples", "2",
                 "--tile-pixels", "4096"]
         with tempfile.TemporaryDirectory() as out:
             image = os.path.join(out, "f.png")
-            code, stderr = stop_after([*args, "-o", image], 3.0, preexec_fn=file_limit)
-            self.assertEqual(code, 130, stderr)
+            for _ in range(5):
+                stderr = self.stopped_with_rows_done([*args, "-o", image], out, preexec_fn=file_limit)
+                if "rows could not be kept" in stderr:
+                    break
+                os.remove(os.path.join(out, ".f.png.partial"))  # too few rows to pass the limit: again
+            else:
+                self.fail("no stop kept rows past the limit")
             self.assertIn("error: interrupted; no image written, and the finished rows could not be kept: " +
                           os.path.join(out, ".f.png.partial") + ": File too large\n", stderr)
             self.assertEqual(os.listdir(out), [], "a partial kept file or temporary was left")
