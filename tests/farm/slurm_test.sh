@@ -159,8 +159,9 @@ as_root chmod -R a+rX "$work"
 # 4. The stitched image against one whole render, byte for byte.
 [ -f "$jobs/showcase.png" ] || { echo "FAIL: stitch.sbatch wrote no showcase.png" >&2; exit 1; }
 ls "$jobs/tiles"
-SOURCE_DATE_EPOCH=1700000000 "$raytrace" render "$repo/scenes/showcase.json" -o "$work/whole.png" --quiet \
-    --width 3840 --height 2160
+# From where the jobs ran, so that the scene is named as in their metadata.
+(cd "$jobs" && SOURCE_DATE_EPOCH=1700000000 "$raytrace" render scenes/showcase.json -o "$work/whole.png" --quiet \
+    --width 3840 --height 2160)
 cmp "$work/whole.png" "$jobs/showcase.png" ||
     { echo "FAIL: the stitched showcase.png is not the whole render's bytes" >&2; exit 1; }
 echo "PASS: the documented Slurm array job stitches to the whole render's bytes"
