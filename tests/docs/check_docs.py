@@ -194,14 +194,14 @@ class QuotedMessages(unittest.TestCase):
             time.sleep(0.01)
         first.send_signal(signal.SIGINT)
         texts.append(first.communicate(timeout=300)[1])
-        long_render = [*knot, "--width", "4096", "--height", "4096", "--max-depth", "64"]
-        later = subprocess.Popen([RAYTRACE, "render", *long_render, "-o", "k.png"], cwd=out, stderr=subprocess.PIPE,
-                                 text=True)
+        long_render = [*knot, "--width", "4096", "--height", "4096"]
+        later = subprocess.Popen([RAYTRACE, "render", *long_render, "--max-depth", "64", "-o", "k.png"], cwd=out,
+                                 stderr=subprocess.PIPE, text=True)
         wait_until_rendering(later)
         time.sleep(2.0)  # some rows finished
         later.send_signal(signal.SIGINT)
         texts.append(later.communicate(timeout=300)[1])
-        texts.append(self.run_raytrace(["render", *long_render, "-o", "k.png", "--continue", "--max-depth", "1"], out))
+        texts.append(self.run_raytrace(["render", *long_render, "--max-depth", "1", "-o", "k.png", "--continue"], out))
         texts.append(self.run_raytrace(["render", scene, "-o", "c.png", "--continue", *small[:-1]], out))
         # Bands that do not belong together.
         for band, more in (("b0.exr", ["--tile", "0/2"]), ("b1.exr", ["--tile", "1/2"]),

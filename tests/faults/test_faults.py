@@ -303,7 +303,8 @@ class StopSignals(unittest.TestCase):
         with tempfile.TemporaryDirectory() as out:
             # Some 800 finished rows of 4096 pixels: a kept file of ~50 MB, written and synced for a while.
             process = start_render([long_scene(), "-o", os.path.join(out, "x.exr"), *LONG, "--tile-pixels", "65536"])
-            time.sleep(SETTLE_SECONDS)
+            wait_until_rendering(process)
+            time.sleep(3.0)
             process.send_signal(signal.SIGINT)
             deadline = time.monotonic() + 30
             while not os.listdir(out) and process.poll() is None and time.monotonic() < deadline:
