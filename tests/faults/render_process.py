@@ -15,13 +15,18 @@ import time
 RENDERING_CPU_SECONDS = 0.5
 
 
-def wait_until_rendering(process, timeout=120):
-    """Returns once threads other than the main one have used RENDERING_CPU_SECONDS."""
+def rendering(process, cpu_seconds=RENDERING_CPU_SECONDS, timeout=120):
+    """Waits until threads other than the main one have used `cpu_seconds`:
+    True then, False if the process ended (or `timeout` passed) first."""
     ticks_per_second = os.sysconf("SC_CLK_TCK")
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline and process.poll() is None:
         ticks = 0
-        for task in os.listdir(f"/proc/{process.pid}/task"):
+        try:
+            tasks = os.listdir(f"/proc/{process.pid}/task")
+        except FileNotFoundError:  # the process ended meanwhile
+            return False
+        for task in tasks:
             if int(task) == process.pid:
                 continue
             try:
@@ -30,13 +35,20 @@ def wait_until_rendering(process, timeout=120):
             except FileNotFoundError:  # the thread ended meanwhile
                 continue
             ticks += int(fields[11]) + int(fields[12])  # utime, stime (fields 14 and 15 of stat)
-        if ticks >= RENDERING_CPU_SECONDS * ticks_per_second:
-            return
+        if ticks >= cpu_seconds * ticks_per_second:
+            return True
         time.sleep(0.05)
-    raise AssertionError("the render never got under way")
+    return False
+
+
+def wait_until_rendering(process, timeout=120):
+    """Returns once threads other than the main one have used RENDERING_CPU_SECONDS."""
+    if not rendering(process, timeout=timeout):
+        raise AssertionError("the render never got under way")
 
 
 def catches(pid, signum=signal.SIGINT):
+    """Whether process `pid` has a handler for `signum` installed yet."""
     with open(f"/proc/{pid}/status", encoding="ascii") as f:
         caught = next(line for line in f if line.startswith("SigCgt:"))
     return int(caught.split()[1], 16) & (1 << (signum - 1)) != 0

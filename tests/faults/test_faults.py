@@ -20,7 +20,7 @@ import time
 import unittest
 
 import exr_probe
-from render_process import catches, wait_until_rendering
+from render_process import catches, rendering, wait_until_rendering
 
 RAYTRACE = SCENES = REPO_SCENES = None
 
@@ -343,12 +343,14 @@ class StopSignals(unittest.TestCase):
 
 
 def stop_after(args, pause, signum=signal.SIGINT, preexec_fn=None):
-    """A render stopped by `signum` `pause` seconds after it catches it; (exit code, stderr)."""
+    """A render stopped by `signum` `pause` seconds after its tiles got under way (or
+    it ended; a cold shader cache makes the time before them long); (exit code, stderr)."""
     process = subprocess.Popen([RAYTRACE, "render", *args], stderr=subprocess.PIPE, text=True,
                                preexec_fn=preexec_fn)
     deadline = time.monotonic() + 30
     while not catches(process.pid, signum) and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.01)
+    rendering(process, cpu_seconds=0.1)
     time.sleep(pause)
     if process.poll() is None:
         process.send_signal(signum)
