@@ -14,7 +14,7 @@ add_library(rt_scene STATIC
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp
-  ply_layout.cpp
+  ply_reader.cpp
   scene_loader.cpp
   scene_location.cpp
   text_position.cpp

@@ -1,5 +1,5 @@
 // The mesh reader module (raytrace-mesh.so, see mesh_module.h): the only code
-// that links the Open Asset Import Library. It reads PLY, STL, .gltf and .glb
+// that links the Open Asset Import Library. It reads STL, .gltf and .glb
 // into triangles with the file's node transforms applied, and opens no file
 // itself: assimp's every open goes through MeshFileSystem to the host.
 #include <cmath>

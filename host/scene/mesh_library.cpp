@@ -11,7 +11,7 @@
 #include "input_file.h"
 #include "mesh_module.h"
 #include "module_file.h"
-#include "ply_layout.h"
+#include "ply_reader.h"
 #include "scene_loader.h"
 #include "text_position.h"
 
@@ -93,16 +93,18 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
                                .line) +
                        ": NUL byte; " + describeMeshFormat(format) + " of this kind is text");
     }
-    if (format == MeshFormat::Ply) requirePlyLayout(request.bytes, name, where);
-    PartContext context{where, name, {}};
-    request.readFile = readMeshPart;
-    request.readContext = &context;
-
     MeshReadResult read;
-    std::string error;
-    if (!meshModule(where, name).read(request, read, error)) {
-        if (!context.refusal.empty()) throw SceneError(context.refusal);  // names the file and its place
-        where.fail(name + ": " + error);
+    if (format == MeshFormat::Ply) {
+        read = readPly(request.bytes, name, where);
+    } else {
+        PartContext context{where, name, {}};
+        request.readFile = readMeshPart;
+        request.readContext = &context;
+        std::string error;
+        if (!meshModule(where, name).read(request, read, error)) {
+            if (!context.refusal.empty()) throw SceneError(context.refusal);  // names the file and its place
+            where.fail(name + ": " + error);
+        }
     }
     requireFinite(read.positions, "vertex", name, where);
     requireFinite(read.normals, "normal", name, where);

@@ -1,5 +1,5 @@
 // libFuzzer entry point over the mesh reader module (appendLibraryMesh:
-// assimp, the PLY layout check, the content and range checks). The first
+// assimp, the in-process PLY reader, the content and range checks). The first
 // byte picks the extension (so the reader) and "smooth"; the rest is the file.
 #include <array>
 

@@ -90,6 +90,12 @@ class Loads(unittest.TestCase):
         self.check("cube.ply", mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES, normals),
                    mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES, smooth=True)
 
+    def test_binary_ply_with_a_comment_among_the_elements(self):
+        # The format allows comments anywhere in the header (assimp 5.2 misread the rest after one).
+        data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
+        self.check("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
+                   mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES)
+
     def test_ascii_stl_with_several_solids(self):
         cube = mf.cube_triangles()
         data = mf.stl_ascii([("first", cube[:5]), ("second", cube[5:]), ("third", [cube[0]])])
@@ -141,17 +147,19 @@ class Loads(unittest.TestCase):
 
 
 class PaysNothingWithoutSuchAMesh(unittest.TestCase):
-    """assimp is a dlopen'ed module: never linked, loaded only for a .ply/.stl/.gltf/.glb mesh."""
+    """assimp is a dlopen'ed module: never linked, loaded only for a .stl/.gltf/.glb mesh (PLY is read in-process)."""
 
     def loaded_objects(self, args):
         done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=60,
                               env=dict(os.environ, LD_DEBUG="files"))
         return done.stderr
 
-    def test_version_and_an_obj_scene_never_load_the_mesh_module(self):
+    def test_version_and_obj_and_ply_scenes_never_load_the_mesh_module(self):
         s = MeshScene()
         self.addCleanup(s.tmp.cleanup)
         s.write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n")
+        s.write("cube.ply", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES))
+        self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("cube.ply")]))
         s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
         self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["--version"]))
         self.assertNotIn("libassimp", self.loaded_objects(["--version"]))
@@ -221,13 +229,15 @@ class Refused(unittest.TestCase):
         line = data.decode().splitlines().index("3 0 2 4294967299") + 1
         self.refused("wrap.ply", data, f"wrap.ply:{line}: face 2 refers to vertex 4294967299, which does not exist (8 vertices)")
 
-    def test_ply_headers_assimp_would_misread(self):
-        # Found by mutating the seeds: assimp 5.2 crashed on both.
+    def test_ply_header_with_an_unknown_keyword(self):
         data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
         self.refused("stray.ply", data.replace(b"property float y", b"ply\nproperty float y", 1),
                      "stray.ply:6: \"ply\" is not a PLY header keyword")
-        self.refused("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
-                     "comment.ply:6: comment after the first element is not read")
+
+    def test_ascii_ply_coordinate_that_is_not_a_number(self):
+        data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES).replace(b"end_header\n0 0 0", b"end_header\n0 zero 0", 1)
+        line = data.decode().splitlines().index("0 zero 0") + 1
+        self.refused("word.ply", data, f"word.ply:{line}: vertex 1: \"zero\" is not a number")
 
     def test_ascii_ply_with_a_nul_byte(self):
         data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES)
