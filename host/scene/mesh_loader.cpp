@@ -61,19 +61,32 @@ struct ObjElement {
     std::string_view one, many;  // "vertex", "vertices"
 };
 
+// The message is built only for an index that fails: at a million faces,
+// building it for each (quotedExcerpt escapes through a JSON string) cost
+// more than tinyobjloader's whole parse.
 std::optional<std::string> checkObjIndex(std::string_view text, std::int64_t definedSoFar, std::int64_t total,
                                          const ObjElement& what) {
     std::int64_t index = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
+    const bool whole = !text.empty() && error != std::errc::invalid_argument && end == text.data() + text.size();
+    const bool inRange = error != std::errc::result_out_of_range && index != 0 && index <= total;
+    if (whole && inRange && index >= -definedSoFar) return std::nullopt;
     const std::string shown = std::string(what.one) + " index " + quotedExcerpt(text);
     auto count = [&](std::int64_t n) { return std::to_string(n) + " " + std::string(n == 1 ? what.one : what.many); };
-    if (text.empty() || error == std::errc::invalid_argument || end != text.data() + text.size())
-        return shown + " is not a whole number";
-    if (error == std::errc::result_out_of_range || index == 0 || index > total)
-        return shown + " is out of range: the file has " + count(total) + ", numbered from 1";
-    if (index < -definedSoFar)
-        return shown + " is out of range: counting back, only " + count(definedSoFar) + " come before it";
-    return std::nullopt;
+    if (!whole) return shown + " is not a whole number";
+    if (!inRange) return shown + " is out of range: the file has " + count(total) + ", numbered from 1";
+    return shown + " is out of range: counting back, only " + count(definedSoFar) + " come before it";
+}
+
+// Whether an OBJ number token is a finite float: the whole token a decimal
+// (std::from_chars, which allocates nothing; a leading '+' allowed, as
+// tinyobjloader allows it), finite and within float range.
+bool isFiniteObjNumber(std::string_view token) {
+    if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
+    double value = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return error == std::errc() && end == token.data() + token.size() && std::isfinite(value) &&
+           std::abs(value) <= double(std::numeric_limits<float>::max());
 }
 
 // The OBJ text, line by line, before tinyobjloader sees it, so each problem
@@ -115,14 +128,9 @@ void checkObjText(std::string_view text, const std::string& name, const Location
     lines([&](std::size_t lineNo, std::string_view tag, auto&& nextToken) {
         if (tag == "v" || tag == "vn") {
             for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
-                const std::string number(token);  // strtod needs the terminating NUL
-                char* parsedEnd = nullptr;
-                const double value = std::strtod(number.c_str(), &parsedEnd);
-                if (parsedEnd != number.c_str() + number.size() || !std::isfinite(value) ||
-                    std::abs(value) > double(std::numeric_limits<float>::max())) {
+                if (!isFiniteObjNumber(token))
                     fail(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
-                                     quotedExcerpt(number) + " is not a finite number");
-                }
+                                     quotedExcerpt(token) + " is not a finite number");
             }
             (tag == "v" ? sofar.vertices : sofar.normals) += 1;
         } else if (tag == "vt") {
