@@ -22,6 +22,7 @@
 #include "input_file.h"
 #include "mesh_format.h"
 #include "mtl_material.h"
+#include "obj_text.h"
 #include "scene_loader.h"
 #include "text_position.h"
 
@@ -42,126 +43,6 @@ std::string readMeshFile(const std::filesystem::path& path, const std::string& n
                    ": NUL byte; an OBJ file is text");
     }
     return std::move(input.text);
-}
-
-bool isObjSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-// v, vt and vn lines: the lists face indices point into.
-struct ObjCounts {
-    std::int64_t vertices = 0, texcoords = 0, normals = 0;
-};
-
-// A face corner's index, or the reason it is not one. OBJ indices are 1-based,
-// and negative ones count back from the last element defined so far.
-// tinyobjloader reads them with atoi, so 4294967299 wraps onto vertex 3:
-// every index is read here first, in full, with std::from_chars.
-struct ObjElement {
-    std::string_view one, many;  // "vertex", "vertices"
-};
-
-// The message is built only for an index that fails: at a million faces,
-// building it for each (quotedExcerpt escapes through a JSON string) cost
-// more than tinyobjloader's whole parse.
-std::optional<std::string> checkObjIndex(std::string_view text, std::int64_t definedSoFar, std::int64_t total,
-                                         const ObjElement& what) {
-    std::int64_t index = 0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
-    const bool whole = !text.empty() && error != std::errc::invalid_argument && end == text.data() + text.size();
-    const bool inRange = error != std::errc::result_out_of_range && index != 0 && index <= total;
-    if (whole && inRange && index >= -definedSoFar) return std::nullopt;
-    const std::string shown = std::string(what.one) + " index " + quotedExcerpt(text);
-    auto count = [&](std::int64_t n) { return std::to_string(n) + " " + std::string(n == 1 ? what.one : what.many); };
-    if (!whole) return shown + " is not a whole number";
-    if (!inRange) return shown + " is out of range: the file has " + count(total) + ", numbered from 1";
-    return shown + " is out of range: counting back, only " + count(definedSoFar) + " come before it";
-}
-
-// Whether an OBJ number token is a finite float: the whole token a decimal
-// (std::from_chars, which allocates nothing; a leading '+' allowed, as
-// tinyobjloader allows it), finite and within float range.
-bool isFiniteObjNumber(std::string_view token) {
-    if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
-    double value = 0;
-    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-    return error == std::errc() && end == token.data() + token.size() && std::isfinite(value) &&
-           std::abs(value) <= double(std::numeric_limits<float>::max());
-}
-
-// The OBJ text, line by line, before tinyobjloader sees it, so each problem
-// names its line: every number of the v and vn lines is finite (tinyobjloader
-// reads "nan" and "inf" as 0 without a word), and every face has at least 3
-// corners whose indices exist (and, for smooth meshes, a normal index each).
-// A pointer scan, not a stream per line: at a million vertices the streams'
-// locale lookups cost more than tinyobjloader's whole parse.
-void checkObjText(std::string_view text, const std::string& name, const Location& where, bool smooth) {
-    auto lines = [&text](auto&& visit) {
-        std::size_t lineNo = 1;
-        for (std::size_t start = 0; start < text.size(); ++lineNo) {
-            std::size_t end = text.find('\n', start);
-            if (end == std::string_view::npos) end = text.size();
-            std::string_view line = text.substr(start, end - start);
-            start = end + 1;
-            auto nextToken = [&line] {
-                std::size_t first = 0;
-                while (first < line.size() && isObjSpace(line[first])) ++first;
-                std::size_t last = first;
-                while (last < line.size() && !isObjSpace(line[last])) ++last;
-                std::string_view token = line.substr(first, last - first);
-                line.remove_prefix(last);
-                return token;
-            };
-            visit(lineNo, nextToken(), nextToken);
-        }
-    };
-    auto fail = [&](std::size_t lineNo, const std::string& message) {
-        where.fail(name + ":" + std::to_string(lineNo) + ": " + message);
-    };
-    ObjCounts total;
-    lines([&](std::size_t, std::string_view tag, auto&&) {
-        total.vertices += tag == "v";
-        total.texcoords += tag == "vt";
-        total.normals += tag == "vn";
-    });
-    ObjCounts sofar;
-    lines([&](std::size_t lineNo, std::string_view tag, auto&& nextToken) {
-        if (tag == "v" || tag == "vn") {
-            for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
-                if (!isFiniteObjNumber(token))
-                    fail(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
-                                     quotedExcerpt(token) + " is not a finite number");
-            }
-            (tag == "v" ? sofar.vertices : sofar.normals) += 1;
-        } else if (tag == "vt") {
-            ++sofar.texcoords;
-        } else if (tag == "f") {
-            std::size_t corners = 0;
-            for (std::string_view corner = nextToken(); !corner.empty(); corner = nextToken(), ++corners) {
-                // v, v/vt, v//vn or v/vt/vn
-                const std::size_t slash = corner.find('/');
-                const std::size_t second = slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
-                auto check = [&](std::string_view index, std::int64_t definedSoFar, std::int64_t all,
-                                 const ObjElement& what) {
-                    if (auto problem = checkObjIndex(index, definedSoFar, all, what)) fail(lineNo, *problem);
-                };
-                check(corner.substr(0, slash), sofar.vertices, total.vertices, {"vertex", "vertices"});
-                if (slash != std::string_view::npos) {
-                    const std::string_view texcoord = corner.substr(slash + 1, second - slash - 1);
-                    if (!texcoord.empty() || second == std::string_view::npos)
-                        check(texcoord, sofar.texcoords, total.texcoords, {"texture coordinate", "texture coordinates"});
-                }
-                if (second != std::string_view::npos) {
-                    check(corner.substr(second + 1), sofar.normals, total.normals, {"normal", "normals"});
-                } else if (smooth) {
-                    fail(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
-                                     quotedExcerpt(corner) + " has none");
-                }
-            }
-            if (corners < 3)
-                fail(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
-        }
-    });
 }
 
 std::string firstLine(const std::string& s) {
@@ -214,30 +95,6 @@ private:
     std::string error_;
 };
 
-// tinyobjloader reports an undefined usemtl as a warning line of this fixed
-// form, among the others (out-of-range indices) that are errors here.
-constexpr std::string_view kUndefinedMaterialWarning = "material [ ";
-
-// Splits tinyobjloader's warning lines: undefined materials into `warnings`
-// (once per name) unless `strict`, the first other line returned as the error.
-std::string splitObjWarnings(const std::string& all, const std::string& objName, bool strict,
-                             std::vector<std::string>& warnings) {
-    std::set<std::string> undefined;
-    std::istringstream lines(all);
-    for (std::string line; std::getline(lines, line);) {
-        if (line.empty()) continue;
-        if (line.rfind(kUndefinedMaterialWarning, 0) != 0) return line;
-        const std::string problem =
-            "usemtl " +
-            line.substr(kUndefinedMaterialWarning.size(), line.find(" ]") - kUndefinedMaterialWarning.size()) +
-            " names no material of its .mtl";
-        if (strict) return problem;
-        if (undefined.insert(line).second)
-            warnings.push_back(objName + ": " + problem + "; the mesh takes the scene's material");
-    }
-    return {};
-}
-
 // Appends the .mtl materials to the scene; returns their scene indices, by
 // tinyobjloader's material id.
 std::vector<uint32_t> appendFileMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objName,
@@ -256,11 +113,6 @@ std::vector<uint32_t> appendFileMaterials(const std::vector<tinyobj::material_t>
     return index;
 }
 
-// An istream over text already in memory, without the copy a stringbuf makes.
-struct TextView final : std::streambuf {
-    explicit TextView(std::string& text) { setg(text.data(), text.data(), text.data() + text.size()); }
-};
-
 }  // namespace
 
 // Scale, then rotate about x, y, z (degrees), then translate.
@@ -272,75 +124,81 @@ glm::mat4 objectToWorld(const MeshTransform& t) {
     return glm::scale(m, t.scale);
 }
 
+// An mtllib line's file names: separated by spaces, "\ " a space inside one.
+std::vector<std::string> mtlFileNames(std::string_view line) {
+    std::vector<std::string> names(1);
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == ' ') names.back() += line[++i];
+        else if (line[i] == ' ' || line[i] == '\t') { if (!names.back().empty()) names.emplace_back(); }
+        else names.back() += line[i];
+    }
+    if (names.back().empty()) names.pop_back();
+    return names;
+}
+
 void appendObjMesh(const std::filesystem::path& objPath, const std::string& objName, const Location& where,
                    const MeshOptions& options, Scene& scene, std::vector<std::string>& warnings) {
-    std::string text = readMeshFile(objPath, objName, where);
-    checkObjText(text, objName, where, options.smooth);
+    const std::string text = readMeshFile(objPath, objName, where);
 
-    tinyobj::attrib_t attrib;
-    std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
-    std::string objWarnings, objErrors;
+    std::map<std::string, int> materialIds;
+    std::set<std::string> loaded, undefined;
+    std::string firstUndefined;
     MtlThroughInputLayer mtlReader(objPath.parent_path(), objName, options.fileMaterials, warnings);
-    TextView view(text);
-    std::istream stream(&view);
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &objWarnings, &objErrors, &stream, &mtlReader,
-                          /*triangulate=*/true, /*default_vcols_fallback=*/false))
-        where.fail(objName + ": " + firstLine(objErrors));
-    // Its warnings include out-of-range face indices, which it otherwise
-    // reports as success: every warning but an undefined material is an error.
+    ObjMaterialHooks hooks;
+    // As tinyobjloader read an mtllib line: the first of its files not read before.
+    hooks.library = [&](std::string_view line) {
+        for (const std::string& file : mtlFileNames(line)) {
+            if (!loaded.insert(file).second) continue;
+            mtlReader(file, &materials, &materialIds, nullptr, nullptr);
+            break;
+        }
+    };
+    hooks.use = [&](std::string_view name) -> int32_t {
+        const auto found = materialIds.find(std::string(name));
+        if (found != materialIds.end()) return found->second;
+        if (undefined.insert(std::string(name)).second) {
+            const std::string problem = "usemtl '" + std::string(name) + "' names no material of its .mtl";
+            if (firstUndefined.empty()) firstUndefined = problem;
+            if (!options.fileMaterials) warnings.push_back(objName + ": " + problem + "; the mesh takes the scene's material");
+        }
+        return -1;
+    };
+    const ObjText obj = parseObjText(text, objName, where, options.smooth, hooks);
     if (!mtlReader.error().empty()) where.fail(mtlReader.error());
-    if (const std::string error = splitObjWarnings(objWarnings, objName, options.fileMaterials, warnings);
-        !error.empty())
-        where.fail(objName + ": " + error);
+    if (options.fileMaterials && !firstUndefined.empty()) where.fail(objName + ": " + firstUndefined);
     const std::vector<uint32_t> fileMaterial =
         options.fileMaterials ? appendFileMaterials(materials, objName, where, scene, warnings) : std::vector<uint32_t>{};
+    if (obj.corners.empty()) where.fail(objName + ": the mesh has no faces");
 
-    const size_t vertexCount = attrib.vertices.size() / 3;
-    const size_t normalCount = attrib.normals.size() / 3;
     const glm::mat4 toWorld = objectToWorld(options.transform);
     const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
-    auto position = [&](int index) {
-        const float* v = &attrib.vertices[3 * size_t(index)];
+    auto position = [&](ObjCorner c) {
+        const float* v = &obj.vertices[3 * std::size_t(c.vertex)];
         return vec3(toWorld * glm::vec4(v[0], v[1], v[2], 1.0f));
     };
-    auto normal = [&](int index) {
-        const float* n = &attrib.normals[3 * size_t(index)];
+    auto normal = [&](ObjCorner c) {
+        const float* n = &obj.normals[3 * std::size_t(c.normal)];
         return glm::normalize(normalToWorld * vec3(n[0], n[1], n[2]));
     };
-
-    size_t faces = 0;
-    // checkObjText proved every index; these checks keep the reads below in bounds
-    // should tinyobjloader ever split a line differently.
-    for (const tinyobj::shape_t& shape : shapes) {
-        const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
-        for (size_t f = 0; f + 2 < indices.size(); f += 3, ++faces) {
-            const tinyobj::index_t* idx = &indices[f];
-            for (int k = 0; k < 3; ++k)
-                if (idx[k].vertex_index < 0 || size_t(idx[k].vertex_index) >= vertexCount)
-                    where.fail(objName + ": face " + std::to_string(faces + 1) + " of shape \"" + shape.name +
-                               "\" refers to a vertex that does not exist (" + std::to_string(vertexCount) +
-                               " vertices)");
-            Triangle tri;
-            tri.v0 = position(idx[0].vertex_index);
-            tri.v1 = position(idx[1].vertex_index);
-            tri.v2 = position(idx[2].vertex_index);
-            const int fileId = options.fileMaterials ? shape.mesh.material_ids[f / 3] : -1;
-            tri.material = fileId >= 0 && size_t(fileId) < fileMaterial.size() ? fileMaterial[size_t(fileId)]
-                                                                               : options.material;
-            if (options.smooth) {
-                for (int k = 0; k < 3; ++k)
-                    if (idx[k].normal_index < 0 || size_t(idx[k].normal_index) >= normalCount)
-                        where.fail(objName + ": \"smooth\": true needs a vertex normal (vn) at every corner; face " +
-                                   std::to_string(faces + 1) + " of shape \"" + shape.name + "\" lacks one");
-                tri.normals = int32_t(scene.vertexNormals.size());
-                scene.vertexNormals.push_back(
-                    {normal(idx[0].normal_index), normal(idx[1].normal_index), normal(idx[2].normal_index)});
-            }
-            scene.triangles.push_back(tri);
+    const std::size_t triangles = obj.corners.size() / 3;
+    scene.triangles.reserve(scene.triangles.size() + triangles);
+    if (options.smooth) scene.vertexNormals.reserve(scene.vertexNormals.size() + triangles);
+    for (std::size_t t = 0; t < triangles; ++t) {
+        const ObjCorner* c = &obj.corners[3 * t];
+        Triangle tri;
+        tri.v0 = position(c[0]);
+        tri.v1 = position(c[1]);
+        tri.v2 = position(c[2]);
+        const int32_t fileId = obj.material[t];
+        tri.material = fileId >= 0 && std::size_t(fileId) < fileMaterial.size() ? fileMaterial[std::size_t(fileId)]
+                                                                                : options.material;
+        if (options.smooth) {  // parseObjText proved every corner has a normal
+            tri.normals = int32_t(scene.vertexNormals.size());
+            scene.vertexNormals.push_back({normal(c[0]), normal(c[1]), normal(c[2])});
         }
+        scene.triangles.push_back(tri);
     }
-    if (faces == 0) where.fail(objName + ": the mesh has no faces");
 }
 
 }  // namespace rt

@@ -1,4 +1,5 @@
-// Triangle meshes from Wavefront OBJ files (tinyobjloader), transformed into
+// Triangle meshes from Wavefront OBJ files (obj_text.h; their .mtl files by
+// tinyobjloader), transformed into
 // world space and appended to the scene's triangles; the other formats are in
 // mesh_library.h.
 #pragma once

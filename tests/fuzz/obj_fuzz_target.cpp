@@ -1,5 +1,5 @@
-// libFuzzer entry point over the OBJ mesh path (appendObjMesh: tinyobjloader,
-// the index and finiteness checks); "smooth" exercises the normals path.
+// libFuzzer entry point over the OBJ mesh path (appendObjMesh: the OBJ parser
+// obj_text.cpp with its index and finiteness checks, .mtl files); "smooth" exercises the normals path.
 #include "fuzz_mesh_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

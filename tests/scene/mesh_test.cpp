@@ -1,4 +1,4 @@
-// Mesh objects: OBJ loading through tinyobjloader, the transform order, smooth
+// Mesh objects: OBJ loading (obj_text.cpp), the transform order, smooth
 // normals, and every bad-mesh case with the file and line in the message.
 #include <cmath>
 #include <filesystem>
@@ -50,6 +50,22 @@ TEST_F(MeshTest, QuadIsTriangulatedIntoTwoTrianglesCoveringIt) {
         EXPECT_EQ(t.normals, -1);  // flat unless "smooth"
     }
     EXPECT_FLOAT_EQ(area, 1.0f);  // the unit quad, no overlap, no gap
+}
+
+// A concave polygon: an L of six corners, area 3 (three unit squares).
+// Any triangulation of a simple polygon of n corners has n - 2 triangles
+// covering it once; tinyobjloader's ear clipper (which split faces before
+// obj_text.cpp) stopped early on such shapes and dropped triangles.
+TEST_F(MeshTest, ConcavePolygonIsCoveredByCornersMinusTwoTriangles) {
+    writeObj("ell.obj", "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n"
+                        "v 0 0 1\nv 3 0 1\nv 3 1 1\nv 2 0.5 1\nv 1 1 1\nv 0 1 1\nf 7 8 9 10 11 12\n");
+    Scene s = load(R"({"type": "mesh", "file": "ell.obj", "material": "m"})").scene;
+    ASSERT_EQ(s.triangles.size(), 8u);
+    float area[2] = {0.0f, 0.0f};
+    for (const Triangle& t : s.triangles) area[t.v0.z == 1.0f] += 0.5f * glm::length(glm::cross(t.v1 - t.v0, t.v2 - t.v0));
+    EXPECT_FLOAT_EQ(area[0], 3.0f);
+    // The notched strip: the 3 x 1 rectangle less the triangle (1,1) (2,0.5) (3,1), of area 0.5.
+    EXPECT_FLOAT_EQ(area[1], 2.5f);
 }
 
 // Scale, then rotate about x, y, z in that order, then translate: the vertex

@@ -1,0 +1,53 @@
+// Wavefront OBJ text -> vertices, normals and triangles, in one pointer scan
+// of the text the input layer read (std::from_chars, no streams, no
+// allocation per line). It replaced tinyobjloader's parse (still used for
+// .mtl files), whose stream per line and face vectors were most of a 1 M
+// triangle load (docs/bench/loading.md), and the separate check pass that
+// had to run before it because tinyobjloader reads indices with atoi.
+// Grammar: the OBJ appendix of the Wavefront Advanced Visualizer manual
+// (paulbourke.net/dataformats/obj); of it, v, vn, vt, f, usemtl and mtllib
+// are read, the rest (o, g, s, l, p, free-form geometry) is skipped.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene_location.h"
+
+namespace rt {
+
+struct ObjCorner {
+    uint32_t vertex = 0;
+    int32_t normal = -1;  // -1: the corner has none
+};
+
+struct ObjText {
+    std::vector<float> vertices;     // x y z per v line
+    std::vector<float> normals;      // x y z per vn line
+    std::vector<ObjCorner> corners;  // 3 per triangle
+    std::vector<int32_t> material;   // per triangle: what useMaterial returned for its usemtl, -1 before any
+};
+
+// What the parser asks of the mesh loader, in file order: a usemtl line's
+// name becomes the material id of the faces after it (the names the
+// mtllib lines before it defined), an mtllib line's file names are read.
+struct ObjMaterialHooks {
+    std::function<void(std::string_view files)> library;  // the rest of an mtllib line
+    std::function<int32_t(std::string_view name)> use;    // a usemtl line's name -> id (-1: none)
+};
+
+// Throws SceneError naming `name` and the line: a v or vn coordinate that is
+// not a finite float, a face of fewer than 3 corners, a corner index that is
+// not a whole number or names an element the file does not have (1-based;
+// negative counts back from the last one defined before the face; indices
+// past 2^32 refused), and, with `smooth`, a corner without a normal index.
+// A polygon of n corners becomes n - 2 triangles: a quad split along its
+// shorter diagonal (as tinyobjloader splits it), a larger polygon by ear
+// clipping in the plane of its Newell normal.
+ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
+                     const ObjMaterialHooks& hooks);
+
+}  // namespace rt
