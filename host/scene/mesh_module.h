@@ -2,8 +2,8 @@
 // the Open Asset Import Library, loaded with dlopen only when a scene names
 // such a mesh, so that --version and every other scene pay nothing for
 // assimp and its dependencies. OBJ is read in-process (obj_text.h, faster
-// than either library: docs/bench/loading.md), and so is PLY (ply_reader.h). The module opens no file itself: the main
-// file arrives as bytes, and every file it names (a glTF's buffers) is read
+// than either library: docs/bench/loading.md), and so is PLY (ply_reader.h).
+// The module opens no file itself: the main file arrives as bytes, and every file it names (a glTF's buffers) is read
 // through `readFile`, the host's input layer (size limit, refusal of devices,
 // the read restriction).
 #pragma once
