@@ -6,6 +6,7 @@ add_library(rt_scene STATIC
   json_document.cpp
   json_reader.cpp
   key_suggestion.cpp
+  gltf_material.cpp
   mesh_format.cpp
   mesh_library.cpp
   mesh_loader.cpp

@@ -9,6 +9,7 @@
 #include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/MemoryIOWrapper.h>
+#include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -61,7 +62,29 @@ struct Walk {
     const aiScene& scene;
     MeshReadResult& result;
     std::string& error;
+    unsigned fileMaterials = 0;  // assimp's materials [0, this) are the file's own
 };
+
+// What assimp 5.2's glTF 2.0 importer keeps of a material: the
+// metallic-roughness factors and the transmission and ior extensions (it
+// leaves a key out where the file does, so the glTF defaults stay).
+FileMaterialParameters materialParameters(const aiMaterial& material) {
+    FileMaterialParameters p;
+    p.name = material.GetName().C_Str();
+    aiColor4D base;
+    if (material.Get(AI_MATKEY_BASE_COLOR, base) == aiReturn_SUCCESS) {
+        p.baseColor[0] = base.r, p.baseColor[1] = base.g, p.baseColor[2] = base.b, p.baseColor[3] = base.a;
+    }
+    material.Get(AI_MATKEY_METALLIC_FACTOR, p.metallic);
+    material.Get(AI_MATKEY_ROUGHNESS_FACTOR, p.roughness);
+    material.Get(AI_MATKEY_TRANSMISSION_FACTOR, p.transmission);
+    material.Get(AI_MATKEY_REFRACTI, p.ior);
+    for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE, aiTextureType_METALNESS,
+                               aiTextureType_DIFFUSE_ROUGHNESS, aiTextureType_NORMALS, aiTextureType_EMISSIVE,
+                               aiTextureType_LIGHTMAP, aiTextureType_UNKNOWN})
+        p.textured |= material.GetTextureCount(type) > 0;
+    return p;
+}
 
 glm::vec3 transformPoint(const aiMatrix4x4& m, const aiVector3D& v) {
     const aiVector3D p = m * v;
@@ -85,6 +108,7 @@ bool appendMesh(Walk& walk, unsigned index, const aiMatrix4x4& toFile) {
     normalToFile.Inverse().Transpose();
     MeshReadResult& out = walk.result;
     const bool normals = mesh.HasNormals();
+    const int32_t materialId = mesh.mMaterialIndex < walk.fileMaterials ? int32_t(mesh.mMaterialIndex) : -1;
     if (!normals && out.meshWithoutNormals.empty()) out.meshWithoutNormals = meshName(mesh, index);
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
         const aiFace& face = mesh.mFaces[f];
@@ -103,6 +127,7 @@ bool appendMesh(Walk& walk, unsigned index, const aiMatrix4x4& toFile) {
             out.positions.push_back(transformPoint(toFile, mesh.mVertices[v]));
             if (normals) out.normals.push_back(transformNormal(normalToFile, mesh.mNormals[v]));
         }
+        out.triangleMaterial.push_back(materialId);
     }
     return true;
 }
@@ -142,7 +167,14 @@ bool readMesh(const MeshReadRequest& request, MeshReadResult& result, std::strin
     for (unsigned i = 0; i < scene->mNumMeshes; ++i) corners += 3 * std::size_t(scene->mMeshes[i]->mNumFaces);
     result.positions.reserve(corners);
     result.normals.reserve(corners);
-    Walk walk{*scene, result, error};
+    result.triangleMaterial.reserve(corners / 3);
+    Walk walk{*scene, result, error, 0};
+    // assimp 5.2's glTF 2.0 importer appends one default material after the
+    // file's, for primitives that name none; the other formats have none of
+    // their own (STL).
+    const bool gltf = request.format == MeshFormat::Gltf || request.format == MeshFormat::Glb;
+    walk.fileMaterials = gltf && scene->mNumMaterials > 0 ? scene->mNumMaterials - 1 : 0;
+    for (unsigned i = 0; i < walk.fileMaterials; ++i) result.materials.push_back(materialParameters(*scene->mMaterials[i]));
     if (!walkNode(walk, *scene->mRootNode, aiMatrix4x4())) return false;
     if (!result.meshWithoutNormals.empty()) result.normals.clear();
     return true;

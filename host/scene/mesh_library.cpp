@@ -8,6 +8,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "gltf_material.h"
 #include "input_file.h"
 #include "mesh_module.h"
 #include "module_file.h"
@@ -113,6 +114,20 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
         where.fail(name + ": \"smooth\": true needs the file's vertex normals; " + read.meshWithoutNormals +
                    " has none");
 
+    // The file's materials, appended to the scene, by their index in read.materials.
+    std::vector<uint32_t> fileMaterial;
+    if (options.fileMaterials) {
+        bool textured = false;
+        for (const FileMaterialParameters& source : read.materials) {
+            std::string problem;
+            Material material = materialFromGltf(source, name, problem);
+            if (!problem.empty()) where.fail(name + ": material \"" + source.name + "\": " + problem);
+            textured |= source.textured;
+            fileMaterial.push_back(uint32_t(scene.materials.size()));
+            scene.materials.push_back(std::move(material));
+        }
+        if (textured) warnings.push_back(name + ": its materials name textures, which are ignored");
+    }
     const glm::mat4 toWorld = objectToWorld(options.transform);
     const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
     auto position = [&](std::size_t i) { return vec3(toWorld * glm::vec4(read.positions[i], 1.0f)); };
@@ -123,7 +138,10 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
         tri.v0 = position(i);
         tri.v1 = position(i + 1);
         tri.v2 = position(i + 2);
-        tri.material = options.material;
+        const std::size_t t = i / 3;
+        const int32_t fileId = t < read.triangleMaterial.size() ? read.triangleMaterial[t] : -1;
+        tri.material = fileId >= 0 && std::size_t(fileId) < fileMaterial.size() ? fileMaterial[std::size_t(fileId)]
+                                                                                : options.material;
         if (options.smooth) {
             tri.normals = int32_t(scene.vertexNormals.size());
             scene.vertexNormals.push_back({normal(i), normal(i + 1), normal(i + 2)});

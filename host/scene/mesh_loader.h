@@ -30,7 +30,7 @@ struct MeshOptions {
     MeshTransform transform;
     bool smooth = false;  // interpolate the OBJ's vertex normals (needs vn entries)
     uint32_t material = 0;       // every face's, or (fileMaterials) those the file leaves without one
-    bool fileMaterials = false;  // "file_materials": faces take the OBJ's .mtl materials (mtl_material.h)
+    bool fileMaterials = false;  // "file_materials": faces take the file's materials (mtl_material.h, gltf_material.h)
 };
 
 // Loads `objPath` (shown as `objName` in messages; `where` is the JSON path of

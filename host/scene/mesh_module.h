@@ -32,12 +32,26 @@ struct MeshReadRequest {
     void* readContext;
 };
 
+// A glTF 2.0 material's metallic-roughness parameters (glTF 2.0 §3.9.2), as
+// the file gives them (its defaults where it gives none); gltf_material.h
+// maps them onto the scene's model.
+struct FileMaterialParameters {
+    std::string name;
+    float baseColor[4] = {1.0f, 1.0f, 1.0f, 1.0f};  // baseColorFactor, linear RGBA
+    float metallic = 1.0f, roughness = 1.0f;
+    float transmission = 0.0f;  // KHR_materials_transmission
+    float ior = 1.5f;           // KHR_materials_ior
+    bool textured = false;      // names a texture, which the renderer ignores
+};
+
 struct MeshReadResult {
     std::vector<glm::vec3> positions;  // 3 per triangle, the file's node transforms applied
     std::vector<glm::vec3> normals;    // 3 per triangle, likewise; empty when any mesh lacks them
     std::string meshWithoutNormals;    // the first such mesh's name, for the "smooth" error
     std::size_t skippedPrimitives = 0;  // points and lines: no area to render
     std::size_t cameras = 0, lights = 0;  // in the file, and ignored
+    std::vector<FileMaterialParameters> materials;  // the file's own (glTF), in file order
+    std::vector<int32_t> triangleMaterial;  // per triangle, into materials; -1 where the file gives none
 };
 
 // Returns false with assimp's reason in `error`.
@@ -49,7 +63,7 @@ struct MeshModuleApi {
     uint32_t version;
     ReadMeshFunction read;
 };
-constexpr uint32_t kMeshModuleVersion = 1;
+constexpr uint32_t kMeshModuleVersion = 2;
 constexpr const char* kMeshModuleEntry = "raytrace_mesh_module";
 constexpr const char* kMeshModuleFile = "raytrace-mesh.so";
 

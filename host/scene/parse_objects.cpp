@@ -112,8 +112,8 @@ void parseCylinder(const Json& entry, const Location& where, ObjectContext& cont
 // scale (number or [sx, sy, sz], each > 0), rotate_deg [rx, ry, rz] (applied
 // about x, then y, then z), translate [x, y, z], smooth (interpolate the
 // file's vertex normals; default false = geometric normals), file_materials
-// (OBJ only: faces take the .mtl's materials, mtl_material.h; "material" covers
-// faces without one).
+// (OBJ and glTF: faces take the file's materials, mtl_material.h and
+// gltf_material.h; "material" covers faces without one).
 void parseMesh(const Json& entry, const Location& where, ObjectContext& context) {
     const ObjectReader reader(entry, where,
                               {"type", "file", "material", "file_materials", "scale", "rotate_deg", "translate", "smooth"});
@@ -143,9 +143,10 @@ void parseMesh(const Json& entry, const Location& where, ObjectContext& context)
     const MeshFormat format = meshFormatOfExtension(file).value_or(MeshFormat::Obj);
     const size_t before = context.scene.triangles.size();
     std::vector<std::string> meshWarnings;
-    if (options.fileMaterials && format != MeshFormat::Obj)
-        reader.at("file_materials").fail("takes an OBJ's .mtl materials; " + file + " is " + describeMeshFormat(format) +
-                                         ", whose meshes take \"material\"");
+    const bool hasMaterials = format == MeshFormat::Obj || format == MeshFormat::Gltf || format == MeshFormat::Glb;
+    if (options.fileMaterials && !hasMaterials)
+        reader.at("file_materials").fail("takes an OBJ's .mtl or a glTF's materials; " + file + " is " +
+                                         describeMeshFormat(format) + ", whose meshes take \"material\"");
     if (format == MeshFormat::Obj)
         appendObjMesh(context.baseDir / file, file, reader.at("file"), options, context.scene, meshWarnings);
     else

@@ -146,6 +146,54 @@ class Loads(unittest.TestCase):
         self.assertIn("red.obj: mtllib absent.mtl: no such material file", done.stderr)
 
 
+class GltfMaterials(unittest.TestCase):
+    """file_materials on a glTF: its metallic-roughness materials as scene materials (gltf_material.h)."""
+
+    def setUp(self):
+        self.s = MeshScene()
+        self.addCleanup(self.s.tmp.cleanup)
+
+    def write_gltf(self, gold):
+        doc = json.loads(mf.gltf_embedded(with_camera=False))
+        primitive = doc["meshes"][0]["primitives"][0]
+        # The same triangle twice: once with the file's material, once without one.
+        doc["meshes"][0]["primitives"] = [dict(primitive, material=0), dict(primitive)]
+        doc["materials"] = [{"name": "Gold", "pbrMetallicRoughness": gold}]
+        self.s.write("tri.gltf", json.dumps(doc))
+
+    def test_listed_with_the_file_materials_key_and_not_without(self):
+        self.write_gltf({"baseColorFactor": [1, 0.8, 0.3, 1], "metallicFactor": 1, "roughnessFactor": 0.2})
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^triangles\s+2$")
+        self.assertRegex(done.stdout, r"(?m)^materials\s+2\n  from tri\.gltf: Gold$")
+        done = self.s.info("tri.gltf")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^materials\s+1$")
+
+    def test_each_face_takes_the_material_its_primitive_names(self):
+        doc = json.loads(mf.gltf_embedded(with_camera=False))
+        doc["meshes"][0]["primitives"][0]["material"] = 1
+        doc["materials"] = [{"name": "Unused"}, {"name": "Used"}]
+        self.s.write("tri.gltf", json.dumps(doc))
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^materials\s+2\n  from tri\.gltf: Used$")
+
+    def test_a_factor_outside_its_range_names_the_material(self):
+        # glTF 2.0 §5.22: each factor lies in [0, 1]; the file's value reaches the mapping unchanged.
+        self.write_gltf({"metallicFactor": 1.5})
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn('tri.gltf: material "Gold": metallicFactor must be in [0, 1]', done.stderr)
+
+    def test_refused_for_a_format_without_materials(self):
+        self.s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
+        done = self.s.info("cube.stl", file_materials=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn("objects[0].file_materials: takes an OBJ's .mtl or a glTF's materials", done.stderr)
+
+
 class PaysNothingWithoutSuchAMesh(unittest.TestCase):
     """assimp is a dlopen'ed module: never linked, loaded only for a .stl/.gltf/.glb mesh (PLY is read in-process)."""
 
