@@ -41,14 +41,12 @@ void appendKeyToPath(std::string& path, std::string_view key) {
     }
 }
 
-Location Location::key(std::string_view key) const {
-    std::string path = path_;
-    appendKeyToPath(path, key);
-    return Location(file_, std::move(path));
-}
-
-Location Location::index(std::size_t index) const {
-    return Location(file_, path_ + '[' + std::to_string(index) + ']');
+std::string Location::path() const {
+    if (parent_ == nullptr) return path_;
+    std::string path = parent_->path();
+    if (isIndex_) path += '[' + std::to_string(index_) + ']';
+    else appendKeyToPath(path, key_);
+    return path;
 }
 
 std::string displayPath(std::string_view path) {
@@ -56,7 +54,7 @@ std::string displayPath(std::string_view path) {
 }
 
 std::string Location::describe(std::string_view message) const {
-    return *file_ + ": " + displayPath(path_) + ": " + std::string(message);
+    return *file_ + ": " + displayPath(path()) + ": " + std::string(message);
 }
 
 void Location::fail(std::string_view message) const {

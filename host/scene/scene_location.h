@@ -10,25 +10,48 @@
 
 namespace rt {
 
+//
+// key() and index() cost no allocation: the Location they return refers to
+// this one and to the key's text, and builds its path only for a message (a
+// million objects made four path strings each, a tenth of their load). A
+// copy or move builds the path, so a stored Location stands alone; one
+// returned by key() or index() must not outlive this one or the key.
 class Location {
 public:
     // The file itself; its path is empty and prints as "top level".
     explicit Location(const std::string& file) : file_(&file) {}
+    Location(const Location& other) : file_(other.file_), path_(other.path()) {}
+    Location(Location&& other) : Location(static_cast<const Location&>(other)) {}
+    Location& operator=(const Location& other) {
+        if (this != &other) *this = Location(other);
+        return *this;
+    }
+    Location& operator=(Location&& other) {
+        file_ = other.file_;
+        path_ = other.path();
+        parent_ = nullptr;
+        return *this;
+    }
 
-    Location key(std::string_view key) const;
-    Location index(std::size_t index) const;
+    Location key(std::string_view key) const { return Location(this, key, 0, false); }
+    Location index(std::size_t index) const { return Location(this, {}, index, true); }
 
-    const std::string& path() const { return path_; }
+    std::string path() const;
 
     // "<file>: <where>: <message>"
     std::string describe(std::string_view message) const;
     [[noreturn]] void fail(std::string_view message) const;
 
 private:
-    Location(const std::string* file, std::string path) : file_(file), path_(std::move(path)) {}
+    Location(const Location* parent, std::string_view key, std::size_t index, bool isIndex)
+        : file_(parent->file_), parent_(parent), key_(key), index_(index), isIndex_(isIndex) {}
 
     const std::string* file_;  // owned by the caller; outlives every Location made from it
-    std::string path_;
+    std::string path_;         // where parent_ is null: the whole path
+    const Location* parent_ = nullptr;  // else: the parent's path, then this step
+    std::string_view key_;
+    std::size_t index_ = 0;
+    bool isIndex_ = false;
 };
 
 // Appends a key the way paths print it: .name for plain names, ["..."] for the
