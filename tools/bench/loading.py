@@ -17,6 +17,11 @@ With --profile, each binary's `validate` of each scene runs once under
 parser, allocation, process start-up); a symbol that the compiler inlined
 into another is counted with the one it was inlined into.
 
+The before/after table of docs/bench/loading.md, with BASE a build of the
+base commit (each binary finds its modules beside it):
+  tools/bench/loading.py --rounds 5 --work /tmp/loading --label before=BASE/raytrace \
+      --label after=build/raytrace
+
 Usage:
   tools/bench/loading.py [--rounds N] [--work DIR] [--profile] [--label NAME=BINARY ...]
 """
@@ -82,8 +87,10 @@ def measure(binary, scene, work, validate=True):
     with open(stats, encoding="utf-8") as f:
         times = json.load(f)["time_s"]
     validate_wall, validate_rss = run([binary, "validate", scene])[::2] if validate else (float("nan"),) * 2
-    return {"load": times["load"], "pack": times["pack"], "bvh_build": times.get("bvh_build", 0.0),
-            "load+pack": times["load"] + times["pack"], "user_cpu": user, "max_rss_mb": rss,
+    bvh = times.get("bvh_build", 0.0)
+    return {"load": times["load"], "pack": times["pack"], "bvh_build": bvh,
+            "load+pack": times["load"] + times["pack"], "load+pack-bvh": times["load"] + times["pack"] - bvh,
+            "user_cpu": user, "max_rss_mb": rss,
             "validate": validate_wall, "validate_rss_mb": validate_rss}
 
 
@@ -94,8 +101,11 @@ PHASES = [
     ("UTF-8 check", r"findInvalidUtf8"),
     ("JSON syntax + tree (nlohmann lexer/DOM, simdjson, TreeBuilder)",
      r"nlohmann|simdjson|TreeBuilder|DocumentBuilder|parseJsonDocument|strtod|strtoll|basic_string.*push_back"),
-    ("OBJ text (tinyobjloader, finite-number check)",
-     r"tinyobj|requireFiniteCoordinates|istream|istringstream|dynamic_cast|do_dyncast|locale|getline|strtof"),
+    ("OBJ text (before: tinyobjloader and its check pass; after: obj_text.cpp)",
+     r"tinyobj|checkObj|parseObjText|resolveObjIndex|finiteObjNumber|Triangulator|forEachLine|"
+     r"requireFiniteCoordinates|istream|istringstream|dynamic_cast|do_dyncast|locale|getline|strtof"),
+    ("PLY (before: assimp and the layout check; after: ply_reader.cpp)",
+     r"assimp|Assimp|requirePlyLayout|requireBinaryBody|readPly|decodeBody|BinaryBody|AsciiBody"),
     ("scene validation walk (ObjectReader, section parsers, Location)",
      r"rt::.*(parse|Reader|Location|readKind|read|describe|appendKeyToPath|appendObjMesh|closestMatch)"),
     ("allocation and page faults", r"malloc|free|_int_|consolidate|unlink_chunk|page_fault|memmove|memset|memcmp|"
@@ -155,14 +165,16 @@ def main():
         return
 
     samples = {(label, name): [] for label in binaries for name in scenes}
+    load_before = os.getloadavg()[0]
     for round_index in range(args.rounds):
         for name, (path, _) in scenes.items():
             for label, binary in binaries.items():
                 samples[(label, name)].append(measure(binary, path, work, not args.no_validate))
         print(f"round {round_index + 1}/{args.rounds} done", file=sys.stderr)
 
-    keys = ["load", "pack", "bvh_build", "load+pack", "validate", "user_cpu", "max_rss_mb"]
-    print(f"Medians of {args.rounds} interleaved rounds; seconds except max_rss_mb.\n")
+    keys = ["load", "pack", "bvh_build", "load+pack", "load+pack-bvh", "validate", "user_cpu", "max_rss_mb"]
+    print(f"Medians of {args.rounds} interleaved rounds; seconds except max_rss_mb. Load average "
+          f"{load_before:.1f} before, {os.getloadavg()[0]:.1f} after, on {os.cpu_count()} CPUs.\n")
     print("| scene | MB | binary | " + " | ".join(keys) + " |")
     print("| --- | --- | --- | " + " | ".join("---" for _ in keys) + " |")
     for name, (_, size) in scenes.items():
