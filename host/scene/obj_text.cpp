@@ -56,7 +56,7 @@ void forEachLine(std::string_view text, Visit&& visit) {
 
 // v, vt and vn lines: the lists face indices point into.
 struct ObjCounts {
-    std::int64_t vertices = 0, texcoords = 0, normals = 0;
+    std::int64_t vertices = 0, texcoords = 0, normals = 0, faces = 0;
 };
 
 struct ObjElement {
@@ -95,9 +95,11 @@ std::optional<float> finiteObjNumber(std::string_view token) {
     return float(value);
 }
 
-// Ear clipping costs O(n^2) per polygon; a larger one (never seen in a real
-// file, easy to write in a hostile one) is split as a fan instead.
-constexpr std::size_t kMaxEarClippedCorners = 256;
+// Ear clipping costs up to O(n^3) for a polygon of n corners; a concave one
+// larger than this (rare in real files, easy to write in a hostile one) is
+// split as a fan instead. A convex polygon of any size is a fan, which covers
+// it exactly.
+constexpr std::size_t kMaxEarClippedCorners = 64;
 
 // Triangles of one face, appended to `out` in the corners' order.
 class Triangulator {
@@ -122,7 +124,7 @@ public:
         }
         remaining_.resize(n);
         for (std::size_t i = 0; i < n; ++i) remaining_[i] = i;
-        if (n <= kMaxEarClippedCorners) clipEars(face, emit);
+        clipEars(face, emit);
         for (std::size_t k = 1; k + 1 < remaining_.size(); ++k) emit(remaining_[0], remaining_[k], remaining_[k + 1]);
     }
 
@@ -153,6 +155,9 @@ private:
             const glm::vec2 u = points_[b] - points_[a], v = points_[c] - points_[b];
             return orientation * (u.x * v.y - u.y * v.x);
         };
+        bool convex = true;
+        for (std::size_t i = 0; i < n && convex; ++i) convex = turn(i, (i + 1) % n, (i + 2) % n) >= 0.0f;
+        if (convex || n > kMaxEarClippedCorners) return;  // the fan split() makes of what remains
         while (remaining_.size() > 3) {
             const std::size_t m = remaining_.size();
             bool clipped = false;
@@ -193,14 +198,16 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
         total.vertices += tag == "v";
         total.texcoords += tag == "vt";
         total.normals += tag == "vn";
+        total.faces += tag == "f";
     });
     if (total.vertices > std::numeric_limits<int32_t>::max() || total.normals > std::numeric_limits<int32_t>::max())
         where.fail(name + ": more vertices or normals than a mesh holds (2^31)");
     ObjText out;
     out.vertices.reserve(3 * std::size_t(total.vertices));
     out.normals.reserve(3 * std::size_t(total.normals));
-    out.corners.reserve(6 * std::size_t(total.vertices));
-    out.material.reserve(2 * std::size_t(total.vertices));
+    // Each face is at least one triangle of 3 corners.
+    out.corners.reserve(3 * std::size_t(total.faces));
+    out.material.reserve(std::size_t(total.faces));
     int32_t material = -1;
     ObjCounts sofar;
     // Triangulation needs every vertex a face names, which a positive index
@@ -208,8 +215,8 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
     std::vector<ObjCorner> faceCorners;
     std::vector<std::size_t> faceStart;  // per face: its first corner in faceCorners
     std::vector<int32_t> faceMaterial;
-    faceStart.reserve(2 * std::size_t(total.vertices));
-    faceCorners.reserve(6 * std::size_t(total.vertices));
+    faceStart.reserve(std::size_t(total.faces) + 1);
+    faceCorners.reserve(3 * std::size_t(total.faces));
     forEachLine(text, [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
         if (tag == "v" || tag == "vn") {
             std::vector<float>& list = tag == "v" ? out.vertices : out.normals;

@@ -45,8 +45,9 @@ struct ObjMaterialHooks {
 // negative counts back from the last one defined before the face; indices
 // past 2^32 refused), and, with `smooth`, a corner without a normal index.
 // A polygon of n corners becomes n - 2 triangles: a quad split along its
-// shorter diagonal (as tinyobjloader splits it), a larger polygon by ear
-// clipping in the plane of its Newell normal.
+// shorter diagonal (as tinyobjloader splits it), a larger convex one as a
+// fan, a concave one by ear clipping in the plane of its Newell normal (up
+// to 64 corners; a fan beyond).
 ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
                      const ObjMaterialHooks& hooks);
 

@@ -270,11 +270,15 @@ private:
 
 // How many of `element`'s rows the rest of the file could hold at most, so
 // that a count that lies allocates no more than the file's size allows: a
-// binary row takes its scalars' and list counts' bytes, an ASCII row a
-// number and a separator per property.
+// binary row takes its scalars' and list counts' bytes (and a face's 3
+// corners at least), an ASCII row a number and a separator per property (a
+// face "3 a b c").
 std::size_t rowsThatFit(const Element& element, std::size_t bodyBytes, bool binary) {
     std::size_t rowBytes = 0;
-    for (const Property& p : element.properties) rowBytes += binary ? (p.count ? p.count->bytes : p.type.bytes) : 2;
+    for (const Property& p : element.properties) {
+        const std::size_t corners = p.keep == kFaceCorners ? 3 : 0;
+        rowBytes += binary ? (p.count ? p.count->bytes + corners * p.type.bytes : p.type.bytes) : 2 + 2 * corners;
+    }
     return std::size_t(std::min<uint64_t>(element.count, bodyBytes / rowBytes + 2));
 }
 

@@ -207,4 +207,20 @@ TEST(ObjText, ConcavePolygonsAreCoveredByTheirCornersMinusTwoTriangles) {
     EXPECT_NEAR(area(ours), stars.area, 1e-5 * stars.area);
 }
 
+// A convex polygon of any size is a fan: a regular 200-gon of radius 1 is
+// 198 triangles of total area (n / 2) sin(2 pi / n).
+TEST(ObjText, LargeConvexPolygonIsCoveredByItsFan) {
+    const int n = 200;
+    std::ostringstream text;
+    text.precision(9);
+    for (int k = 0; k < n; ++k) text << "v " << std::cos(2 * M_PI * k / n) << ' ' << std::sin(2 * M_PI * k / n) << " 0\n";
+    text << "f";
+    for (int k = 1; k <= n; ++k) text << ' ' << k;
+    text << "\n";
+    const std::vector<glm::vec3> ours = readByUs(text.str()).positions;
+    EXPECT_EQ(ours.size(), 3u * (n - 2));
+    const double expected = n / 2.0 * std::sin(2 * M_PI / n);
+    EXPECT_NEAR(area(ours), expected, 1e-5 * expected);
+}
+
 }  // namespace
