@@ -7,7 +7,6 @@
 #include "input_file.h"
 #include "json_document.h"
 #include "json_reader.h"
-#include "object_pipeline.h"
 #include "scene_sections.h"
 #include "text_position.h"
 
@@ -40,7 +39,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
     // checked, so which error is reported does not depend on the streaming.
     const Location objectsAt = top.key("objects");
     std::optional<ObjectParser> streamed;
-    std::optional<ObjectPipeline> pipeline;
+    std::exception_ptr objectError;
     const ArrayStream stream{
         "objects",
         [&](const Json& topLevelSoFar) {
@@ -52,10 +51,16 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
                 return false;
             }
             streamed.emplace(scene, baseDir, objectsAt);
-            pipeline.emplace(*streamed);
             return true;
         },
-        [&](Json entry, std::size_t index) { pipeline->push(std::move(entry), index); }};
+        [&](Json entry, std::size_t index) {
+            if (objectError) return;
+            try {
+                streamed->parse(entry, index);
+            } catch (const SceneError&) {
+                objectError = std::current_exception();
+            }
+        }};
     const Json document = parseJsonDocument(text, capacity, displayName, &stream);
 
     if (!document.is_object()) top.fail("expected a JSON object with the scene, found " + describeValue(document));
@@ -77,7 +82,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
     if (materials && !streamed) scene.materials = parseMaterials(*materials, reader.at("materials"));
     const Json& objects = reader.require("objects");
     if (streamed) {
-        if (const std::exception_ptr objectError = pipeline->finish()) std::rethrow_exception(objectError);
+        if (objectError) std::rethrow_exception(objectError);
         streamed->finish(loaded.warnings);
     } else {
         parseObjects(objects, objectsAt, baseDir, scene, loaded.warnings);
