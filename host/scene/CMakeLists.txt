@@ -6,15 +6,17 @@ add_library(rt_scene STATIC
   json_document.cpp
   json_reader.cpp
   key_suggestion.cpp
+  gltf_material.cpp
   mesh_format.cpp
   mesh_library.cpp
   mesh_loader.cpp
   methods.cpp
   mtl_material.cpp
+  obj_text.cpp
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp
-  ply_layout.cpp
+  ply_reader.cpp
   scene_loader.cpp
   scene_location.cpp
   text_position.cpp

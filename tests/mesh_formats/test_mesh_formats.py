@@ -90,6 +90,12 @@ class Loads(unittest.TestCase):
         self.check("cube.ply", mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES, normals),
                    mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES, smooth=True)
 
+    def test_binary_ply_with_a_comment_among_the_elements(self):
+        # The format allows comments anywhere in the header (assimp 5.2 misread the rest after one).
+        data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
+        self.check("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
+                   mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES)
+
     def test_ascii_stl_with_several_solids(self):
         cube = mf.cube_triangles()
         data = mf.stl_ascii([("first", cube[:5]), ("second", cube[5:]), ("third", [cube[0]])])
@@ -140,18 +146,68 @@ class Loads(unittest.TestCase):
         self.assertIn("red.obj: mtllib absent.mtl: no such material file", done.stderr)
 
 
+class GltfMaterials(unittest.TestCase):
+    """file_materials on a glTF: its metallic-roughness materials as scene materials (gltf_material.h)."""
+
+    def setUp(self):
+        self.s = MeshScene()
+        self.addCleanup(self.s.tmp.cleanup)
+
+    def write_gltf(self, gold):
+        doc = json.loads(mf.gltf_embedded(with_camera=False))
+        primitive = doc["meshes"][0]["primitives"][0]
+        # The same triangle twice: once with the file's material, once without one.
+        doc["meshes"][0]["primitives"] = [dict(primitive, material=0), dict(primitive)]
+        doc["materials"] = [{"name": "Gold", "pbrMetallicRoughness": gold}]
+        self.s.write("tri.gltf", json.dumps(doc))
+
+    def test_listed_with_the_file_materials_key_and_not_without(self):
+        self.write_gltf({"baseColorFactor": [1, 0.8, 0.3, 1], "metallicFactor": 1, "roughnessFactor": 0.2})
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^triangles\s+2$")
+        self.assertRegex(done.stdout, r"(?m)^materials\s+2\n  from tri\.gltf: Gold$")
+        done = self.s.info("tri.gltf")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^materials\s+1$")
+
+    def test_each_face_takes_the_material_its_primitive_names(self):
+        doc = json.loads(mf.gltf_embedded(with_camera=False))
+        doc["meshes"][0]["primitives"][0]["material"] = 1
+        doc["materials"] = [{"name": "Unused"}, {"name": "Used"}]
+        self.s.write("tri.gltf", json.dumps(doc))
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertRegex(done.stdout, r"(?m)^materials\s+2\n  from tri\.gltf: Used$")
+
+    def test_a_factor_outside_its_range_names_the_material(self):
+        # glTF 2.0 §5.22: each factor lies in [0, 1]; the file's value reaches the mapping unchanged.
+        self.write_gltf({"metallicFactor": 1.5})
+        done = self.s.info("tri.gltf", file_materials=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn('tri.gltf: material "Gold": metallicFactor must be in [0, 1]', done.stderr)
+
+    def test_refused_for_a_format_without_materials(self):
+        self.s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
+        done = self.s.info("cube.stl", file_materials=True)
+        self.assertEqual(done.returncode, EXIT_BAD_INPUT, done.stderr)
+        self.assertIn("objects[0].file_materials: takes an OBJ's .mtl or a glTF's materials", done.stderr)
+
+
 class PaysNothingWithoutSuchAMesh(unittest.TestCase):
-    """assimp is a dlopen'ed module: never linked, loaded only for a .ply/.stl/.gltf/.glb mesh."""
+    """assimp is a dlopen'ed module: never linked, loaded only for a .stl/.gltf/.glb mesh (PLY is read in-process)."""
 
     def loaded_objects(self, args):
         done = subprocess.run([RAYTRACE, *args], capture_output=True, text=True, timeout=60,
                               env=dict(os.environ, LD_DEBUG="files"))
         return done.stderr
 
-    def test_version_and_an_obj_scene_never_load_the_mesh_module(self):
+    def test_version_and_obj_and_ply_scenes_never_load_the_mesh_module(self):
         s = MeshScene()
         self.addCleanup(s.tmp.cleanup)
         s.write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n")
+        s.write("cube.ply", mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES))
+        self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["info", s.scene("cube.ply")]))
         s.write("cube.stl", mf.stl_binary(mf.cube_triangles()))
         self.assertNotIn("raytrace-mesh.so", self.loaded_objects(["--version"]))
         self.assertNotIn("libassimp", self.loaded_objects(["--version"]))
@@ -221,13 +277,15 @@ class Refused(unittest.TestCase):
         line = data.decode().splitlines().index("3 0 2 4294967299") + 1
         self.refused("wrap.ply", data, f"wrap.ply:{line}: face 2 refers to vertex 4294967299, which does not exist (8 vertices)")
 
-    def test_ply_headers_assimp_would_misread(self):
-        # Found by mutating the seeds: assimp 5.2 crashed on both.
+    def test_ply_header_with_an_unknown_keyword(self):
         data = mf.ply_binary(mf.CUBE_VERTICES, mf.CUBE_FACES)
         self.refused("stray.ply", data.replace(b"property float y", b"ply\nproperty float y", 1),
                      "stray.ply:6: \"ply\" is not a PLY header keyword")
-        self.refused("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
-                     "comment.ply:6: comment after the first element is not read")
+
+    def test_ascii_ply_coordinate_that_is_not_a_number(self):
+        data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES).replace(b"end_header\n0 0 0", b"end_header\n0 zero 0", 1)
+        line = data.decode().splitlines().index("0 zero 0") + 1
+        self.refused("word.ply", data, f"word.ply:{line}: vertex 1: \"zero\" is not a number")
 
     def test_ascii_ply_with_a_nul_byte(self):
         data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES)
