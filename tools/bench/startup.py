@@ -63,6 +63,7 @@ def phase_medians(binaries, rounds, out_dir):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_benchmark_arguments(parser, rounds=7, old_binary=True)
+    parser.add_argument("--old-label", default="af48b2c", help="the commit OLD was built from, for the table")
     args = parser.parse_args()
     # Timing runs go without the validation layer, like a user's.
     os.environ.pop("RAYTRACE_VALIDATION", None)
@@ -83,7 +84,7 @@ def main():
            f"({os.cpu_count()} CPUs)."
     report.write_csv(os.path.join(args.out_dir, "startup.csv"), rows, COLUMNS)
     table = report.markdown_table(
-        ["command", "old (af48b2c)", "new", "new / old"],
+        ["command", f"old ({args.old_label})", "new", "new / old"],
         [[r["command"], f"{r['old_s'] * 1000:.0f} ms [{r['old_min_s'] * 1000:.0f}..{r['old_max_s'] * 1000:.0f}]",
           f"{r['new_s'] * 1000:.0f} ms [{r['new_min_s'] * 1000:.0f}..{r['new_max_s'] * 1000:.0f}]",
           f"{r['new_over_old']:.2f}"] for r in rows])
@@ -93,19 +94,23 @@ def main():
             + load + "\n\n"
             + table + "\n## Inside the 64x36 render\n\n"
             "Medians of `--stats-json` `time_s` over as many interleaved runs (ray counting on, so the kernel differs "
-            "slightly from the timed runs). `device` is the creation time itself; the new binary creates "
-            "the device on a thread while the scene loads, and no longer loads OpenImageIO at exec "
-            "(about 0.2 s on an idle machine, before `main`, so in no phase of the old binary) nor for "
-            "PNG at all.\n\n"
+            "slightly from the timed runs). `device` is the creation time itself (on a thread while the "
+            "scene loads); `pipeline` is lavapipe turning the kernel's SPIR-V into the specialized "
+            "pipeline.\n\n"
             + report.markdown_table(["phase", "old s", "new s"],
                                     [[p, f"{phases['old'][p]:.4f}", f"{phases['new'][p]:.4f}"] for p in PHASES])
-            + "\n## Pipeline cache: not kept\n\n"
-            "A one-off experiment (not repeated by this script) fed `vkCreateComputePipelines` a "
-            "`VkPipelineCache` loaded from the previous run's `vkGetPipelineCacheData`. Mesa 22.3 "
-            "lavapipe returns 32 bytes of cache data (the header alone) after compiling the kernel, and "
-            "the warm-cache pipeline took 68.2, 70.9, 68.4 ms against 68.1, 73.3, 68.6, 71.8 ms without a "
-            "cache (showcase 64x36, alternating): it caches nothing, so the renderer keeps no cache file. "
-            "Mesa's own shader disk cache (`MESA_SHADER_CACHE_DIR`) did not shorten it either.\n")
+            + "\n## Where the 64x36 render's time goes, and what did not shorten it\n\n"
+            "One-off experiments (not repeated by this script), Mesa 25.0.7 on the 2-core machine:\n\n"
+            "- `perf record` of the whole 64x36 render: 43 % of the samples in the kernel (page faults, "
+            "reading the libraries), 42 % in `libvulkan_lvp.so` itself (SPIR-V to NIR and NIR passes), "
+            "1.7 % in LLVM: llvmpipe's disk cache holds the compiled machine code, so what is left of the "
+            "pipeline is lavapipe's front end.\n"
+            "- A `VkPipelineCache` loaded from the previous run's `vkGetPipelineCacheData`: lavapipe "
+            "returns 32 bytes (the header alone), as Mesa 22.3 did, and the pipeline took 0.17 s with it "
+            "and 0.13-0.17 s without (4 alternating runs): it caches nothing, so no cache file is kept.\n"
+            "- The four method constants compiled in as plain constants instead of specialization "
+            "constants: the SPIR-V shrank by 0.2 % (glslang removes no dead branch) and the pipeline took "
+            "as long (0.13-0.18 s, 5 alternating runs).\n")
     report.write_text(os.path.join(args.out_dir, "startup.md"), text)
     print(table)
 
