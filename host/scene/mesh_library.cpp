@@ -151,6 +151,10 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
     if (read.skippedPrimitives)
         warnings.push_back(name + ": " + std::to_string(read.skippedPrimitives) +
                            " point(s) and line(s) have no area and are ignored");
+    if (read.commentLikeHeaderLines)
+        warnings.push_back(name + ":" + std::to_string(read.firstCommentLikeLine) + ": " +
+                           std::to_string(read.commentLikeHeaderLines) +
+                           " header line(s) before the first element start with no PLY keyword; read as comments");
     if (read.cameras || read.lights)
         warnings.push_back(name + ": its " + std::to_string(read.cameras) + " camera(s) and " +
                            std::to_string(read.lights) + " light(s) are ignored; the scene's own are used");

@@ -50,6 +50,8 @@ struct MeshReadResult {
     std::string meshWithoutNormals;    // the first such mesh's name, for the "smooth" error
     std::size_t skippedPrimitives = 0;  // points and lines: no area to render
     std::size_t cameras = 0, lights = 0;  // in the file, and ignored
+    std::size_t commentLikeHeaderLines = 0;  // PLY: unknown lines before the first element, read as comments
+    std::size_t firstCommentLikeLine = 0;    // the first of them, 1-based
     std::vector<FileMaterialParameters> materials;  // the file's own (glTF), in file order
     std::vector<int32_t> triangleMaterial;  // per triangle, into materials; -1 where the file gives none
 };
@@ -63,7 +65,7 @@ struct MeshModuleApi {
     uint32_t version;
     ReadMeshFunction read;
 };
-constexpr uint32_t kMeshModuleVersion = 2;
+constexpr uint32_t kMeshModuleVersion = 3;
 constexpr const char* kMeshModuleEntry = "raytrace_mesh_module";
 constexpr const char* kMeshModuleFile = "raytrace-mesh.so";
 

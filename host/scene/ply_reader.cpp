@@ -62,6 +62,7 @@ struct Header {
     std::vector<Element> elements;
     std::size_t bodyStart = 0;
     std::size_t bodyLine = 0;  // the line number of the body's first line
+    std::size_t commentLike = 0, firstCommentLike = 0;  // unknown lines before the first element
 };
 
 Header parseHeader(std::string_view bytes, const std::string& name, const Location& where) {
@@ -119,6 +120,13 @@ Header parseHeader(std::string_view bytes, const std::string& name, const Locati
                         if (propertyName == kVertexSlots[slot]) property.keep = int(slot);
             }
             element.properties.push_back(property);
+        } else if (header.elements.empty() && lineNo > 1) {
+            // Before any element, a line of no keyword can only be a note
+            // (Blender 2.4 wrote "Created by Blender3D ..."); assimp reads it
+            // as a comment, and so does this reader, with a warning. After
+            // one it could be a misspelled element or property, whose loss
+            // would misread the body: an error.
+            if (header.commentLike++ == 0) header.firstCommentLike = lineNo;
         } else {
             bad("\"" + keyword + "\" is not a PLY header keyword (format, comment, obj_info, element, property, "
                 "end_header)");
@@ -374,6 +382,8 @@ MeshReadResult readPly(std::string_view bytes, const std::string& name, const Lo
         where.fail(name + ":2: unknown PLY format \"" + header.format + "\"");
     }
     MeshReadResult result;
+    result.commentLikeHeaderLines = header.commentLike;
+    result.firstCommentLikeLine = header.firstCommentLike;
     result.positions.resize(decoded.corners.size());
     if (decoded.hasNormals) result.normals.resize(decoded.corners.size());
     else result.meshWithoutNormals = "its vertex element (no nx, ny, nz)";

@@ -96,6 +96,15 @@ class Loads(unittest.TestCase):
         self.check("comment.ply", data.replace(b"property float y", b"comment y\nproperty float y", 1),
                    mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES)
 
+    def test_ascii_ply_with_a_note_before_the_elements(self):
+        # Blender 2.4's exporter wrote "Created by Blender3D ..." on line 3, a line of no PLY
+        # keyword (assimp's test model Wuson.ply has it); assimp reads it as a comment.
+        data = mf.ply_ascii(mf.CUBE_VERTICES, mf.CUBE_FACES).replace(
+            b"\nelement vertex", b"\nCreated by Blender3D 247 - www.blender.org\nelement vertex", 1)
+        done = self.check("note.ply", data, mf.triangles_of(mf.CUBE_FACES), mf.CUBE_VERTICES)
+        self.assertIn("note.ply:3: 1 header line(s) before the first element start with no PLY keyword; "
+                      "read as comments", done.stderr)
+
     def test_ascii_stl_with_several_solids(self):
         cube = mf.cube_triangles()
         data = mf.stl_ascii([("first", cube[:5]), ("second", cube[5:]), ("third", [cube[0]])])
