@@ -2,7 +2,11 @@
 #
 # Compiles each GLSL variant to SPIR-V at build time (glslangValidator, with a
 # depfile so editing an included .glsl rebuilds) and embeds the words into a
-# static library, so the binary needs no shader files at run time.
+# static library, so the binary needs no shader files at run time. -Os runs
+# SPIRV-Tools' size passes: the kernel's SPIR-V shrinks from 139 to 125 KB and
+# lavapipe's front end, which every run pays (llvmpipe caches only the machine
+# code), compiles it in 0.09-0.13 s instead of 0.16-0.22 s (docs/bench/startup.md),
+# with the same images.
 # <defines> is a comma-separated list such as "RT_REAL_DOUBLE=1,RT_WORKGROUP_X=8".
 # The library exposes `std::span<const uint32_t> <name>()` for each variant in
 # the namespace rt::spirv, declared in the generated header <name.h>.
@@ -32,7 +36,7 @@ function(rt_embed_shaders target)
     set(header "${out_dir}/${name}.spv.h")
     add_custom_command(
       OUTPUT "${header}"
-      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.1 ${include_flags} ${define_flags}
+      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.1 -Os ${include_flags} ${define_flags}
               --depfile "${header}.d" --vn "${name}_words" -o "${header}" "${ARG_SOURCE_DIR}/${file}"
       DEPENDS "${ARG_SOURCE_DIR}/${file}"
       DEPFILE "${header}.d"

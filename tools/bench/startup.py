@@ -108,6 +108,11 @@ def main():
             "- A `VkPipelineCache` loaded from the previous run's `vkGetPipelineCacheData`: lavapipe "
             "returns 32 bytes (the header alone), as Mesa 22.3 did, and the pipeline took 0.17 s with it "
             "and 0.13-0.17 s without (4 alternating runs): it caches nothing, so no cache file is kept.\n"
+            "- Kept: the SPIR-V built with glslang's `-Os` (SPIRV-Tools' size passes; "
+            "`cmake/EmbedShaders.cmake`): 139 KB -> 125 KB, and the pipeline took 0.09-0.13 s against "
+            "0.16-0.22 s for the unoptimized module (5 alternating runs; spirv-opt -O gave the same), "
+            "with the same images (11 seed and 3 stress scenes at 320x180 with AOVs and four method "
+            "sets, oiiotool --fail 0).\n"
             "- The four method constants compiled in as plain constants instead of specialization "
             "constants: the SPIR-V shrank by 0.2 % (glslang removes no dead branch) and the pipeline took "
             "as long (0.13-0.18 s, 5 alternating runs).\n")
