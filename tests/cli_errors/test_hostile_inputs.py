@@ -115,11 +115,12 @@ class Limits(Scratch):
         # 192 KiB: below the 1080p showcase's PNG (370 KiB), above its device
         # memory with tiles of one row (136 KiB), which lavapipe of Mesa 25
         # keeps in a file the limit bounds too (tests/faults/test_write_faults.py).
+        # --quiet: a slow run (a sanitizer build) would print progress lines too.
         def cap():
             resource.setrlimit(resource.RLIMIT_FSIZE, (192 << 10, 192 << 10))
         before = self.listing()
         done = run(["render", os.path.join(os.path.dirname(MESH_SCENE), "showcase.json"), "-o", self.old, "--width", "1920",
-                    "--height", "1080", "--tile-pixels", "16"], preexec_fn=cap,
+                    "--height", "1080", "--tile-pixels", "16", "--quiet"], preexec_fn=cap,
                    env=dict(os.environ, MESA_SHADER_CACHE_DISABLE="true"))
         self.assert_error(done, 1, f"error: {self.old}: File too large")
         self.assertEqual(self.listing(), before)

@@ -7,42 +7,55 @@ import signal
 import time
 
 
-# CPU seconds the device's worker threads must have spent before a test counts
-# the render as under way. Reading the scene, building its BVH and compiling the
-# pipeline run on the main thread, and with a cold shader cache (a fresh CI
-# machine) they outlast any fixed wait: a signal sent then stops the render
-# before its first tile, which is not what these tests are about.
-RENDERING_CPU_SECONDS = 0.5
+# A render counts as under way once its main thread sleeps (waiting for a
+# tile's fence) while at least two other threads (one on a single core), the
+# device's workers, gain CPU time, for STEADY_POLLS polls in a row. Reading the
+# scene, building its BVH and compiling the pipeline keep the main thread busy;
+# the device is created, and the BVH's subtrees built, on one other thread at a
+# time. With a cold shader cache (a fresh CI machine) or a sanitizer build, all
+# that outlasts any fixed wait: a signal sent then stops the render before its
+# first tile, which is not what these tests are about.
+POLL_SECONDS = 0.1
+STEADY_POLLS = 3
 
 
-def rendering(process, cpu_seconds=RENDERING_CPU_SECONDS, timeout=120):
-    """Waits until threads other than the main one have used `cpu_seconds`:
-    True then, False if the process ended (or `timeout` passed) first."""
-    ticks_per_second = os.sysconf("SC_CLK_TCK")
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and process.poll() is None:
-        ticks = 0
+def _threads(pid):
+    """{tid: (state, CPU ticks)} of the process's threads; empty once it has ended."""
+    threads = {}
+    try:
+        tasks = os.listdir(f"/proc/{pid}/task")
+    except FileNotFoundError:
+        return threads
+    for task in tasks:
         try:
-            tasks = os.listdir(f"/proc/{process.pid}/task")
-        except FileNotFoundError:  # the process ended meanwhile
-            return False
-        for task in tasks:
-            if int(task) == process.pid:
-                continue
-            try:
-                with open(f"/proc/{process.pid}/task/{task}/stat", encoding="ascii") as f:
-                    fields = f.read().rsplit(")", 1)[1].split()
-            except FileNotFoundError:  # the thread ended meanwhile
-                continue
-            ticks += int(fields[11]) + int(fields[12])  # utime, stime (fields 14 and 15 of stat)
-        if ticks >= cpu_seconds * ticks_per_second:
+            with open(f"/proc/{pid}/task/{task}/stat", encoding="ascii") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except FileNotFoundError:  # the thread ended meanwhile
+            continue
+        threads[int(task)] = (fields[0], int(fields[11]) + int(fields[12]))  # state, utime + stime
+    return threads
+
+
+def rendering(process, timeout=120):
+    """Waits until the render is under way (above): True then, False if the
+    process ended (or `timeout` passed) first."""
+    workers = min(2, len(os.sched_getaffinity(0)))
+    deadline = time.monotonic() + timeout
+    before, steady = _threads(process.pid), 0
+    while time.monotonic() < deadline and process.poll() is None:
+        time.sleep(POLL_SECONDS)
+        now = _threads(process.pid)
+        main = now.get(process.pid)
+        gaining = [t for t, (_, ticks) in now.items() if t != process.pid and t in before and ticks > before[t][1]]
+        steady = steady + 1 if main and main[0] in "SD" and len(gaining) >= workers else 0
+        if steady >= STEADY_POLLS:
             return True
-        time.sleep(0.05)
+        before = now
     return False
 
 
 def wait_until_rendering(process, timeout=120):
-    """Returns once threads other than the main one have used RENDERING_CPU_SECONDS."""
+    """Returns once the render is under way (above)."""
     if not rendering(process, timeout=timeout):
         raise AssertionError("the render never got under way")
 

@@ -350,7 +350,7 @@ def stop_after(args, pause, signum=signal.SIGINT, preexec_fn=None):
     deadline = time.monotonic() + 30
     while not catches(process.pid, signum) and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.01)
-    rendering(process, cpu_seconds=0.1)
+    rendering(process)
     time.sleep(pause)
     if process.poll() is None:
         process.send_signal(signum)
