@@ -48,17 +48,23 @@ namespace {
 
 std::atomic<bool> gCancel{false};
 std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
+std::atomic<bool> gOutputsCommitted{false};  // a render's files are all in place
 
 // The first stop signal asks for a clean stop between tiles; the render then
 // ends with exit 128 + that signal. A second one ends the process at once
 // (stuck in a tile, or writing), removing the temporary files it created, with
-// 128 + the second signal. Async-signal-safe calls only: unlink and _exit.
+// 128 + the second signal, unless the files are being or have been put in
+// place. Async-signal-safe calls only: unlink and _exit.
 extern "C" void onStopSignal(int signal) {
     int none = 0;
     if (gStopSignal.compare_exchange_strong(none, signal)) {
         gCancel = true;
         return;
     }
+    // Files being renamed into place, or a successful run's files all in
+    // place: ending now would leave a set half committed, or exit non-zero
+    // beside new output; the little that remains finishes instead.
+    if (rt::committing() || gOutputsCommitted) return;
     rt::unlinkTempFiles();
     static const char kStopped[] = "error: interrupted again; stopped at once, no partial file left\n";
     [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, kStopped, sizeof kStopped - 1);
@@ -375,6 +381,7 @@ void runRender(const rt::RenderArgs& a) {
     if (!a.statsJson.empty()) files.push_back({a.statsJson, rt::statsJsonBytes(report)});
     progress.setPhase(rt::RenderPhase::Writing);
     rt::writeFilesAtomically(files);
+    gOutputsCommitted = true;
     removeKeptTiles(a);
     progress.finish();
     reportRender(a, report);

@@ -133,6 +133,8 @@ void writeFilesAtomically(const std::vector<FileBytes>& files) {
             throwErrno(files[i].path, error);
         }
     }
+    // From here on the targets change: a second stop signal waits (temp_files.h).
+    const CommitSection commit;
     if (files.size() > 1)
         for (size_t i = 0; i < files.size(); ++i) {
             Staged& s = staged[i];

@@ -19,6 +19,7 @@ struct Slot {
 static_assert(std::atomic<int>::is_always_lock_free, "signal handlers may only touch lock-free atomics");
 
 Slot gSlots[kMaxTempFiles];
+std::atomic<int> gCommitting{0};
 
 int claimSlot(const char* path) {
     size_t length = std::strlen(path);
@@ -43,6 +44,10 @@ void unlinkTempFiles() {
     for (Slot& s : gSlots)
         if (s.state.load() == Ready) ::unlink(s.path);
 }
+
+bool committing() { return gCommitting.load() > 0; }
+CommitSection::CommitSection() { gCommitting.fetch_add(1); }
+CommitSection::~CommitSection() { gCommitting.fetch_sub(1); }
 
 TempFileRegistration::TempFileRegistration(const char* path) : slot_(claimSlot(path)) {}
 TempFileRegistration::~TempFileRegistration() { releaseSlot(slot_); }

@@ -31,4 +31,19 @@ private:
     int slot_ = -1;
 };
 
+// While a writer renames a set of files into place, a second stop signal must
+// not end the process with the set half committed: the handler asks
+// committing() and, while it holds, leaves the ending to the writer, whose
+// remaining work is a few renames. Async-signal-safe.
+bool committing();
+
+// Marks the writer's commit for the object's lifetime (they may nest).
+class CommitSection {
+public:
+    CommitSection();
+    ~CommitSection();
+    CommitSection(const CommitSection&) = delete;
+    CommitSection& operator=(const CommitSection&) = delete;
+};
+
 }  // namespace rt

@@ -336,6 +336,14 @@ class StopSignals(unittest.TestCase):
             time.sleep(0.01)
             process.send_signal(signal.SIGTERM)
             stderr = finish(process, 10)
+            if process.returncode == 0:
+                # The second signal came once the image was being renamed into
+                # place (or was): the run finished, the image whole, nothing else left.
+                self.assertIn("rendered 4096x2304", stderr)
+                self.assertEqual(os.listdir(out), ["big.exr"], "a temporary file was left beside the image")
+                whole = exr_probe.stats(image)
+                self.assertEqual((whole["width"], whole["height"]), (4096, 2304))
+                return
             # 128 + whichever signal was handled second: when both are pending
             # at once (the writer was in fsync) the kernel runs SIGTERM's handler first.
             self.assertIn(process.returncode, (130, 143), stderr)
