@@ -51,12 +51,25 @@ std::optional<uint64_t> cgroupHeadroom() {
     auto max = readFile((dir + "/memory.max").c_str());
     auto current = readFile((dir + "/memory.current").c_str());
     if (!max || !current) return std::nullopt;
-    auto limit = parseUnsigned(*max), used = parseUnsigned(*current);
-    if (!limit || !used) return std::nullopt;  // "max": no limit
-    return *limit > *used ? *limit - *used : 0;
+    return cgroupHeadroomOf(*max, *current, readFile((dir + "/memory.stat").c_str()).value_or(""));
 }
 
 }  // namespace
+
+std::optional<uint64_t> cgroupHeadroomOf(std::string_view max, std::string_view current, std::string_view stat) {
+    auto limit = parseUnsigned(max), used = parseUnsigned(current);
+    if (!limit || !used) return std::nullopt;  // "max": no limit
+    uint64_t reclaimable = 0;
+    constexpr std::string_view key = "inactive_file ";
+    for (size_t at = 0; at < stat.size();) {
+        const size_t end = std::min(stat.find('\n', at), stat.size());
+        const std::string_view line = stat.substr(at, end - at);
+        if (line.substr(0, key.size()) == key) reclaimable = parseUnsigned(line.substr(key.size())).value_or(0);
+        at = end + 1;
+    }
+    const uint64_t held = *used > reclaimable ? *used - reclaimable : 0;
+    return *limit > held ? *limit - held : 0;
+}
 
 MemoryEstimate estimateRenderMemory(const BufferPlan& plan, bool floatOutput, bool aovs) {
     MemoryEstimate e;

@@ -33,6 +33,14 @@ struct AvailableMemory {
 // The "MemAvailable:" line of /proc/meminfo text, in bytes.
 std::optional<uint64_t> parseMemAvailable(std::string_view meminfo);
 
+// A cgroup v2 group's headroom from its memory.max and memory.current texts
+// and its memory.stat: the limit less what the group holds that the kernel
+// cannot simply drop, its inactive file pages (page cache) being reclaimable.
+// memory.current alone counts the whole page cache, so after a build or a few
+// large writes it nears memory.max and refused renders that fit. nullopt for
+// "max" (no limit) or text that is no number.
+std::optional<uint64_t> cgroupHeadroomOf(std::string_view max, std::string_view current, std::string_view stat);
+
 // What this process may use: MemAvailable, lowered by a cgroup v2 memory.max
 // and by $RAYTRACE_MEMORY_LIMIT_MB (a cap a user or CI job sets on purpose;
 // InputError unless a positive whole number). nullopt when none of them is known.

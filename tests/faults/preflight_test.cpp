@@ -28,6 +28,20 @@ TEST(Preflight, ParsesMemAvailableInKibibytes) {
     EXPECT_EQ(parseMemAvailable("MemTotal: 5 kB\n"), std::nullopt);
 }
 
+// A group at 7.9 of its 8 GiB, 6 GiB of that inactive page cache (a build's
+// objects): 6.1 GiB are there to take, not 0.1.
+TEST(Preflight, CgroupHeadroomCountsInactivePageCacheAsFree) {
+    const uint64_t gib = 1ull << 30;
+    const std::string stat = "anon 1073741824\nfile 6979321856\nactive_file 536870912\ninactive_file " +
+                             std::to_string(6 * gib) + "\nslab 1000\n";
+    EXPECT_EQ(cgroupHeadroomOf(std::to_string(8 * gib) + "\n", std::to_string(8 * gib - gib / 10) + "\n", stat),
+              8 * gib - (8 * gib - gib / 10 - 6 * gib));
+    EXPECT_EQ(cgroupHeadroomOf(std::to_string(8 * gib) + "\n", std::to_string(3 * gib) + "\n", ""), 5 * gib);
+    EXPECT_EQ(cgroupHeadroomOf("max\n", "12345\n", stat), std::nullopt);
+    // Over its limit (the kernel lets current pass max briefly): no headroom, not a wrap.
+    EXPECT_EQ(cgroupHeadroomOf("1000\n", "2000\n", "inactive_file 10\n"), 0u);
+}
+
 TEST(Preflight, EstimateCountsImageEncodeAndEveryPlannedBuffer) {
     GpuScene scene = sceneOfSize(4096, 2304);
     BufferPlan plan = wholeImagePlan(scene, 65536);
