@@ -93,11 +93,13 @@ struct Splitter {
 
     Node split(uint32_t first, uint32_t count, uint32_t depth, const Extent& extent) {
         if (count <= options.maxLeafSize) return {0, {}, {}};
-        uint32_t left = depth >= kSahDepthLimit ? medianSplit(first, count, extent.centroids) : 0;
-        if (depth < kSahDepthLimit) {
-            if (std::optional<Node> sah = findSplit(first, count, extent)) return *sah;
+        uint32_t left;
+        if (depth >= kSahDepthLimit)
+            left = medianSplit(first, count, extent.centroids);
+        else if (std::optional<Node> sah = findSplit(first, count, extent))
+            return *sah;
+        else
             left = count / 2;  // all centroids coincide: split by order so leaves stay small
-        }
         return {left, extentOf(prims, first, left), extentOf(prims, first + left, count - left)};
     }
 
