@@ -9,9 +9,11 @@ target_link_libraries(rt_module PRIVATE ${CMAKE_DL_LIBS} rt_warnings)
 
 add_subdirectory(scene)
 
-add_library(rt_gpu STATIC gpu/gpu_scene.cpp gpu/bvh.cpp gpu/bvh_wide.cpp gpu/buffer_plan.cpp gpu/supersampling.cpp)
-target_include_directories(rt_gpu PUBLIC gpu)
-target_link_libraries(rt_gpu PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
+# The scene made ready for the kernel, on the CPU: packed arrays and frame, the
+# BVH, specialization constants, the buffer plan and pixel windows. No Vulkan.
+add_library(rt_pack STATIC pack/gpu_scene.cpp pack/bvh.cpp pack/bvh_wide.cpp pack/buffer_plan.cpp pack/supersampling.cpp)
+target_include_directories(rt_pack PUBLIC pack)
+target_link_libraries(rt_pack PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
 
 # Files and temporaries, the lowest room that writes: the all-or-none writer
 # and the table of temporaries a signal handler can unlink. Image files, the
@@ -42,7 +44,7 @@ install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/driver_facts.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp
                    vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp)
 target_include_directories(rt_vk PUBLIC vk)
-target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_gpu rt_image rt_error PRIVATE rt_shaders rt_warnings)
+target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_pack rt_image rt_error PRIVATE rt_shaders rt_warnings)
 
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
 add_library(rt_cli STATIC cli/cli_options.cpp cli/render_report.cpp cli/progress.cpp cli/render_window.cpp

@@ -1,6 +1,6 @@
 // The one source of truth for everything C++ and GLSL share: struct layouts
 // (std430, vec4/scalar members only), binding numbers, specialization constant
-// ids and enum values. Included by shaders/*.comp and by host/gpu.
+// ids and enum values. Included by shaders/*.comp and by host/pack.
 #ifndef RT_HOST_DEVICE_H
 #define RT_HOST_DEVICE_H
 
@@ -105,7 +105,7 @@ using uint = uint32_t;
 #define RT_BVH4_STACK_SIZE (3 * RT_BVH_STACK_SIZE / 2 + 3)
 
 // The deepest ray tree a scene may ask for (rt::kMaxReflectionDepth, checked
-// against this in host/gpu), and the pending rays the kernel's ray-tree stack
+// against this in host/pack), and the pending rays the kernel's ray-tree stack
 // holds: a depth-first walk leaves at most one sibling per level plus the two
 // children of the deepest node.
 #define RT_MAX_DEPTH_LIMIT 64
@@ -170,7 +170,7 @@ struct GpuMaterial {
 
 // The binary BVH as the builder makes it, flattened depth-first (an interior
 // node's first child is the next node); the kernel walks the GpuBvh4Node tree
-// collapsed from it (host/gpu/bvh_wide.h).
+// collapsed from it (host/pack/bvh_wide.h).
 struct GpuBvhNode {
     vec4 boundsMin;     // xyz; w unused
     vec4 boundsMax;     // xyz; w unused

@@ -3,7 +3,14 @@ include(GoogleTest)
 # Tests that drive the real `raytrace` binary are python3 scripts (standard library only).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# One folder per room of host/ (scene, pack, image, io, vk, error, cli) and of
+# shaders/ (shaders, with its kernels); the suites after them drive the binary.
 add_subdirectory(scene)
+add_subdirectory(pack)
+add_subdirectory(image)
+add_subdirectory(io)
+add_subdirectory(vk)
+add_subdirectory(error)
 add_subdirectory(cli)
 
 rt_embed_shaders(rt_test_shaders
@@ -15,21 +22,21 @@ rt_embed_shaders(rt_test_shaders
     intersect_test_f64 intersect_test.comp "RT_REAL_DOUBLE=1"
     layout_test        layout_test.comp    "RT_REAL_DOUBLE=0")
 
-add_library(rt_gpu_test_env STATIC gpu/gpu_test_env.cpp)
-target_include_directories(rt_gpu_test_env PUBLIC gpu kernels)
+add_library(rt_gpu_test_env STATIC shaders/gpu_test_env.cpp)
+target_include_directories(rt_gpu_test_env PUBLIC shaders kernels)
 target_link_libraries(rt_gpu_test_env PUBLIC rt_vk rt_test_shaders GTest::gtest PRIVATE rt_warnings)
 
 # Shader unit tests via readback, on whatever device the tests pick (lavapipe in CI).
-add_executable(test_gpu
-  gpu/sphere_test.cpp
-  gpu/triangle_test.cpp
-  gpu/cylinder_test.cpp
-  gpu/offset_test.cpp
-  gpu/layout_test.cpp
-  gpu/query_kernel_test.cpp)
-target_link_libraries(test_gpu PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
+add_executable(test_shaders
+  shaders/sphere_test.cpp
+  shaders/triangle_test.cpp
+  shaders/cylinder_test.cpp
+  shaders/offset_test.cpp
+  shaders/layout_test.cpp
+  shaders/query_kernel_test.cpp)
+target_link_libraries(test_shaders PRIVATE rt_gpu_test_env GTest::gtest_main rt_warnings)
 # Label "device": the tests CI runs on the second driver too (.ci/run).
-gtest_discover_tests(test_gpu DISCOVERY_TIMEOUT 60 PROPERTIES LABELS device)
+gtest_discover_tests(test_shaders DISCOVERY_TIMEOUT 60 PROPERTIES LABELS device)
 
 # Whole renders checked against colours computed from the geometry.
 add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp render/antialias_test.cpp)
@@ -52,7 +59,7 @@ add_test(NAME renderer_matches_povray
 set_tests_properties(renderer_matches_povray PROPERTIES ENVIRONMENT "RT_RAYTRACE_BINARY=$<TARGET_FILE:raytrace>")
 
 # The host's rooms include only from the rooms below them (main -> cli -> vk ->
-# gpu/image -> scene/io -> error): no host/cli header outside host/cli and main.cpp.
+# pack/image -> scene/io -> error): no host/cli header outside host/cli and main.cpp.
 add_test(NAME layering_includes
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py ${PROJECT_SOURCE_DIR})
 

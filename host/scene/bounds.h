@@ -1,6 +1,6 @@
 // Axis-aligned boxes and the exact box of each primitive kind: the one place
 // a primitive's extent is worked out. `raytrace info` reports them as they
-// are; the BVH (host/gpu/bvh.h) rounds them outwards for the kernel's float
+// are; the BVH (host/pack/bvh.h) rounds them outwards for the kernel's float
 // box tests.
 #pragma once
 

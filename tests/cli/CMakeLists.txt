@@ -1,8 +1,9 @@
 # Pure CLI logic (no device): progress text and steps, --region/--tile parsing,
-# device choice, scene bounds, sRGB encoding and the all-or-none file writer.
-add_executable(test_cli_logic progress_test.cpp render_window_test.cpp scene_info_test.cpp srgb_test.cpp
-                              device_choice_test.cpp atomic_write_test.cpp kept_tiles_test.cpp)
-target_link_libraries(test_cli_logic PRIVATE rt_cli rt_image GTest::gtest_main rt_warnings)
+# device choice, scene bounds, the kept tiles of --continue and the host
+# memory preflight.
+add_executable(test_cli_logic progress_test.cpp render_window_test.cpp scene_info_test.cpp device_choice_test.cpp
+                              kept_tiles_test.cpp preflight_test.cpp)
+target_link_libraries(test_cli_logic PRIVATE rt_cli GTest::gtest_main rt_warnings)
 gtest_discover_tests(test_cli_logic)
 
 # Every feature through the real binary, as a user's shell runs it.
@@ -26,8 +27,7 @@ add_executable(test_cli
   cli_aov_test.cpp
   cli_region_test.cpp
   cli_stitch_test.cpp
-  cli_commands_test.cpp
-  png_encode_test.cpp)
+  cli_commands_test.cpp)
 target_link_libraries(test_cli PRIVATE PkgConfig::OIIO rt_image nlohmann_json::nlohmann_json glm::glm
   GTest::gtest_main rt_warnings)
 target_compile_definitions(test_cli PRIVATE

@@ -1,10 +1,6 @@
-# Faults and limits: pure preflight, buffer plan, flush range and error-mapping
-# tests, and CLI tests of tiling, buffer limits, reproducibility, memory
-# refusal, a missing driver, Ctrl-C and the other stop signals.
-add_executable(test_faults preflight_test.cpp buffer_plan_test.cpp mapped_range_test.cpp temp_files_test.cpp error_kinds_test.cpp
-                           vulkan_error_test.cpp)
-target_link_libraries(test_faults PRIVATE rt_cli rt_io GTest::gtest_main rt_warnings)
-gtest_discover_tests(test_faults)
+# Faults and limits through the binary (the units they rest on are tested in
+# tests/pack, io, vk, error and cli): tiling, buffer limits, reproducibility,
+# memory refusal, a missing driver, Ctrl-C and the other stop signals.
 
 foreach(name big_image reproducible memory_preflight no_vulkan_driver interrupt stop_signals aov_tiles_within_range
              scene_array_beyond_range continue)

@@ -4,12 +4,12 @@
 # each is also linked with a replay main and run over its seed corpus as an
 # ordinary test.
 add_library(rt_scene_fuzz_target STATIC scene_fuzz_target.cpp)
-target_link_libraries(rt_scene_fuzz_target PUBLIC rt_gpu rt_scene PRIVATE rt_warnings)
+target_link_libraries(rt_scene_fuzz_target PUBLIC rt_pack rt_scene PRIVATE rt_warnings)
 add_library(rt_obj_fuzz_target STATIC obj_fuzz_target.cpp)
-target_link_libraries(rt_obj_fuzz_target PUBLIC rt_gpu rt_scene PRIVATE rt_warnings)
+target_link_libraries(rt_obj_fuzz_target PUBLIC rt_pack rt_scene PRIVATE rt_warnings)
 
 add_library(rt_mesh_fuzz_target STATIC mesh_fuzz_target.cpp)
-target_link_libraries(rt_mesh_fuzz_target PUBLIC rt_gpu rt_scene PRIVATE rt_warnings)
+target_link_libraries(rt_mesh_fuzz_target PUBLIC rt_pack rt_scene PRIVATE rt_warnings)
 
 add_executable(scene_fuzz_replay replay_main.cpp)
 target_link_libraries(scene_fuzz_replay PRIVATE rt_scene_fuzz_target rt_warnings)
@@ -32,13 +32,13 @@ add_test(NAME fuzz.mesh_seed_corpus_replay COMMAND mesh_fuzz_replay "${CMAKE_CUR
 
 if(RT_FUZZ)
   add_executable(scene_fuzzer scene_fuzz_target.cpp)
-  target_link_libraries(scene_fuzzer PRIVATE rt_gpu rt_scene rt_warnings)
+  target_link_libraries(scene_fuzzer PRIVATE rt_pack rt_scene rt_warnings)
   target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)
   add_executable(obj_fuzzer obj_fuzz_target.cpp)
-  target_link_libraries(obj_fuzzer PRIVATE rt_gpu rt_scene rt_warnings)
+  target_link_libraries(obj_fuzzer PRIVATE rt_pack rt_scene rt_warnings)
   target_link_options(obj_fuzzer PRIVATE -fsanitize=fuzzer)
   add_executable(mesh_fuzzer mesh_fuzz_target.cpp)
-  target_link_libraries(mesh_fuzzer PRIVATE rt_gpu rt_scene rt_warnings)
+  target_link_libraries(mesh_fuzzer PRIVATE rt_pack rt_scene rt_warnings)
   target_link_options(mesh_fuzzer PRIVATE -fsanitize=fuzzer)
   set_target_properties(mesh_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
   add_dependencies(mesh_fuzzer raytrace_mesh_module)

@@ -2,9 +2,9 @@
 """The host's layering, read from the #include lines of host/: each folder is a
 room that includes headers only from itself and the rooms below it.
 
-    main.cpp  ->  cli  ->  vk  ->  gpu  ->  scene          ->  error
+    main.cpp  ->  cli  ->  vk  ->  pack  ->  scene          ->  error
                                    vk  ->  image  ->  io  ->  error
-    gpu and vk also read shaders/ (host_device.h) and generated headers.
+    pack and vk also read shaders/ (host_device.h) and generated headers.
 
 A header of a room above (a host/cli header included by host/image, say) fails
 the test, naming the file, the line and the header. Usage: check_layering.py REPO"""
@@ -19,10 +19,10 @@ ALLOWED = {
     "module": {"error"},
     "scene": {"module", "error"},
     "image": {"io", "module", "error"},
-    "gpu": {"scene", "error", "shaders"},
-    "vk": {"gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
-    "cli": {"vk", "gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
-    "main": {"cli", "vk", "gpu", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "pack": {"scene", "error", "shaders"},
+    "vk": {"pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "cli": {"vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "main": {"cli", "vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
 }
 # Headers made at build time (rt_embed_shaders, configure_file).
 GENERATED = {"embedded_shaders.h", "version.h"}

@@ -10,9 +10,9 @@ endif()
 find_package(Threads REQUIRED)
 
 add_executable(embree_ref main.cpp embree_scene.cpp user_geometry.cpp surface.cpp render.cpp)
-# rt_scene reads the scene exactly as raytrace does (meshes included), rt_gpu
+# rt_scene reads the scene exactly as raytrace does (meshes included), rt_pack
 # gives its camera basis, rt_image writes the PNG the same way.
-target_link_libraries(embree_ref PRIVATE embree rt_scene rt_gpu rt_image rt_io CLI11::CLI11
+target_link_libraries(embree_ref PRIVATE embree rt_scene rt_pack rt_image rt_io CLI11::CLI11
                       Threads::Threads rt_warnings)
 set_target_properties(embree_ref PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 # Scenes with PLY/STL/glTF meshes load through the mesh reader module beside the binary.

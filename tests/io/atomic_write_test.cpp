@@ -17,7 +17,6 @@
 #include <unistd.h>
 
 #include "atomic_write.h"
-#include "image.h"
 
 namespace fs = std::filesystem;
 

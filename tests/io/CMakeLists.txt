@@ -1,0 +1,5 @@
+# host/io: the all-or-none writer (replacing, staging names, a full disk, a
+# failed later rename) and the table of temporaries a signal handler unlinks.
+add_executable(test_io atomic_write_test.cpp temp_files_test.cpp)
+target_link_libraries(test_io PRIVATE rt_io GTest::gtest_main rt_warnings)
+gtest_discover_tests(test_io)
