@@ -92,13 +92,7 @@ uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.treeDepth.x; }
 #include "lib/trace.glsl"
 #include "lib/spawn.glsl"
 #include "lib/ray_stack.glsl"
-
-// Diffuse and specular light from light li reaching p unblocked.
-vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
-    vec3 toLight = vec3(rvec3(lightPosition(li)) - p);
-    return phongDirectTerm(nf, normalize(toLight), v, m.kdReflectivity.rgb, m.ks.rgb, m.kaShininess.w,
-                           lightIntensity(li));
-}
+#include "lib/direct_light.glsl"
 
 // Rays traced by this invocation, by kind.
 uint primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
@@ -135,17 +129,7 @@ Shaded shadeHit(Ray ray, SceneHit hit, uint aovPixel) {
     }
 
     sh.local = ambientTerm(sh.m.kaShininess.rgb, frame.ambient.rgb);
-    real epsilon = real(frame.offsetParams.x);
-    rvec3 base = feelerBase(OFFSET_METHOD, sh.geometry, sh.n, epsilon);
-    for (uint li = 0; li < lightCount(); ++li) {
-        // A guarded body rather than `continue`, so the loop unrolls.
-        rvec3 light = rvec3(lightPosition(li));
-        if (dot(sh.n, light - p) > real(0)) {
-            ++shadowRays;
-            if (!occluded(feelerRay(OFFSET_METHOD, base, light, epsilon), real(0), real(1)))
-                sh.local += directLight(li, p, sh.nf, v, sh.m);
-        }
-    }
+    addDirectLight(sh.geometry, sh.n, sh.nf, v, sh.m, real(frame.offsetParams.x), sh.local, shadowRays);
     return sh;
 }
 

@@ -98,76 +98,81 @@ std::vector<gpu::GpuBvhLeafEntry> leafEntries(const GpuScene& scene) {
     return entries;
 }
 
-GpuScene packScene(const Scene& scene, const PackOptions& options) {
-    GpuScene out;
+gpu::GpuSphere packSphere(const Sphere& s) { return {point4(s.center, s.radius), s.material, 0, 0, 0}; }
+
+gpu::GpuTriangle packTriangle(const Triangle& t) {
+    const uint32_t zeroArea = (zeroAreaInFloat32(t) ? RT_TRIANGLE_ZERO_AREA_F32 : 0u) |
+                              (zeroAreaInFloat64(t) ? RT_TRIANGLE_ZERO_AREA_F64 : 0u);
+    return {point4(t.v0, float(zeroArea)), point4(t.v1), point4(t.v2), t.material, uint32_t(t.normals + 1), 0, 0};
+}
+
+gpu::GpuCylinder packCylinder(const Cylinder& c) {
+    return {point4(c.base, c.radius), point4(c.top, c.caps ? 1.0f : 0.0f), c.material, 0, 0, 0};
+}
+
+namespace {
+
+// The camera, the colours without a surface, the offset epsilon and the ray
+// tree's bounds; the primitive and light counts are filled in by packScene.
+gpu::FrameParams frameOf(const Scene& scene, uint32_t treeDepth) {
     const RenderSettings& r = scene.render;
-    out.width = uint32_t(r.width);
-    out.height = uint32_t(r.height);
-    out.precision = scene.methods.precision;
-
     CameraBasis basis = cameraBasis(scene.camera, r.width, r.height);
-    out.frame.eye = point4(scene.camera.eye);
-    out.frame.forward = point4(basis.forward);
-    out.frame.rightScaled = point4(basis.rightScaled);
-    out.frame.upScaled = point4(basis.upScaled);
-    out.frame.background = point4(r.background, 1.0f);
-    out.frame.ambient = point4(r.ambient);
-    out.frame.offsetParams = {scene.methods.epsilon, 0.0f, 0.0f, 0.0f};
-    out.frame.imageSize = {out.width, out.height, 0u, 0u};
+    gpu::FrameParams frame{};
+    frame.eye = point4(scene.camera.eye);
+    frame.forward = point4(basis.forward);
+    frame.rightScaled = point4(basis.rightScaled);
+    frame.upScaled = point4(basis.upScaled);
+    frame.background = point4(r.background, 1.0f);
+    frame.ambient = point4(r.ambient);
+    frame.offsetParams = {scene.methods.epsilon, 0.0f, 0.0f, 0.0f};
+    frame.imageSize = {uint32_t(r.width), uint32_t(r.height), 0u, 0u};
+    frame.treeDepth = {treeDepth, 0u, 0u, 0u};
+    frame.treeParams = {r.minWeight, 0.0f, 0.0f, 0.0f};
+    return frame;
+}
 
+// The primitives, materials and lights as the kernel's arrays, in scene order.
+void packArrays(const Scene& scene, GpuScene& out) {
     out.spheres.reserve(scene.spheres.size());
     out.triangles.reserve(scene.triangles.size());
     out.normals.reserve(scene.vertexNormals.size());
     out.cylinders.reserve(scene.cylinders.size());
-    for (const Sphere& s : scene.spheres)
-        out.spheres.push_back({point4(s.center, s.radius), s.material, 0, 0, 0});
-    for (const Triangle& t : scene.triangles) {
-        const uint32_t zeroArea = (zeroAreaInFloat32(t) ? RT_TRIANGLE_ZERO_AREA_F32 : 0u) |
-                                  (zeroAreaInFloat64(t) ? RT_TRIANGLE_ZERO_AREA_F64 : 0u);
-        out.triangles.push_back({point4(t.v0, float(zeroArea)), point4(t.v1), point4(t.v2), t.material,
-                                 uint32_t(t.normals + 1), 0, 0});
-    }
+    for (const Sphere& s : scene.spheres) out.spheres.push_back(packSphere(s));
+    for (const Triangle& t : scene.triangles) out.triangles.push_back(packTriangle(t));
     for (const VertexNormals& n : scene.vertexNormals)
         out.normals.push_back({point4(n.n0), point4(n.n1), point4(n.n2)});
-    for (const Cylinder& c : scene.cylinders)
-        out.cylinders.push_back(
-            {point4(c.base, c.radius), point4(c.top, c.caps ? 1.0f : 0.0f), c.material, 0, 0, 0});
-    bool anyReflective = false, anyTransparent = false;
-    for (const Material& m : scene.materials) {
+    for (const Cylinder& c : scene.cylinders) out.cylinders.push_back(packCylinder(c));
+    for (const Material& m : scene.materials)
         out.materials.push_back({point4(m.ka, m.shininess), point4(m.kd, m.reflectivity), point4(m.ks),
                                  {m.transparency, m.ior, 0.0f, 0.0f}});
-        anyReflective = anyReflective || m.reflectivity > 0.0f;
-        anyTransparent = anyTransparent || m.transparency > 0.0f;
-    }
-    for (const PointLight& l : scene.lights)
-        out.lights.push_back({point4(l.position), point4(l.intensity)});
+    for (const PointLight& l : scene.lights) out.lights.push_back({point4(l.position), point4(l.intensity)});
+}
 
-    const bool useBvh = chooseAccel(scene, options.accel) == Accel::Bvh;
-    if (useBvh) {
-        auto start = std::chrono::steady_clock::now();
-        Bvh bvh = buildBvh(scene);
-        out.bvhBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        out.bvhNodes = std::move(bvh.nodes);
-        out.bvhPrimitives = std::move(bvh.primitives);
-        out.bvhDepth = bvh.depth;
-        out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
-        out.bvh4Quantized = quantizeBvh4(out.bvh4Nodes);
-        out.bvhLeaves = leafEntries(out);
-    }
+// The binary BVH over every primitive, collapsed to the 4-wide tree the kernel
+// walks, quantized, with its leaf entries; timed as the build.
+void buildAcceleration(const Scene& scene, GpuScene& out) {
+    auto start = std::chrono::steady_clock::now();
+    Bvh bvh = buildBvh(scene);
+    out.bvhBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.bvhNodes = std::move(bvh.nodes);
+    out.bvhPrimitives = std::move(bvh.primitives);
+    out.bvhDepth = bvh.depth;
+    out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
+    out.bvh4Quantized = quantizeBvh4(out.bvh4Nodes);
+    out.bvhLeaves = leafEntries(out);
+}
 
-    const uint32_t depth = anyReflective || anyTransparent ? uint32_t(r.maxDepth) : 0u;
-    out.frame.treeDepth = {depth, 0u, 0u, 0u};
-    out.frame.treeParams = {r.minWeight, 0.0f, 0.0f, 0.0f};
-    out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
-                             uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
-
-    Specialization& spec = out.specialization;
-    spec[RT_SPEC_SPHERE_COUNT] = uint32_t(out.spheres.size());
-    spec[RT_SPEC_TRIANGLE_COUNT] = uint32_t(out.triangles.size());
-    spec[RT_SPEC_CYLINDER_COUNT] = uint32_t(out.cylinders.size());
-    spec[RT_SPEC_LIGHT_COUNT] = uint32_t(out.lights.size());
+// The scene's specialization constants. Those of a pass (samples, a pixel
+// list, progress counting) are the renderer's to set, per pass.
+Specialization sceneSpecialization(const Scene& scene, const GpuScene& packed, const PackOptions& options,
+                                   bool useBvh, bool anyTransparent) {
+    Specialization spec{};
+    spec[RT_SPEC_SPHERE_COUNT] = uint32_t(packed.spheres.size());
+    spec[RT_SPEC_TRIANGLE_COUNT] = uint32_t(packed.triangles.size());
+    spec[RT_SPEC_CYLINDER_COUNT] = uint32_t(packed.cylinders.size());
+    spec[RT_SPEC_LIGHT_COUNT] = uint32_t(packed.lights.size());
     // No reflective or transparent material: the bounce loop compiles away entirely.
-    spec[RT_SPEC_MAX_DEPTH] = depth;
+    spec[RT_SPEC_MAX_DEPTH] = packed.frame.treeDepth.x;
     spec[RT_SPEC_TRIANGLE_METHOD] = uint32_t(scene.methods.triangle);
     spec[RT_SPEC_SPHERE_METHOD] = uint32_t(scene.methods.sphere);
     spec[RT_SPEC_CYLINDER_METHOD] = uint32_t(scene.methods.cylinder);
@@ -178,10 +183,33 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     spec[RT_SPEC_WRITE_AOVS] = options.writeAovs ? 1u : 0u;
     // No transparent material: the mirror chain's single loop, without the ray stack.
     spec[RT_SPEC_TRANSPARENT] = anyTransparent ? 1u : 0u;
-    spec[RT_SPEC_SAMPLES] = 1u;
-    spec[RT_SPEC_LISTED] = 0u;
     // min_weight 0 traces every child: the weight test compiles away (it cost 3 % on the showcase).
-    spec[RT_SPEC_PRUNE_BY_WEIGHT] = r.minWeight > 0.0f ? 1u : 0u;
+    spec[RT_SPEC_PRUNE_BY_WEIGHT] = scene.render.minWeight > 0.0f ? 1u : 0u;
+    return spec;
+}
+
+}  // namespace
+
+GpuScene packScene(const Scene& scene, const PackOptions& options) {
+    GpuScene out;
+    out.width = uint32_t(scene.render.width);
+    out.height = uint32_t(scene.render.height);
+    out.precision = scene.methods.precision;
+
+    bool anyReflective = false, anyTransparent = false;
+    for (const Material& m : scene.materials) {
+        anyReflective = anyReflective || m.reflectivity > 0.0f;
+        anyTransparent = anyTransparent || m.transparency > 0.0f;
+    }
+    const uint32_t depth = anyReflective || anyTransparent ? uint32_t(scene.render.maxDepth) : 0u;
+    out.frame = frameOf(scene, depth);
+    packArrays(scene, out);
+    out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
+                             uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
+
+    const bool useBvh = chooseAccel(scene, options.accel) == Accel::Bvh;
+    if (useBvh) buildAcceleration(scene, out);
+    out.specialization = sceneSpecialization(scene, out, options, useBvh, anyTransparent);
     return out;
 }
 

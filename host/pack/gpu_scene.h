@@ -37,7 +37,7 @@ struct GpuScene {
     double bvhBuildSeconds = 0.0;
     std::vector<gpu::GpuMaterial> materials;
     std::vector<gpu::GpuLight> lights;
-    Specialization specialization{};
+    Specialization specialization{};  // the scene's constants; a pass sets its own (samples, listed, progress)
     Precision precision = Precision::Float32;
     uint32_t width = 0;
     uint32_t height = 0;
@@ -53,6 +53,12 @@ struct PackOptions {
 Accel chooseAccel(const Scene& scene, Accel requested);
 
 GpuScene packScene(const Scene& scene, const PackOptions& options);
+
+// One primitive as its kernel array holds it (a triangle with the host's
+// zero-area verdict in v0.w); the test kernels' queries are built with these.
+gpu::GpuSphere packSphere(const Sphere& s);
+gpu::GpuTriangle packTriangle(const Triangle& t);
+gpu::GpuCylinder packCylinder(const Cylinder& c);
 
 // The geometry of each primitive bvhPrimitives refers to, copied from the
 // packed arrays in the same order.

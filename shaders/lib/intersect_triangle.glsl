@@ -148,10 +148,9 @@ rvec3 triangleNormal(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - 
 
 // A zero-area triangle (exactly collinear vertices) has no interior to hit;
 // the watertight test assumes a non-degenerate triangle (JCGT §4.3) and would
-// report pbrt-v4's sliver case as a hit, so its callers skip these first. The
-// renderer takes the verdict from the host (GpuTriangle v0.w, computed by
-// host/scene/zero_area.cpp with exactly this arithmetic); test kernels call this.
-bool triangleHasZeroArea(rvec3 v0, rvec3 v1, rvec3 v2) { return cross(v1 - v0, v2 - v0) == rvec3(0); }
+// report pbrt-v4's sliver case as a hit, so its callers skip these first: the
+// host decides which (host/scene/zero_area.cpp, GpuTriangle v0.w) and
+// trace.glsl's testTriangleAt obeys the verdict.
 
 // The test a method value selects (RT_TRIANGLE_*); wr is used by the watertight test only.
 bool intersectTriangle(uint method, Ray ray, WatertightRay wr, rvec3 v0, rvec3 v1, rvec3 v2, real tMin, real tMax,

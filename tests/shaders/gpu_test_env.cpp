@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "buffer.h"
+#include "gpu_scene.h"
 #include "kernel.h"
 #include "test_shaders.h"
 
@@ -97,12 +98,20 @@ std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queri
         precision == Precision::Float64 ? spirv::intersect_test_f64() : spirv::intersect_test_f32(), queries);
 }
 
+gpu::GpuTriangle packedTriangle(glm::vec3 v0, glm::vec3 v1, glm::vec3 v2) {
+    Triangle t;
+    t.v0 = v0;
+    t.v1 = v1;
+    t.v2 = v2;
+    return packTriangle(t);
+}
+
 gpu::TestQuery sphereQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 center, float radius, uint32_t method,
                            float tMin, float tMax) {
     gpu::TestQuery q{};
     q.origin = v4(origin, tMin);
     q.dir = v4(dir, tMax);
-    q.a = v4(center, radius);
+    q.a = packSphere(Sphere{center, radius}).centerRadius;
     q.select = {RT_PRIM_SPHERE, method, 0, 0};
     return q;
 }
@@ -112,9 +121,10 @@ gpu::TestQuery triangleQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm:
     gpu::TestQuery q{};
     q.origin = v4(origin, tMin);
     q.dir = v4(dir, tMax);
-    q.a = v4(v0, 0);
-    q.b = v4(v1, 0);
-    q.c = v4(v2, 0);
+    gpu::GpuTriangle packed = packedTriangle(v0, v1, v2);
+    q.a = packed.v0;
+    q.b = packed.v1;
+    q.c = packed.v2;
     q.select = {RT_PRIM_TRIANGLE, method, 0, 0};
     return q;
 }
@@ -124,8 +134,9 @@ gpu::TestQuery cylinderQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 base, gl
     gpu::TestQuery q{};
     q.origin = v4(origin, tMin);
     q.dir = v4(dir, tMax);
-    q.a = v4(base, radius);
-    q.b = v4(top, caps ? 1.0f : 0.0f);
+    gpu::GpuCylinder packed = packCylinder(Cylinder{base, top, radius, caps});
+    q.a = packed.baseRadius;
+    q.b = packed.topCaps;
     q.select = {RT_PRIM_CYLINDER, method, 0, 0};
     return q;
 }

@@ -39,7 +39,11 @@ size_t queryKernelCompilations();
 std::vector<gpu::TestResult> runQueries(const std::vector<gpu::TestQuery>& queries,
                                         Precision precision = Precision::Float32);
 
-// Query builders.
+// A triangle as the renderer packs it (host/pack's packTriangle): v0.w holds
+// the host's zero-area verdict, which the kernel's watertight test obeys.
+gpu::GpuTriangle packedTriangle(glm::vec3 v0, glm::vec3 v1, glm::vec3 v2);
+
+// Query builders; the primitives in them are packed as the renderer packs them.
 gpu::TestQuery sphereQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 center, float radius, uint32_t method,
                            float tMin = 0.0f, float tMax = 3.4e38f);
 gpu::TestQuery triangleQuery(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 v1, glm::vec3 v2,

@@ -36,9 +36,7 @@ using dvec3 = glm::dvec3;
 // A large triangle in z = 0 whose outward normal, (v1 - v0) x (v2 - v0), is +z.
 gpu::SpawnQuery interfaceQuery(dvec3 origin, dvec3 dir, float ior) {
     gpu::SpawnQuery q{};
-    q.a = {-10.0f, -10.0f, 0.0f, 0.0f};
-    q.b = {10.0f, -10.0f, 0.0f, 0.0f};
-    q.c = {0.0f, 10.0f, 0.0f, 0.0f};
+    setTriangle(q, {-10.0f, -10.0f, 0.0f}, {10.0f, -10.0f, 0.0f}, {0.0f, 10.0f, 0.0f});
     q.origin = {float(origin.x), float(origin.y), float(origin.z), 1e-4f};
     q.dir = {float(dir.x), float(dir.y), float(dir.z), 0.0f};
     q.light = {0.0f, 0.0f, 0.0f, ior};
@@ -190,12 +188,8 @@ TEST(RefractionSweep, ThinSlabIsNeitherLeakedThroughNorReentered) {
                         double a = 2.0 * M_PI * k / 3.0 + 0.3;
                         v[k] = p + radius * (std::cos(a) * t1 + std::sin(a) * t2);
                     }
-                    q.a = v4(v[0]);
-                    q.b = v4(v[1]);
-                    q.c = v4(v[2]);
-                    q.occluder0 = v4(v[0] - gap * n);
-                    q.occluder1 = v4(v[2] - gap * n);
-                    q.occluder2 = v4(v[1] - gap * n);
+                    setTriangle(q, glm::vec3(v[0]), glm::vec3(v[1]), glm::vec3(v[2]));
+                    setOccluder(q, glm::vec3(v[0] - gap * n), glm::vec3(v[2] - gap * n), glm::vec3(v[1] - gap * n));
                     double theta = angle * M_PI / 180.0;
                     dvec3 origin = p + 2.0 * radius * (std::cos(theta) * n + std::sin(theta) * t1);
                     q.origin = v4(origin, 1e-4);

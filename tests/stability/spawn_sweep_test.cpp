@@ -84,9 +84,7 @@ SpawnCase makeCase(Primitive kind, double magnitude, double angleDeg, uint32_t s
             double a = 2.0 * M_PI * k / 3.0;
             v[k] = glm::vec3(center + 2.0 * size * (std::cos(a) * t1 + std::sin(a) * t2));
         }
-        q.a = v4(dvec3(v[0]), 0);
-        q.b = v4(dvec3(v[1]), 0);
-        q.c = v4(dvec3(v[2]), 0);
+        setTriangle(q, v[0], v[1], v[2]);
         double b1 = 0.1 + 0.4 * s.uni(s.rng), b2 = 0.1 + 0.4 * s.uni(s.rng);
         aimed = (1 - b1 - b2) * dvec3(v[0]) + b1 * dvec3(v[1]) + b2 * dvec3(v[2]);
         normal = glm::normalize(glm::cross(dvec3(v[1]) - dvec3(v[0]), dvec3(v[2]) - dvec3(v[0])));
@@ -136,9 +134,7 @@ SpawnCase makeCase(Primitive kind, double magnitude, double angleDeg, uint32_t s
         double a = 2.0 * M_PI * k / 3.0;
         occ[k] = glm::vec3(crossing + occluderRadius * (std::cos(a) * o1 + std::sin(a) * o2));
     }
-    q.occluder0 = v4(dvec3(occ[0]), 0);
-    q.occluder1 = v4(dvec3(occ[1]), 0);
-    q.occluder2 = v4(dvec3(occ[2]), 0);
+    setOccluder(q, occ[0], occ[1], occ[2]);
     double lightDistance = 3.0 * gap / cosOut + 4.0 * size;
     q.light = v4(aimed + lightDistance * out, 0);
     q.select.z = 1;
