@@ -165,25 +165,79 @@ std::string loopLimitAdvice(const GpuScene& scene, uint64_t limit) {
     return advice;
 }
 
+namespace {
+
+// A per-tile binding whose size grows with the tile's rows.
+struct RowScaled {
+    const char* name;
+    uint32_t binding;
+    uint64_t rowBytes;
+};
+
+// The per-tile bindings of a pass over rows of `width` pixels: the output
+// (one colour per camera ray; the host averages a pixel's samples), the AOVs
+// and the pixel list where the pass has them.
+std::vector<RowScaled> rowScaledBuffers(uint32_t width, PassShape pass, bool writeAovs) {
+    const uint64_t pixelBytes = sizeof(float[4]);
+    std::vector<RowScaled> rowScaled = {
+        {"tile output", RT_BINDING_OUTPUT, uint64_t(width) * pixelBytes * std::max(1u, pass.raysPerPixel)}};
+    if (writeAovs) rowScaled.push_back({"tile AOVs", RT_BINDING_AOVS, uint64_t(width) * pixelBytes * RT_AOV_VEC4S});
+    if (pass.listed) rowScaled.push_back({"pixel list", RT_BINDING_PIXEL_LIST, uint64_t(width) * sizeof(uint32_t)});
+    return rowScaled;
+}
+
+// Rows per tile: as many as the pixel budget allows and every per-tile
+// binding can hold (at least one); a binding that cannot hold one row is the
+// plan's problem.
+uint32_t tileRowsThatFit(const std::vector<RowScaled>& rowScaled, uint32_t width, uint32_t height,
+                         uint32_t tilePixels, const DeviceLimits& limits, BufferPlan& plan) {
+    uint64_t rows = std::clamp<uint64_t>(tilePixels / std::max(1u, width), 1, std::max(1u, height));
+    for (const RowScaled& r : rowScaled) {
+        Limit limit = bindingLimit(perTileBuffer(r.name, r.binding, r.rowBytes), limits);
+        uint64_t fit = limit.bytes / std::max<uint64_t>(1, r.rowBytes);
+        if (fit == 0 && !plan.problem)
+            plan.problem = std::string("one row of ") + std::to_string(width) + " pixels needs " +
+                           bytesText(r.rowBytes) + " of " + r.name + " but the device's " + limit.name + " is " +
+                           bytesText(limit.bytes) + "; render a narrower image or region";
+        rows = std::max<uint64_t>(1, std::min(rows, fit));
+    }
+    return uint32_t(rows);
+}
+
+std::optional<std::string> loopLimitProblem(const GpuScene& scene, const DeviceLimits& limits) {
+    const uint64_t iterations = flatLoopIterations(scene);
+    if (iterations <= limits.maxLoopIterations) return std::nullopt;
+    return "the loop over every primitive (" + std::to_string(primitiveCount(scene)) +
+           " of them, --accel none) needs up to " + loopIterationsText(iterations) +
+           " loop iterations per camera ray, but this device stops the loops of an invocation after " +
+           std::to_string(limits.maxLoopIterations) + "; " + loopLimitAdvice(scene, limits.maxLoopIterations);
+}
+
+// All buffers are host-visible: together they must fit the largest heap that offers such memory.
+std::optional<std::string> heapProblem(const BufferPlan& plan, const DeviceLimits& limits) {
+    if (plan.deviceBytes() <= limits.hostVisibleHeapBytes) return std::nullopt;
+    return "image " + std::to_string(plan.regionWidth) + "x" + std::to_string(plan.regionHeight) + " needs " +
+           bytesText(plan.deviceBytes()) + " of device memory (" + bytesText(plan.sceneBytes) + " scene, " +
+           bytesText(plan.tileBytes) + " tiles of " + std::to_string(plan.tileRows) +
+           " rows) but the largest host-visible heap has " + bytesText(limits.hostVisibleHeapBytes) +
+           "; render a smaller image or pass a smaller --tile-pixels";
+}
+
+}  // namespace
+
 BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t regionHeight, uint32_t maxTilePixels,
                        const DeviceLimits& limits, PassShape pass) {
-    const uint32_t budget = std::max(1u, (maxTilePixels ? maxTilePixels : kDefaultTilePixels) / std::max(1u, pass.raysPerPixel));
+    // Pixels per tile; a list of n pixels becomes rows of up to that many entries, one row per tile.
+    uint32_t tilePixels = std::max(1u, (maxTilePixels ? maxTilePixels : kDefaultTilePixels) /
+                                           std::max(1u, pass.raysPerPixel));
     if (pass.listed) {
-        // A list of n pixels as rows of up to `budget` entries, one row per tile.
         const uint32_t listed = regionWidth;
-        regionWidth = std::max(1u, std::min(listed, budget));
+        regionWidth = std::max(1u, std::min(listed, tilePixels));
         regionHeight = (listed + regionWidth - 1) / regionWidth;
-        maxTilePixels = regionWidth;
-    } else {
-        maxTilePixels = budget;
+        tilePixels = regionWidth;
     }
     BufferPlan plan;
-    if (uint64_t iterations = flatLoopIterations(scene); iterations > limits.maxLoopIterations)
-        plan.problem = "the loop over every primitive (" + std::to_string(primitiveCount(scene)) +
-                       " of them, --accel none) needs up to " + loopIterationsText(iterations) +
-                       " loop iterations per camera ray, but this device stops the loops of an invocation after " +
-                       std::to_string(limits.maxLoopIterations) + "; " +
-                       loopLimitAdvice(scene, limits.maxLoopIterations);
+    plan.problem = loopLimitProblem(scene, limits);
     plan.regionWidth = regionWidth;
     plan.regionHeight = regionHeight;
 
@@ -193,52 +247,23 @@ BufferPlan planBuffers(const GpuScene& scene, uint32_t regionWidth, uint32_t reg
         if (!plan.problem) plan.problem = sceneArrayProblem(b, limits);
     }
 
-    // Per-tile buffers scale with the tile's pixels; tiles are bands of whole
-    // region rows, as many as the budget allows and every binding can hold.
+    // Per-tile buffers scale with the tile's pixels; tiles are bands of whole region rows.
     const bool writeAovs = scene.specialization[RT_SPEC_WRITE_AOVS] != 0 && !pass.listed;
-    const uint64_t pixelBytes = sizeof(float[4]);
-    struct RowScaled {
-        const char* name;
-        uint32_t binding;
-        uint64_t rowBytes;
-    };
-    // The output holds one colour per camera ray (the host averages a pixel's samples).
-    const uint64_t raysPerPixel = std::max(1u, pass.raysPerPixel);
-    std::vector<RowScaled> rowScaled = {
-        {"tile output", RT_BINDING_OUTPUT, uint64_t(regionWidth) * pixelBytes * raysPerPixel}};
-    if (writeAovs) rowScaled.push_back({"tile AOVs", RT_BINDING_AOVS, uint64_t(regionWidth) * pixelBytes * RT_AOV_VEC4S});
-    if (pass.listed) rowScaled.push_back({"pixel list", RT_BINDING_PIXEL_LIST, uint64_t(regionWidth) * sizeof(uint32_t)});
+    const std::vector<RowScaled> rowScaled = rowScaledBuffers(regionWidth, pass, writeAovs);
+    plan.tileRows = tileRowsThatFit(rowScaled, regionWidth, regionHeight, tilePixels, limits, plan);
+    plan.tileCount = uint32_t((uint64_t(regionHeight) + plan.tileRows - 1) / plan.tileRows);
 
-    uint64_t rows = std::clamp<uint64_t>(maxTilePixels / std::max(1u, regionWidth), 1, std::max(1u, regionHeight));
-    for (const RowScaled& r : rowScaled) {
-        PlannedBuffer probe = perTileBuffer(r.name, r.binding, r.rowBytes);
-        Limit limit = bindingLimit(probe, limits);
-        uint64_t fit = limit.bytes / std::max<uint64_t>(1, r.rowBytes);
-        if (fit == 0 && !plan.problem)
-            plan.problem = std::string("one row of ") + std::to_string(regionWidth) + " pixels needs " +
-                           bytesText(r.rowBytes) + " of " + r.name + " but the device's " + limit.name + " is " +
-                           bytesText(limit.bytes) + "; render a narrower image or region";
-        rows = std::max<uint64_t>(1, std::min(rows, fit));
-    }
-    plan.tileRows = uint32_t(rows);
-    plan.tileCount = regionHeight ? uint32_t((regionHeight + rows - 1) / rows) : 0;
-
-    for (const RowScaled& r : rowScaled) plan.buffers.push_back(perTileBuffer(r.name, r.binding, r.rowBytes * rows));
+    for (const RowScaled& r : rowScaled)
+        plan.buffers.push_back(perTileBuffer(r.name, r.binding, r.rowBytes * plan.tileRows));
     plan.buffers.push_back(perTileBuffer("ray counters", RT_BINDING_COUNTERS, sizeof(gpu::RayCounters)));
     // Without AOVs the binding still needs a buffer; one vec4 does.
-    if (!writeAovs) plan.buffers.push_back(perTileBuffer("tile AOVs", RT_BINDING_AOVS, pixelBytes));
+    if (!writeAovs) plan.buffers.push_back(perTileBuffer("tile AOVs", RT_BINDING_AOVS, sizeof(float[4])));
     // A pass over a region reads no pixel list; one entry does for its binding.
     if (!pass.listed) plan.buffers.push_back(perTileBuffer("pixel list", RT_BINDING_PIXEL_LIST, sizeof(uint32_t)));
     for (const PlannedBuffer& b : plan.buffers)
         if (b.perTile) plan.tileBytes += kTilesInFlight * b.bytes;
 
-    // All buffers are host-visible: together they must fit the largest heap that offers such memory.
-    if (!plan.problem && plan.deviceBytes() > limits.hostVisibleHeapBytes)
-        plan.problem = "image " + std::to_string(regionWidth) + "x" + std::to_string(regionHeight) + " needs " +
-                       bytesText(plan.deviceBytes()) + " of device memory (" + bytesText(plan.sceneBytes) +
-                       " scene, " + bytesText(plan.tileBytes) + " tiles of " + std::to_string(plan.tileRows) +
-                       " rows) but the largest host-visible heap has " + bytesText(limits.hostVisibleHeapBytes) +
-                       "; render a smaller image or pass a smaller --tile-pixels";
+    if (!plan.problem) plan.problem = heapProblem(plan, limits);
     return plan;
 }
 

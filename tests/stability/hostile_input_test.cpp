@@ -58,6 +58,12 @@ std::vector<Named> triangleCases(uint32_t m) {
                        {-1113.45459f, -79.049614f, -56.2431908f}, {-1113.45459f, -87.0922699f, -56.2431908f},
                        {-1113.45459f, -79.2090149f, -56.2431908f}, m, 0.0f, 0.9999f),
          true},
+        // The same sliver with no tMax: a triangle without area has no point to hit at any t.
+        {"pbrt-v4-bad-sliver-unbounded",
+         triangleQuery({-1081.47925f, 99.9999542f, 87.7701111f}, {-32.1072998f, -183.355865f, -144.607635f},
+                       {-1113.45459f, -79.049614f, -56.2431908f}, {-1113.45459f, -87.0922699f, -56.2431908f},
+                       {-1113.45459f, -79.2090149f, -56.2431908f}, m),
+         true},
     };
 }
 
