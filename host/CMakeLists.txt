@@ -1,3 +1,7 @@
+# What every room may use, below the error types: the stopwatch of phase times.
+add_library(rt_base INTERFACE)
+target_include_directories(rt_base INTERFACE base)
+
 # The error types every layer throws (error/error.h); main maps their kinds to exit codes.
 add_library(rt_error INTERFACE)
 target_include_directories(rt_error INTERFACE error)
@@ -13,7 +17,7 @@ add_subdirectory(scene)
 # BVH, specialization constants, the buffer plan and pixel windows. No Vulkan.
 add_library(rt_pack STATIC pack/gpu_scene.cpp pack/bvh.cpp pack/bvh_wide.cpp pack/buffer_plan.cpp pack/supersampling.cpp)
 target_include_directories(rt_pack PUBLIC pack)
-target_link_libraries(rt_pack PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_warnings)
+target_link_libraries(rt_pack PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt_base rt_warnings)
 
 # Files and temporaries, the lowest room that writes: the all-or-none writer
 # and the table of temporaries a signal handler can unlink. Image files, the
@@ -42,9 +46,9 @@ set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-imag
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/driver_facts.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp
-                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp)
+                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp vk/tile_loop.cpp)
 target_include_directories(rt_vk PUBLIC vk)
-target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_pack rt_image rt_error PRIVATE rt_shaders rt_warnings)
+target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_pack rt_image rt_error PRIVATE rt_base rt_shaders rt_warnings)
 
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
 add_library(rt_cli STATIC cli/cli_options.cpp cli/render_report.cpp cli/progress.cpp cli/render_window.cpp
@@ -54,7 +58,7 @@ target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE CLI11::CLI11 nl
 
 add_executable(raytrace main.cpp)
 target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene rt_io rt_warnings)
+target_link_libraries(raytrace PRIVATE rt_cli rt_vk rt_scene rt_io rt_base rt_warnings)
 set_target_properties(raytrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 # Anything that builds or tests the binary gets the modules it loads.
 add_dependencies(raytrace raytrace_image_module raytrace_mesh_module)

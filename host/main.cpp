@@ -40,11 +40,14 @@
 #include "scene_loader.h"
 #include "source_date.h"
 #include "stitch.h"
+#include "stopwatch.h"
 #include "temp_files.h"
 #include "version.h"
 
 namespace {
 
+using rt::Clock;
+using rt::secondsSince;
 
 std::atomic<bool> gCancel{false};
 std::atomic<int> gStopSignal{0};  // the first SIGHUP, SIGINT or SIGTERM received
@@ -95,8 +98,6 @@ int fail(int code, const std::string& message) {
     return code;
 }
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The device preference: --device, else $RAYTRACE_DEVICE, else automatic.
 std::string devicePreference(const std::string& flag) {

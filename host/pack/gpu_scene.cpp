@@ -1,7 +1,6 @@
 #include "gpu_scene.h"
 
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "bvh_wide.h"
 #include "error.h"
 #include "methods.h"
+#include "stopwatch.h"
 #include "zero_area.h"
 
 namespace rt {
@@ -151,9 +151,9 @@ void packArrays(const Scene& scene, GpuScene& out) {
 // The binary BVH over every primitive, collapsed to the 4-wide tree the kernel
 // walks, quantized, with its leaf entries; timed as the build.
 void buildAcceleration(const Scene& scene, GpuScene& out) {
-    auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     Bvh bvh = buildBvh(scene);
-    out.bvhBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.bvhBuildSeconds = secondsSince(start);
     out.bvhNodes = std::move(bvh.nodes);
     out.bvhPrimitives = std::move(bvh.primitives);
     out.bvhDepth = bvh.depth;

@@ -4,7 +4,8 @@ room that includes headers only from itself and the rooms below it.
 
     main.cpp  ->  cli  ->  vk  ->  pack  ->  scene          ->  error
                                    vk  ->  image  ->  io  ->  error
-    pack and vk also read shaders/ (host_device.h) and generated headers.
+    pack and vk also read shaders/ (host_device.h) and generated headers;
+    every room may use base (the stopwatch).
 
 A header of a room above (a host/cli header included by host/image, say) fails
 the test, naming the file, the line and the header. Usage: check_layering.py REPO"""
@@ -14,15 +15,16 @@ import sys
 
 # The rooms each room may include from, besides itself.
 ALLOWED = {
-    "error": set(),
-    "io": {"error"},
-    "module": {"error"},
-    "scene": {"module", "error"},
-    "image": {"io", "module", "error"},
-    "pack": {"scene", "error", "shaders"},
-    "vk": {"pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
-    "cli": {"vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
-    "main": {"cli", "vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated"},
+    "base": set(),
+    "error": {"base"},
+    "io": {"error", "base"},
+    "module": {"error", "base"},
+    "scene": {"module", "error", "base"},
+    "image": {"io", "module", "error", "base"},
+    "pack": {"scene", "error", "shaders", "base"},
+    "vk": {"pack", "image", "scene", "io", "module", "error", "shaders", "generated", "base"},
+    "cli": {"vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated", "base"},
+    "main": {"cli", "vk", "pack", "image", "scene", "io", "module", "error", "shaders", "generated", "base"},
 }
 # Headers made at build time (rt_embed_shaders, configure_file).
 GENERATED = {"embedded_shaders.h", "version.h"}
