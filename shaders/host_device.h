@@ -42,7 +42,6 @@ using uint = uint32_t;
 #define RT_TEXELS_CYLINDER 3
 #define RT_TEXELS_MATERIAL 4
 #define RT_TEXELS_LIGHT 2
-#define RT_TEXELS_BVH4_NODE 7
 #define RT_TEXELS_BVH4_QUANTIZED_NODE 4
 #define RT_TEXELS_BVH_LEAF_ENTRY 3
 #define RT_TEXELS_VERTEX_NORMALS 3
@@ -111,7 +110,8 @@ using uint = uint32_t;
 #define RT_MAX_DEPTH_LIMIT 64
 #define RT_RAY_STACK_SIZE (RT_MAX_DEPTH_LIMIT + 1)
 
-// A child link of a GpuBvh4Node: an interior node's index, or a leaf, or nothing.
+// A child link of a 4-wide BVH node (Bvh4Node, GpuBvh4QuantizedNode): an
+// interior node's index, or a leaf, or nothing.
 #define RT_BVH4_LEAF 0x80000000u         // set: a leaf of count primitive entries from first
 #define RT_BVH4_COUNT_SHIFT 26           // leaf: count in bits 26..30 (at most 31)
 #define RT_BVH4_COUNT_MASK 0x1Fu
@@ -168,33 +168,10 @@ struct GpuMaterial {
     vec4 transmission;    // x transparency kt, y index of refraction; zw unused
 };
 
-// The binary BVH as the builder makes it, flattened depth-first (an interior
-// node's first child is the next node); the kernel walks the GpuBvh4Node tree
-// collapsed from it (host/pack/bvh_wide.h).
-struct GpuBvhNode {
-    vec4 boundsMin;     // xyz; w unused
-    vec4 boundsMax;     // xyz; w unused
-    uint childOrFirst;  // interior: index of the second child; leaf: first entry in the primitive list
-    uint count;         // 0: interior node; else primitives in the leaf
-    uint pad0;
-    uint pad1;
-};
 
-// A node of the 4-wide BVH the kernel walks, collapsed from the binary one
-// (Wald, Benthin, Boulos, "Getting Rid of Packets", RT 2008; Embree's BVH4):
-// the four child boxes side by side, so a lane tests all four with vec4
-// arithmetic and a walk takes about half the steps of the binary tree's.
-struct GpuBvh4Node {
-    vec4 minX;  // component c: child c's box
-    vec4 minY;
-    vec4 minZ;
-    vec4 maxX;
-    vec4 maxY;
-    vec4 maxZ;
-    uvec4 child;  // component c: RT_BVH4_* link of child c
-};
 
-// The GpuBvh4Node the kernel walks, its child boxes stored in 8 bits a plane
+// The 4-wide BVH node the kernel walks (Bvh4Node of host/pack/bvh_wide.h),
+// its child boxes stored in 8 bits a plane
 // (Ylitie, Karras & Laine, "Efficient Incoherent Ray Traversal on GPUs
 // Through Compressed Wide BVHs", HPG 2017): four texel fetches a node instead
 // of seven. A plane decodes as origin + q * scale, with scale a power of two so

@@ -42,7 +42,7 @@ struct BuildPrim {
 
 // Part of the flattened tree: nodes and primitives whose indices start at 0.
 struct Fragment {
-    std::vector<gpu::GpuBvhNode> nodes;
+    std::vector<BvhNode> nodes;
     std::vector<uint32_t> primitives;
     uint32_t depth = 0;
 };
@@ -218,7 +218,7 @@ struct Splitter {
     }
 };
 
-void setBounds(gpu::GpuBvhNode& node, const Aabb& box) {
+void setBounds(BvhNode& node, const Aabb& box) {
     node.boundsMin = {box.lo.x, box.lo.y, box.lo.z, 0.0f};
     node.boundsMax = {box.hi.x, box.hi.y, box.hi.z, 0.0f};
 }
@@ -294,7 +294,7 @@ void flatten(const std::vector<TopNode>& top, const std::vector<Subtree>& subtre
         const Fragment& fragment = subtrees[size_t(node.subtree)].fragment;
         const uint32_t nodeBase = uint32_t(bvh.nodes.size());
         const uint32_t primitiveBase = uint32_t(bvh.primitives.size());
-        for (gpu::GpuBvhNode n : fragment.nodes) {
+        for (BvhNode n : fragment.nodes) {
             n.childOrFirst += n.count == 0 ? nodeBase : primitiveBase;
             bvh.nodes.push_back(n);
         }

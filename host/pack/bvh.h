@@ -18,8 +18,20 @@ Aabb bounds(const Sphere& s);
 Aabb bounds(const Triangle& t);
 Aabb bounds(const Cylinder& c);
 
+// The binary BVH as the builder makes it, flattened depth-first (an interior
+// node's first child is the next node); the kernel walks the 4-wide tree collapsed
+// from it (bvh_wide.h). Host only.
+struct BvhNode {
+    gpu::vec4 boundsMin;     // xyz; w unused
+    gpu::vec4 boundsMax;     // xyz; w unused
+    uint32_t childOrFirst;  // interior: index of the second child; leaf: first entry in the primitive list
+    uint32_t count;         // 0: interior node; else primitives in the leaf
+    uint32_t pad0;
+    uint32_t pad1;
+};
+
 struct Bvh {
-    std::vector<gpu::GpuBvhNode> nodes;  // nodes[0] is the root; empty when the scene has no primitives
+    std::vector<BvhNode> nodes;  // nodes[0] is the root; empty when the scene has no primitives
     std::vector<uint32_t> primitives;    // RT_PRIM_* kind << RT_PRIM_KIND_SHIFT | index, leaf order
     uint32_t depth = 0;                  // longest root-to-leaf path, in nodes
 };

@@ -12,8 +12,8 @@ namespace rt {
 namespace {
 
 // No child in any slot: empty boxes and RT_BVH4_EMPTY links.
-gpu::GpuBvh4Node emptyNode() {
-    gpu::GpuBvh4Node node;
+Bvh4Node emptyNode() {
+    Bvh4Node node;
     const float inf = std::numeric_limits<float>::infinity();
     node.minX = node.minY = node.minZ = gpu::vec4(inf);
     node.maxX = node.maxY = node.maxZ = gpu::vec4(-inf);
@@ -21,7 +21,7 @@ gpu::GpuBvh4Node emptyNode() {
     return node;
 }
 
-void setChild(gpu::GpuBvh4Node& node, int slot, const gpu::GpuBvhNode& box, uint32_t link) {
+void setChild(Bvh4Node& node, int slot, const BvhNode& box, uint32_t link) {
     node.minX[slot] = box.boundsMin.x;
     node.minY[slot] = box.boundsMin.y;
     node.minZ[slot] = box.boundsMin.z;
@@ -32,12 +32,12 @@ void setChild(gpu::GpuBvh4Node& node, int slot, const gpu::GpuBvhNode& box, uint
 }
 
 struct Collapser {
-    const std::vector<gpu::GpuBvhNode>& binary;
+    const std::vector<BvhNode>& binary;
     Bvh4& wide;
 
     // The wide link of binary node `node`, whose parent wide node is at `depth`.
     uint32_t link(uint32_t node, uint32_t depth) {
-        const gpu::GpuBvhNode& n = binary[node];
+        const BvhNode& n = binary[node];
         if (n.count == 0) return collapse(node, depth + 1);
         if (n.count > RT_BVH4_COUNT_MASK)  // the builder's leaves are smaller
             throw BugError("BVH leaf of " + std::to_string(n.count) + " primitives does not fit a wide-BVH link");
@@ -63,7 +63,7 @@ struct Collapser {
         }
         uint32_t index = uint32_t(wide.nodes.size());
         wide.nodes.push_back(emptyNode());
-        gpu::GpuBvh4Node out = emptyNode();
+        Bvh4Node out = emptyNode();
         for (int c = 0; c < count; ++c) setChild(out, c, binary[children[c]], link(children[c], depth));
         wide.nodes[index] = out;
         return index;
@@ -95,7 +95,7 @@ uint32_t codeAbove(float lo, float scale, float v) {
     return q;
 }
 
-gpu::GpuBvh4QuantizedNode quantize(const gpu::GpuBvh4Node& n) {
+gpu::GpuBvh4QuantizedNode quantize(const Bvh4Node& n) {
     const gpu::vec4* mins[3] = {&n.minX, &n.minY, &n.minZ};
     const gpu::vec4* maxs[3] = {&n.maxX, &n.maxY, &n.maxZ};
     gpu::GpuBvh4QuantizedNode q{};
@@ -131,14 +131,14 @@ gpu::GpuBvh4QuantizedNode quantize(const gpu::GpuBvh4Node& n) {
 
 }  // namespace
 
-std::vector<gpu::GpuBvh4QuantizedNode> quantizeBvh4(const std::vector<gpu::GpuBvh4Node>& nodes) {
+std::vector<gpu::GpuBvh4QuantizedNode> quantizeBvh4(const std::vector<Bvh4Node>& nodes) {
     std::vector<gpu::GpuBvh4QuantizedNode> out;
     out.reserve(nodes.size());
-    for (const gpu::GpuBvh4Node& n : nodes) out.push_back(quantize(n));
+    for (const Bvh4Node& n : nodes) out.push_back(quantize(n));
     return out;
 }
 
-Bvh4 collapseToBvh4(const std::vector<gpu::GpuBvhNode>& binary) {
+Bvh4 collapseToBvh4(const std::vector<BvhNode>& binary) {
     Bvh4 wide;
     if (binary.empty()) return wide;
     Collapser collapser{binary, wide};

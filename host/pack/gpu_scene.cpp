@@ -26,12 +26,11 @@ static_assert(sizeof(gpu::GpuMaterial) == 64);
 static_assert(sizeof(gpu::GpuLight) == 32);
 static_assert(sizeof(gpu::FrameParams) == 176 && offsetof(gpu::FrameParams, sceneCounts) == 160);
 static_assert(sizeof(gpu::GpuVertexNormals) == 48);
-static_assert(sizeof(gpu::GpuBvhNode) == 48 && offsetof(gpu::GpuBvhNode, childOrFirst) == 32);
+static_assert(sizeof(BvhNode) == 48 && offsetof(BvhNode, childOrFirst) == 32);
 static_assert(sizeof(gpu::GpuSphere) == 16 * RT_TEXELS_SPHERE && sizeof(gpu::GpuTriangle) == 16 * RT_TEXELS_TRIANGLE &&
               sizeof(gpu::GpuCylinder) == 16 * RT_TEXELS_CYLINDER && sizeof(gpu::GpuMaterial) == 16 * RT_TEXELS_MATERIAL &&
               sizeof(gpu::GpuLight) == 16 * RT_TEXELS_LIGHT &&
               sizeof(gpu::GpuVertexNormals) == 16 * RT_TEXELS_VERTEX_NORMALS);
-static_assert(sizeof(gpu::GpuBvh4Node) == 16 * RT_TEXELS_BVH4_NODE);
 static_assert(sizeof(gpu::GpuBvh4QuantizedNode) == 16 * RT_TEXELS_BVH4_QUANTIZED_NODE);
 static_assert(sizeof(gpu::GpuBvhLeafEntry) == 16 * RT_TEXELS_BVH_LEAF_ENTRY);
 static_assert(sizeof(gpu::TileParams) == 32);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bvh_wide.h"
 #include "host_device.h"
 #include "scene.h"
 
@@ -28,8 +29,8 @@ struct GpuScene {
     std::vector<gpu::GpuTriangle> triangles;
     std::vector<gpu::GpuVertexNormals> normals;
     std::vector<gpu::GpuCylinder> cylinders;
-    std::vector<gpu::GpuBvhNode> bvhNodes;    // the binary tree; empty without a BVH
-    std::vector<gpu::GpuBvh4Node> bvh4Nodes;  // the 4-wide tree, collapsed from it
+    std::vector<BvhNode> bvhNodes;    // the binary tree; empty without a BVH
+    std::vector<Bvh4Node> bvh4Nodes;  // the 4-wide tree, collapsed from it
     std::vector<gpu::GpuBvh4QuantizedNode> bvh4Quantized;  // what the kernel walks: bvh4Nodes quantized
     std::vector<uint32_t> bvhPrimitives;             // RT_PRIM_* << RT_PRIM_KIND_SHIFT | index, leaf order
     std::vector<gpu::GpuBvhLeafEntry> bvhLeaves;     // those primitives themselves (leafEntries), what the kernel reads

@@ -12,7 +12,7 @@ layout(std430, binding = 2) readonly buffer TriangleBlock { GpuTriangle triangle
 layout(std430, binding = 3) readonly buffer CylinderBlock { GpuCylinder cylinders[]; };
 layout(std430, binding = 4) readonly buffer MaterialBlock { GpuMaterial materials[]; };
 layout(std430, binding = 5) readonly buffer LightBlock { GpuLight lights[]; };
-layout(std430, binding = 6) readonly buffer NodeBlock { GpuBvhNode nodes[]; };
+layout(std430, binding = 6) readonly buffer NodeBlock { GpuBvh4QuantizedNode nodes[]; };
 layout(std430, binding = 7) readonly buffer NormalBlock { GpuVertexNormals normals[]; };
 layout(std430, binding = 8) writeonly buffer Out { uint words[]; };
 
@@ -34,6 +34,6 @@ void main() {
     put(materials[1].kaShininess); put(materials[1].kdReflectivity); put(materials[1].ks);
     put(materials[1].transmission);
     put(lights[1].position); put(lights[1].intensity);
-    put(nodes[1].boundsMin); put(nodes[1].boundsMax); put(nodes[1].childOrFirst); put(nodes[1].count);
+    put(nodes[1].originScaleX); put(nodes[1].planesMin); put(nodes[1].planesMax); put(nodes[1].child);
     put(normals[1].n0); put(normals[1].n1); put(normals[1].n2);
 }

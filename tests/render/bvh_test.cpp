@@ -74,16 +74,16 @@ TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
     EXPECT_EQ(seen.size(), 700u);
     EXPECT_EQ(std::set<uint32_t>(seen.begin(), seen.end()).size(), 700u);
 
-    auto contains = [](const gpu::GpuBvhNode& n, const Aabb& b) {
+    auto contains = [](const BvhNode& n, const Aabb& b) {
         for (int k = 0; k < 3; ++k)
             if (!(n.boundsMin[k] <= b.lo[k] && b.hi[k] <= n.boundsMax[k])) return false;
         return true;
     };
-    auto nodeBox = [](const gpu::GpuBvhNode& n) {
+    auto nodeBox = [](const BvhNode& n) {
         return Aabb{{n.boundsMin.x, n.boundsMin.y, n.boundsMin.z}, {n.boundsMax.x, n.boundsMax.y, n.boundsMax.z}};
     };
     for (size_t i = 0; i < bvh.nodes.size(); ++i) {
-        const gpu::GpuBvhNode& n = bvh.nodes[i];
+        const BvhNode& n = bvh.nodes[i];
         if (n.count == 0) {
             EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[i + 1]))) << "node " << i;
             EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[n.childOrFirst]))) << "node " << i;
@@ -125,7 +125,7 @@ TEST(BvhStructure, WideTreeKeepsEveryEntryOnceInsideItsBoxes) {
             }
             return box;
         }
-        const gpu::GpuBvh4Node& n = wide.nodes.at(link);
+        const Bvh4Node& n = wide.nodes.at(link);
         for (int c = 0; c < 4; ++c) {
             if (n.child[c] == RT_BVH4_EMPTY) continue;
             Aabb inside = contents(n.child[c]);
@@ -150,7 +150,7 @@ TEST(BvhStructure, QuantizedNodesHoldEveryChildBoxWithinOneStep) {
         std::vector<gpu::GpuBvh4QuantizedNode> quantized = quantizeBvh4(wide.nodes);
         ASSERT_EQ(quantized.size(), wide.nodes.size());
         for (size_t i = 0; i < wide.nodes.size(); ++i) {
-            const gpu::GpuBvh4Node& n = wide.nodes[i];
+            const Bvh4Node& n = wide.nodes[i];
             const gpu::GpuBvh4QuantizedNode& q = quantized[i];
             EXPECT_EQ(q.child, n.child);
             const float origin[3] = {q.originScaleX.x, q.originScaleX.y, q.originScaleX.z};
@@ -221,7 +221,7 @@ TEST(BvhStructure, IdenticalPrimitivesStillGiveSmallLeavesAndBoundedDepth) {
     for (int i = 0; i < 5000; ++i) s.spheres.push_back({{1, 2, 3}, 0.5f, 0});
     Bvh bvh = buildBvh(s);
     EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
-    for (const gpu::GpuBvhNode& n : bvh.nodes) EXPECT_LE(n.count, 4u);
+    for (const BvhNode& n : bvh.nodes) EXPECT_LE(n.count, 4u);
 }
 
 TEST(BvhStructure, CylinderBoundsHoldItsRimPoints) {

@@ -49,7 +49,8 @@ TEST(SharedLayout, GlslReadsEveryFieldWhereCppWroteIt) {
     gpu::GpuCylinder cylinders[2]{{next4(), next4(), 31}, {next4(), next4(), 32}};
     gpu::GpuMaterial materials[2]{{next4(), next4(), next4(), next4()}, {next4(), next4(), next4(), next4()}};
     gpu::GpuLight lights[2]{{next4(), next4()}, {next4(), next4()}};
-    gpu::GpuBvhNode nodes[2]{{next4(), next4(), 41, 42}, {next4(), next4(), 43, 44}};
+    gpu::GpuBvh4QuantizedNode nodes[2]{{next4(), {41, 42, 43, 44}, {45, 46, 47, 48}, {49, 50, 51, 52}},
+                                       {next4(), {53, 54, 55, 56}, {57, 58, 59, 60}, {61, 62, 63, 64}}};
     gpu::GpuVertexNormals normals[2]{{next4(), next4(), next4()}, {next4(), next4(), next4()}};
 
     Words expected;
@@ -64,8 +65,8 @@ TEST(SharedLayout, GlslReadsEveryFieldWhereCppWroteIt) {
     expected.put(materials[1].kaShininess); expected.put(materials[1].kdReflectivity); expected.put(materials[1].ks);
     expected.put(materials[1].transmission);
     expected.put(lights[1].position); expected.put(lights[1].intensity);
-    expected.put(nodes[1].boundsMin); expected.put(nodes[1].boundsMax); expected.put(nodes[1].childOrFirst);
-    expected.put(nodes[1].count);
+    expected.put(nodes[1].originScaleX); expected.put(nodes[1].planesMin); expected.put(nodes[1].planesMax);
+    expected.put(nodes[1].child);
     expected.put(normals[1].n0); expected.put(normals[1].n1); expected.put(normals[1].n2);
 
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
