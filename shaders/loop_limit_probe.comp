@@ -1,7 +1,8 @@
 #version 460
 // How many loop iterations one invocation of this device runs. llvmpipe
 // (Mesa 22.3, gallivm's LP_MAX_TGSI_LOOP_ITERATIONS) ends every loop of an
-// invocation, silently, once their iterations together reach 65535; Mesa 25.0
+// invocation, silently, once their iterations together reach that limit
+// (kLlvmpipeLoopIterations, host/pack/buffer_plan.h); Mesa 25.0
 // runs them all. The host asks for one more than that limit and reads back
 // how many ran (host/vk/driver_facts.cpp). The count comes from a push
 // constant, so the compiler cannot fold the loop away.

@@ -224,9 +224,10 @@ uvec2 tilePixel() {
 // One invocation traces one camera ray: a pixel's centre, or with SAMPLES = N
 // one sample (a, b) of it, the camera ray of pixel (N·i + a, N·j + b) of the
 // N-times larger image; the host averages a pixel's N² sample colours. (One
-// sample per invocation, not a loop over them: llvmpipe stops every loop of
-// an invocation once their iterations together reach 65535, which N² whole
-// ray trees per invocation exceed.)
+// sample per invocation, not a loop over them: llvmpipe of Mesa 22.3 stops
+// every loop of an invocation once their iterations together reach its limit
+// (kLlvmpipeLoopIterations, host/pack/buffer_plan.h), which N² whole ray trees
+// per invocation exceed.)
 void main() {
     const uint samplesPerPixel = SAMPLES * SAMPLES;
     uint outputIndex;  // of this invocation's sample in the tile's output
@@ -263,9 +264,9 @@ void main() {
         pixels[outputIndex] = vec4(radiance(ray, aovPixel), 1.0);
     }
 
-    // llvmpipe runs each loop of an invocation only while the iterations of all
-    // of them together stay below 65535, and then ends every loop after one
-    // pass, silently. A loop that must run twice tells whether that happened.
+    // llvmpipe of Mesa 22.3 runs each loop of an invocation only while the
+    // iterations of all of them together stay below its limit
+    // (kLlvmpipeLoopIterations), and then ends every loop after one pass, silently. A loop that must run twice tells whether that happened.
     // The flat path's loops are bounded on the host (flatLoopIterations), so
     // only the BVH walk, which has no such bound, pays for the check (it cost
     // the flat showcase 10 %).

@@ -11,8 +11,8 @@
 namespace rt::vk {
 
 // The loop iterations one invocation may run, all its loops together, before
-// the device silently ends them: 65535 on llvmpipe of Mesa 22.3 (gallivm's
-// LP_MAX_TGSI_LOOP_ITERATIONS), no limit (UINT64_MAX) on Mesa 25.0 and real
+// the device silently ends them: kLlvmpipeLoopIterations on llvmpipe of Mesa
+// 22.3, no limit (UINT64_MAX) on Mesa 25.0 and real
 // GPUs. Measured on the first call for a context, by running a one-invocation
 // kernel with one loop of kLlvmpipeLoopIterations + 1 iterations and reading
 // back how many ran, and kept in ctx.info.maxLoopIterations.
