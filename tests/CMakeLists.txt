@@ -68,7 +68,7 @@ add_test(NAME docs_links_and_readme_commands
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:raytrace>)
 
-# Where each numerical method fails (the accuracy issue's stability suite).
+# Where each numerical method fails: the stability suite (docs/testing.md).
 add_subdirectory(stability)
 
 add_subdirectory(cli_errors)
