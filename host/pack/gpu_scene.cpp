@@ -111,6 +111,43 @@ gpu::GpuCylinder packCylinder(const Cylinder& c) {
 
 namespace {
 
+// A point moved by -origin: the difference taken in double and rounded once
+// to float (exact wherever the two are within a factor of two, by Sterbenz).
+point3 relativeTo(const point3& p, const point3& origin) {
+    return point3(glm::dvec3(p) - glm::dvec3(origin));
+}
+
+}  // namespace
+
+Scene eyeRelative(const Scene& scene) {
+    const point3 eye = scene.camera.eye;
+    Scene local;
+    local.camera = scene.camera;
+    local.camera.eye = point3(0.0f);
+    local.camera.lookAt = relativeTo(scene.camera.lookAt, eye);
+    local.render = scene.render;
+    local.methods = scene.methods;
+    local.materials = scene.materials;
+    local.lights = scene.lights;
+    for (PointLight& l : local.lights) l.position = relativeTo(l.position, eye);
+    local.spheres = scene.spheres;
+    for (Sphere& s : local.spheres) s.center = relativeTo(s.center, eye);
+    local.triangles = scene.triangles;
+    for (Triangle& t : local.triangles) {
+        t.v0 = relativeTo(t.v0, eye);
+        t.v1 = relativeTo(t.v1, eye);
+        t.v2 = relativeTo(t.v2, eye);
+    }
+    local.cylinders = scene.cylinders;
+    for (Cylinder& c : local.cylinders) {
+        c.base = relativeTo(c.base, eye);
+        c.top = relativeTo(c.top, eye);
+    }
+    return local;  // vertex normals are directions: packScene takes them from the scene as given
+}
+
+namespace {
+
 // The camera, the colours without a surface, the offset epsilon and the ray
 // tree's bounds; the primitive and light counts are filled in by packScene.
 gpu::FrameParams frameOf(const Scene& scene, uint32_t treeDepth) {
@@ -131,14 +168,14 @@ gpu::FrameParams frameOf(const Scene& scene, uint32_t treeDepth) {
 }
 
 // The primitives, materials and lights as the kernel's arrays, in scene order.
-void packArrays(const Scene& scene, GpuScene& out) {
+void packArrays(const Scene& scene, const std::vector<VertexNormals>& vertexNormals, GpuScene& out) {
     out.spheres.reserve(scene.spheres.size());
     out.triangles.reserve(scene.triangles.size());
-    out.normals.reserve(scene.vertexNormals.size());
+    out.normals.reserve(vertexNormals.size());
     out.cylinders.reserve(scene.cylinders.size());
     for (const Sphere& s : scene.spheres) out.spheres.push_back(packSphere(s));
     for (const Triangle& t : scene.triangles) out.triangles.push_back(packTriangle(t));
-    for (const VertexNormals& n : scene.vertexNormals)
+    for (const VertexNormals& n : vertexNormals)
         out.normals.push_back({point4(n.n0), point4(n.n1), point4(n.n2)});
     for (const Cylinder& c : scene.cylinders) out.cylinders.push_back(packCylinder(c));
     for (const Material& m : scene.materials)
@@ -189,7 +226,8 @@ Specialization sceneSpecialization(const Scene& scene, const GpuScene& packed, c
 
 }  // namespace
 
-GpuScene packScene(const Scene& scene, const PackOptions& options) {
+GpuScene packScene(const Scene& given, const PackOptions& options) {
+    const Scene scene = eyeRelative(given);
     GpuScene out;
     out.width = uint32_t(scene.render.width);
     out.height = uint32_t(scene.render.height);
@@ -202,7 +240,7 @@ GpuScene packScene(const Scene& scene, const PackOptions& options) {
     }
     const uint32_t depth = anyReflective || anyTransparent ? uint32_t(scene.render.maxDepth) : 0u;
     out.frame = frameOf(scene, depth);
-    packArrays(scene, out);
+    packArrays(scene, given.vertexNormals, out);
     out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
                              uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
 

@@ -53,7 +53,17 @@ struct PackOptions {
 
 Accel chooseAccel(const Scene& scene, Accel requested);
 
+// The kernel's arrays, frame and specialization for a scene. Everything is
+// packed relative to the eye (eyeRelative), so the kernel's float32 error
+// grows with the distance from the eye, not from the world's origin.
 GpuScene packScene(const Scene& scene, const PackOptions& options);
+
+// The scene moved so that the eye sits at the origin, each point's
+// difference taken in double and rounded once; directions, materials and
+// settings as they were, vertex normals left out (they do not move). A scene
+// whose coordinates are exact after the move packs to the same arrays
+// wherever it sits.
+Scene eyeRelative(const Scene& scene);
 
 // One primitive as its kernel array holds it (a triangle with the host's
 // zero-area verdict in v0.w); the test kernels' queries are built with these.
