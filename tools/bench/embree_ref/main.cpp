@@ -25,6 +25,7 @@
 #include "atomic_write.h"
 #include "embree_scene.h"
 #include "error.h"
+#include "gpu_scene.h"
 #include "image.h"
 #include "render.h"
 #include "scene_loader.h"
@@ -100,9 +101,11 @@ int run(const Options& o) {
     }
     if (!o.statsJson.empty()) rt::checkWritablePath(o.statsJson);
     rt::LoadedScene loaded = rt::loadSceneFile(o.scene);
-    rt::Scene& scene = loaded.scene;
-    applyOverrides(o, scene);
-    checkMirrored(scene, o.scene);
+    applyOverrides(o, loaded.scene);
+    checkMirrored(loaded.scene, o.scene);
+    // The same float geometry the renderer traces: moved so the eye is at the origin.
+    rt::Scene scene = rt::eyeRelative(loaded.scene);
+    scene.vertexNormals = std::move(loaded.scene.vertexNormals);
 
     // Released on every path out, errors included.
     std::unique_ptr<RTCDeviceTy, decltype(&rtcReleaseDevice)> device(rtcNewDevice(nullptr), rtcReleaseDevice);
