@@ -234,8 +234,9 @@ std::vector<rt::FileBytes> encodeOutputs(const rt::RenderArgs& a, const rt::Imag
 
 // What the kept tiles of this render must match, and the fingerprint that
 // goes into them and into its EXR files' band identity.
-rt::KeptIdentity keptIdentity(const rt::Scene& scene, const rt::PixelRect& window, const rt::AovSelection& aovs) {
-    return rt::KeptIdentity{rt::renderFingerprint(scene), uint32_t(scene.render.width),
+rt::KeptIdentity keptIdentity(const rt::Scene& scene, const rt::GpuScene& packed, const rt::PixelRect& window,
+                              const rt::AovSelection& aovs) {
+    return rt::KeptIdentity{rt::renderFingerprint(packed, scene), uint32_t(scene.render.width),
                             uint32_t(scene.render.height), window, aovs};
 }
 
@@ -313,18 +314,18 @@ void runRender(const rt::RenderArgs& a) {
     if (capped) device.get();
     const rt::Scene scene = loadScene(a, aovs);
     const rt::PixelRect window = renderWindow(a, scene);
-    const rt::KeptIdentity identity = keptIdentity(scene, window, aovs);
-    const std::optional<rt::KeptTiles> kept =
-        a.continueRender ? keptTilesToContinue(a, identity) : std::optional<rt::KeptTiles>();
-    // The rows this run renders: the window, below those kept.
-    rt::PixelRect remaining = window;
-    if (kept) remaining.y0 += kept->rows;
     report.times.load = secondsSince(start);
     device.waitForDeviceChoice();
 
-    // Plan: the packed scene and the host memory it needs.
+    // Plan: the packed scene, the rows this run renders (the window, below
+    // those a stopped run kept) and the host memory it needs.
     auto phase = Clock::now();
     const rt::GpuScene gpuScene = packForGpu(a, scene, aovs.any());
+    const rt::KeptIdentity identity = keptIdentity(scene, gpuScene, window, aovs);
+    const std::optional<rt::KeptTiles> kept =
+        a.continueRender ? keptTilesToContinue(a, identity) : std::optional<rt::KeptTiles>();
+    rt::PixelRect remaining = window;
+    if (kept) remaining.y0 += kept->rows;
     report.width = window.width();
     report.height = window.height();
     report.fullWidth = gpuScene.width;

@@ -38,13 +38,17 @@ bool parseNumbers(const std::string& text, std::span<uint32_t> into) {
 
 }  // namespace
 
-std::string renderFingerprint(const Scene& scene) {
-    PackOptions options;  // every option whose only effect is speed or statistics, at its default
-    options.accel = Accel::None;
-    const GpuScene packed = packScene(scene, options);
+std::string renderFingerprint(const GpuScene& packed, const Scene& scene) {
     Fnv1a hash;
-    for (const PlannedBuffer& buffer : planSceneBuffers(packed)) hash.add(buffer.contents);
-    hash.addValue(packed.specialization);
+    for (const PlannedBuffer& buffer : planSceneBuffers(packed))
+        if (buffer.binding != RT_BINDING_BVH_NODES && buffer.binding != RT_BINDING_BVH_PRIMS) hash.add(buffer.contents);
+    // The constants whose only effect is speed, statistics or the AOV outputs, at their defaults.
+    Specialization specialization = packed.specialization;
+    specialization[RT_SPEC_USE_BVH] = 0u;
+    specialization[RT_SPEC_COUNT_RAYS] = 0u;
+    specialization[RT_SPEC_SPECIALIZED] = 1u;
+    specialization[RT_SPEC_WRITE_AOVS] = 0u;
+    hash.addValue(specialization);
     hash.addValue(packed.precision);
     hash.addValue(scene.render.samples);
     hash.addValue(scene.render.aaThreshold.value_or(-1.0f));

@@ -12,6 +12,7 @@
 
 #include "aov_files.h"
 #include "pixel_rect.h"
+#include "gpu_scene.h"
 #include "scene.h"
 
 namespace rt {
@@ -22,7 +23,8 @@ namespace rt {
 // whose presence does not change a pixel), the precision, the samples and the
 // adaptive threshold. Two renders with one fingerprint give every pixel the
 // same value; any other difference (a moved light, another --epsilon) changes it.
-std::string renderFingerprint(const Scene& scene);
+// Read from the render's own packed scene: nothing is packed twice.
+std::string renderFingerprint(const GpuScene& packed, const Scene& scene);
 
 struct BandIdentity {
     std::string fingerprint;

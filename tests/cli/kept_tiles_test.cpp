@@ -179,7 +179,8 @@ TEST(BandIdentity, MissingOrMalformedAttributesAreRefusedNamingThem) {
 }
 
 std::string fingerprintOf(const std::string& text) {
-    return renderFingerprint(parseScene(text, "test.json", ".").scene);
+    const Scene scene = parseScene(text, "test.json", ".").scene;
+    return renderFingerprint(packScene(scene, {}), scene);
 }
 
 const std::string kScene = R"({"version": 1,
@@ -211,6 +212,16 @@ TEST(Fingerprint, ChangesWithWhatChangesAPixelAndNothingElse) {
         SCOPED_TRACE(to);
         EXPECT_NE(fingerprintOf(replaced(kScene, from, to)), same);
     }
+}
+
+// Options that change only speed, statistics or which AOV files are written
+// (--accel, --stats, --no-specialize, --aov) leave every pixel as it is.
+TEST(Fingerprint, IgnoresOptionsThatChangeNoPixel) {
+    const Scene scene = parseScene(kScene, "test.json", ".").scene;
+    const std::string plain = renderFingerprint(packScene(scene, {}), scene);
+    for (PackOptions options : {PackOptions{.accel = Accel::Bvh}, PackOptions{.countRays = true},
+                                PackOptions{.specialize = false}, PackOptions{.writeAovs = true}})
+        EXPECT_EQ(renderFingerprint(packScene(scene, options), scene), plain);
 }
 
 }  // namespace
