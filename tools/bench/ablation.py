@@ -14,7 +14,6 @@ Usage: tools/bench/ablation.py [--rounds N] [--scenes a.json ...] [--out-dir DIR
 """
 
 import argparse
-import csv
 import os
 import shutil
 import subprocess
@@ -23,10 +22,12 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from image_compare import linear_rmse  # noqa: E402
-from raytrace_cli import REPO, Raytrace, add_out_dir_argument, add_rounds_arguments  # noqa: E402
+import report  # noqa: E402
+from raytrace_cli import REPO, Raytrace, add_binary_argument, add_out_dir_argument, add_rounds_arguments  # noqa: E402
 from timing import Summary, interleave  # noqa: E402
 
 PATCHES = os.path.join(REPO, "tools", "bench", "ablation")
+SHIPPING = "this-tree"
 
 # (name, revision, patch or None, what it is). The revisions are the commits
 # of the speed work on main; each row adds one step to the row before it,
@@ -42,7 +43,9 @@ VARIANTS = [
      "subgroup packet BVH traversal with elected uniform loads, on one-feeler-origin"),
     ("texel-buffers", "1c0172d", None, "scene arrays read as uniform texel buffers"),
     ("spread-rows", "3475072", None, "workgroup rows spread over the tile, balancing llvmpipe's per-thread runs"),
-    ("bvh4", "9c34ea1", None, "BVH walked 4-wide, collapsed from the binary tree (the kernel that ships)"),
+    ("bvh4", "9c34ea1", None, "BVH walked 4-wide, collapsed from the binary tree"),
+    # The last row is the checkout itself (--binary): the kernel that ships, which the README quotes.
+    (SHIPPING, None, None, "the kernel that ships: this checkout's build"),
 ]
 
 DEFAULT_SCENES = ["scenes/showcase.json", "scenes/mesh_knot.json"]
@@ -72,6 +75,7 @@ def build_variant(name, revision, patch, root):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_binary_argument(parser)
     add_rounds_arguments(parser, rounds=5)
     parser.add_argument("--scenes", nargs="+", default=DEFAULT_SCENES)
     parser.add_argument("--build-root", default=os.path.join(REPO, "build", "ablation"))
@@ -80,7 +84,7 @@ def main():
     args = parser.parse_args()
 
     os.makedirs(args.build_root, exist_ok=True)
-    binaries = {name: Raytrace(build_variant(name, rev, patch, args.build_root))
+    binaries = {name: Raytrace(build_variant(name, rev, patch, args.build_root) if rev else args.binary)
                 for name, rev, patch, _ in VARIANTS}
     if args.build_only:
         return
@@ -105,30 +109,27 @@ def main():
                 gpu = Summary(results[name]["gpu"])
                 image = os.path.join(tmp, f"{stem}-{name.split(' ')[0]}.exr")
                 rmse = linear_rmse(reference, image)
-                rows.append({"scene": stem, "variant": name, "revision": rev, "patch": patch or "",
+                rows.append({"scene": stem, "variant": name, "revision": rev or report.commit(),
+                             "patch": patch or "",
                              "what": what, "gpu_ms_median": round(gpu.median * 1e3, 1),
                              "gpu_ms_min": round(gpu.low * 1e3, 1),
                              "mrays_per_s": round(rays[name] / gpu.median / 1e6, 2),
                              "image_vs_baseline": "identical" if rmse == 0.0 else f"RMSE {rmse:.3g}"})
 
-    os.makedirs(args.out_dir, exist_ok=True)
-    with open(os.path.join(args.out_dir, "ablation.csv"), "w", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    with open(os.path.join(args.out_dir, "ablation.md"), "w", encoding="utf-8") as f:
-        f.write("# Kernel ablation\n\n")
-        f.write(f"Made by `tools/bench/ablation.py` on {device}: 1920x1080 as each scene file says, "
-                f"{args.rounds} interleaved rounds after {args.warmup} warm-up; GPU time is `time_s.render` "
-                "(timestamp queries). Each row is a git revision of main (plus a patch from "
-                "`tools/bench/ablation/` for the rejected attempts); images compared as float EXR with the "
-                "baseline's. Attempts measured once and not scripted, and what limits: "
-                "[attempts.md](attempts.md).\n\n")
-        f.write("| scene | variant | GPU ms median | GPU ms min | Mrays/s | image vs baseline | what |\n")
-        f.write("|---|---|---:|---:|---:|---|---|\n")
-        for r in rows:
-            f.write(f"| {r['scene']} | {r['variant']} | {r['gpu_ms_median']} | {r['gpu_ms_min']} | "
-                    f"{r['mrays_per_s']} | {r['image_vs_baseline']} | {r['what']} |\n")
+    report.write_csv(os.path.join(args.out_dir, "ablation.csv"), rows, list(rows[0]))
+    built = [f"{rev or report.commit()}{' + ' + patch if patch else ''}" for _, rev, patch, _ in VARIANTS]
+    text = ("# Kernel ablation\n\n"
+            f"Made by `tools/bench/ablation.py` on {device}: 1920x1080 as each scene file says, "
+            f"{args.rounds} interleaved rounds after {args.warmup} warm-up; GPU time is `time_s.render` "
+            "(timestamp queries). Each row is a git revision of main (plus a patch from "
+            "`tools/bench/ablation/` for the rejected attempts), built by the tool, the last row this "
+            "checkout's own build; images compared as float EXR with the baseline's. Attempts measured "
+            "once and not scripted, and what limits: [attempts.md](attempts.md).\n\n"
+            + report.markdown_table(
+                ["scene", "variant", "GPU ms median", "GPU ms min", "Mrays/s", "image vs baseline", "what"],
+                [[r["scene"], r["variant"], r["gpu_ms_median"], r["gpu_ms_min"], r["mrays_per_s"],
+                  r["image_vs_baseline"], r["what"]] for r in rows]))
+    report.write_page(os.path.join(args.out_dir, "ablation.md"), text, binaries[SHIPPING], args.rounds, built)
     print(f"wrote {args.out_dir}/ablation.csv and ablation.md", file=sys.stderr)
 
 

@@ -189,8 +189,8 @@ def main():
                 continue
             rows.append(peer_scene(raytrace, embree, name, scene, args, accel_args, work_dir, args.out_dir))
     report.write_csv(os.path.join(args.out_dir, "peer.csv"), rows, COLUMNS)
-    report.write_text(os.path.join(args.out_dir, "peer.md"),
-                      markdown(rows, args, raytrace.device_name(), notes, embree))
+    report.write_page(os.path.join(args.out_dir, "peer.md"),
+                      markdown(rows, args, raytrace.device_name(), notes, embree), raytrace, args.rounds)
     print(f"wrote {args.out_dir}/peer.csv, peer.md, peer/*.png")
 
 

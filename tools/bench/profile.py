@@ -80,7 +80,7 @@ def main():
         f"`raytrace --version`, a process that loads the binary and its shared libraries and does nothing, "
         f"takes {1e3 * bare_process:.0f} ms of wall time: most of the process overhead above is dynamic "
         "loading, not Vulkan.", ""])
-    report.write_text(os.path.join(args.out_dir, "profile.md"), text)
+    report.write_page(os.path.join(args.out_dir, "profile.md"), text, raytrace, args.rounds)
     print(text)
 
 

@@ -32,7 +32,7 @@ import subprocess
 import tempfile
 
 import report
-from raytrace_cli import REPO, add_benchmark_arguments, size_flags
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments, size_flags
 from timing import Summary, interleave
 
 SHOWCASE = os.path.join(REPO, "scenes", "showcase.json")
@@ -110,7 +110,7 @@ def main():
             "(user + system, every thread: the pipeline compile and the render's work, which load elsewhere "
             "inflates far less than wall time). "
             + report.noisy_machine_note(args.rounds, args.warmup) + " " + load + "\n\n" + table)
-    report.write_text(os.path.join(args.out_dir, "progress.md"), text)
+    report.write_page(os.path.join(args.out_dir, "progress.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
 

@@ -79,6 +79,15 @@ class Raytrace:
                 return current
         return listed[0] if listed else "unknown device"
 
+    def device_and_driver(self):
+        """(device, 'name info') as the renderer reports them in --stats-json, from an 8x8 render."""
+        with tempfile.TemporaryDirectory(prefix="bench_probe_") as tmp:
+            scene = os.path.join(REPO, "scenes", "shadow.json")
+            _, stats = self.render(scene, os.path.join(tmp, "p.png"), ["--width", "8", "--height", "8"],
+                                   os.path.join(tmp, "p.json"))
+        driver = stats.get("driver", {})
+        return stats.get("device", "unknown device"), f"{driver.get('name', '?')} {driver.get('info', '?')}"
+
 
 def add_binary_argument(parser):
     """--binary: the raytrace under test (default: this checkout's build/raytrace)."""

@@ -244,7 +244,8 @@ def main():
     width, height = args.size
     draw_chart(rows, os.path.join(args.out_dir, "scaling.png"),
                f"Time against primitive count, {width}x{height}, depth {args.max_depth}\n{device}")
-    report.write_text(os.path.join(args.out_dir, "scaling.md"), markdown(rows, args, device, notes))
+    report.write_page(os.path.join(args.out_dir, "scaling.md"), markdown(rows, args, device, notes), raytrace,
+                      args.rounds)
     print("\n".join(crossovers(rows)))
     print("\n".join(targets(rows)))
     print("\n".join(against_embree(rows)))

@@ -108,8 +108,8 @@ def main():
         for name, scene in derived_scenes(work_dir):
             rows += measure(raytrace, name, scene, pipelines, args, work_dir)
     report.write_csv(os.path.join(args.out_dir, "specialization.csv"), rows, COLUMNS)
-    report.write_text(os.path.join(args.out_dir, "specialization.md"),
-                      markdown(rows, args, raytrace.device_name(), notes))
+    report.write_page(os.path.join(args.out_dir, "specialization.md"),
+                      markdown(rows, args, raytrace.device_name(), notes), raytrace, args.rounds)
     print(f"wrote {args.out_dir}/specialization.csv, .md")
 
 

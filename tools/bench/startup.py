@@ -23,7 +23,7 @@ import subprocess
 import tempfile
 
 import report
-from raytrace_cli import REPO, add_benchmark_arguments, size_flags
+from raytrace_cli import REPO, Raytrace, add_benchmark_arguments, size_flags
 from timing import Summary, interleave, run_timed
 
 SHOWCASE = os.path.join(REPO, "scenes", "showcase.json")
@@ -116,7 +116,7 @@ def main():
             "- The four method constants compiled in as plain constants instead of specialization "
             "constants: the SPIR-V shrank by 0.2 % (glslang removes no dead branch) and the pipeline took "
             "as long (0.13-0.18 s, 5 alternating runs).\n")
-    report.write_text(os.path.join(args.out_dir, "startup.md"), text)
+    report.write_page(os.path.join(args.out_dir, "startup.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
 
