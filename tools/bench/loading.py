@@ -22,8 +22,11 @@ base commit (each binary finds its modules beside it):
   tools/bench/loading.py --rounds 5 --work /tmp/loading --label before=BASE/raytrace \
       --label after=build/raytrace
 
+Writes docs/bench/loading.csv and loading_table.md (the table, stamped); loading.md
+is the history around it.
+
 Usage:
-  tools/bench/loading.py [--rounds N] [--work DIR] [--profile] [--label NAME=BINARY ...]
+  tools/bench/loading.py [--rounds N] [--work DIR] [--profile] [--label NAME=BINARY ...] [--count N]
 """
 
 import argparse
@@ -38,27 +41,28 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_gen  # noqa: E402
-from raytrace_cli import DEFAULT_BINARY, add_rounds_arguments  # noqa: E402
+import report  # noqa: E402
+from raytrace_cli import DEFAULT_BINARY, Raytrace, add_out_dir_argument, add_rounds_arguments  # noqa: E402
 
 COUNT = 1_000_000
 
 
-def make_scenes(work):
-    """{name: (scene path, bytes of JSON + OBJ)}; reuses files from an earlier run."""
+def make_scenes(work, count=COUNT):
+    """{name: (scene path, bytes of JSON + OBJ)}; reuses files from an earlier run (of the same count)."""
     scenes = {}
     compact = os.path.join(work, "spheres_1m.json")
     if not os.path.exists(compact):
-        scene_gen.write_sphere_scene(COUNT, compact)
+        scene_gen.write_sphere_scene(count, compact)
     indented = os.path.join(work, "spheres_1m_indented.json")
     if not os.path.exists(indented):
         with open(indented, "w", encoding="utf-8") as f:
-            json.dump(scene_gen.sphere_field(COUNT), f, indent=1)
+            json.dump(scene_gen.sphere_field(count), f, indent=1)
     mesh = os.path.join(work, "heightfield_1m.json")
     if not os.path.exists(mesh):
-        scene_gen.write_heightfield_scene(COUNT, mesh)
+        scene_gen.write_heightfield_scene(count, mesh)
     ply = os.path.join(work, "heightfield_1m_ply.json")
     if not os.path.exists(ply):
-        scene_gen.write_heightfield_scene(COUNT, ply, ".ply")
+        scene_gen.write_heightfield_scene(count, ply, ".ply")
     for name, path, mesh_extension in (("spheres_1m", compact, None), ("spheres_1m_indented", indented, None),
                                        ("heightfield_1m", mesh, ".obj"), ("heightfield_1m_ply", ply, ".ply")):
         size = os.path.getsize(path)
@@ -153,11 +157,14 @@ def main():
     parser.add_argument("--scenes", help="comma-separated subset of spheres_1m,spheres_1m_indented,heightfield_1m,"
                                             "heightfield_1m_ply")
     parser.add_argument("--no-validate", action="store_true", help="time only render, not also validate")
+    parser.add_argument("--count", type=int, default=COUNT,
+                        help="primitives per scene (smaller for a smoke run; the names still say 1m)")
+    add_out_dir_argument(parser)
     args = parser.parse_args()
     binaries = dict(item.split("=", 1) for item in args.label) or {"build": DEFAULT_BINARY}
     work = args.work or tempfile.mkdtemp(prefix="raytrace_loading_")
     os.makedirs(work, exist_ok=True)
-    scenes = make_scenes(work)
+    scenes = make_scenes(work, args.count)
     if args.scenes:
         scenes = {name: scenes[name] for name in args.scenes.split(",")}
     if args.profile:
@@ -173,19 +180,21 @@ def main():
         print(f"round {round_index + 1}/{args.rounds} done", file=sys.stderr)
 
     keys = ["load", "pack", "bvh_build", "load+pack", "load+pack-bvh", "validate", "user_cpu", "max_rss_mb"]
-    print(f"Medians of {args.rounds} interleaved rounds; seconds except max_rss_mb. Load average "
-          f"{load_before:.1f} before, {os.getloadavg()[0]:.1f} after, on {os.cpu_count()} CPUs.\n")
-    print("| scene | MB | binary | " + " | ".join(keys) + " |")
-    print("| --- | --- | --- | " + " | ".join("---" for _ in keys) + " |")
-    for name, (_, size) in scenes.items():
-        for label in binaries:
-            runs = samples[(label, name)]
-            cells = []
-            for key in keys:
-                value = statistics.median(r[key] for r in runs)
-                cells.append(f"{value:.0f}" if key == "max_rss_mb" else f"{value:.3f}")
-            print(f"| {name} | {size / 1e6:.0f} | {label} | " + " | ".join(cells) + " |")
-
+    rows = [dict({key: statistics.median(r[key] for r in samples[(label, name)]) for key in keys},
+                 scene=name, mb=round(size / 1e6, 1), binary=label)
+            for name, (_, size) in scenes.items() for label in binaries]
+    report.write_csv(os.path.join(args.out_dir, "loading.csv"), rows, ["scene", "mb", "binary", *keys])
+    text = ("# Scene loading at a million primitives: the present figures\n\n"
+            f"Made by `tools/bench/loading.py`: medians of {args.rounds} interleaved rounds; seconds except "
+            f"max_rss_mb. Load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after, on "
+            f"{os.cpu_count()} CPUs. What the scenes are and how the loader got here: [loading.md](loading.md).\n\n"
+            + report.markdown_table(["scene", "MB", "binary", *keys],
+                                    [[r["scene"], r["mb"], r["binary"],
+                                      *(f"{r[k]:.0f}" if k == "max_rss_mb" else f"{r[k]:.3f}" for k in keys)]
+                                     for r in rows]))
+    report.write_page(os.path.join(args.out_dir, "loading_table.md"), text, Raytrace(next(iter(binaries.values()))),
+                      args.rounds)
+    print(text)
 
 if __name__ == "__main__":
     main()
