@@ -4,6 +4,7 @@
 showcase_far.json    the showcase moved 1e4 units from the origin, camera too
 grazing_sphere.json  a 200 x 100 UV-sphere mesh (40k triangles) seen at grazing angles
 mirror_corridor.json two facing mirrors with spheres between them, depth 5
+thin_glass.json      a glass pane 1e-3 thick and rods of radius 3e-3 on a floor, seen at a slant, depth 6
 """
 import copy
 import json
@@ -97,12 +98,55 @@ def mirror_corridor(out):
     json.dump(scene, open(os.path.join(out, "mirror_corridor.json"), "w"), indent=1)
 
 
+def quad(a, b, c, d, material):
+    """Two triangles a-b-c and a-c-d: the quad's normal is (b - a) x (c - a)."""
+    return [{"type": "triangle", "vertices": [a, b, c], "material": material},
+            {"type": "triangle", "vertices": [a, c, d], "material": material}]
+
+
+def thin_glass(out):
+    """Thin geometry where a spawned ray's offset must be smaller than the object: the pane's two faces
+    are 1e-3 apart, the rods 6e-3 across."""
+    thickness = 1.0e-3
+    objects = quad([-6, 0, -4], [-6, 0, 8], [6, 0, 8], [6, 0, -4], "floor")
+    # Front face towards the camera (normal -z), back face away (normal +z).
+    objects += quad([-1.2, 0.05, 0], [-1.2, 1.6, 0], [1.2, 1.6, 0], [1.2, 0.05, 0], "glass")
+    objects += quad([-1.2, 0.05, thickness], [1.2, 0.05, thickness], [1.2, 1.6, thickness],
+                    [-1.2, 1.6, thickness], "glass")
+    for k in range(5):
+        x = -1.6 + 0.8 * k
+        objects.append({"type": "cylinder", "base": [x, 0.003, -1.5], "top": [x + 0.5, 0.003, -0.3],
+                        "radius": 0.003, "material": "rod"})
+    for k in range(3):
+        objects.append({"type": "sphere", "center": [-0.8 + 0.8 * k, 0.35, 2.0], "radius": 0.35,
+                        "material": "red" if k % 2 else "blue"})
+    scene = {
+        "version": 1,
+        "camera": {"eye": [-2.2, 0.9, -3.5], "look_at": [0.2, 0.5, 0.5], "fov_y_deg": 45},
+        "render": {"width": 1920, "height": 1080, "max_depth": 6, "background": [0.3, 0.4, 0.55]},
+        "lights": [{"type": "point", "position": [-2, 5, -4]}, {"type": "point", "position": [3, 2, -2],
+                                                                "intensity": [0.4, 0.4, 0.4]}],
+        "materials": {
+            "floor": {"ka": [0.05, 0.05, 0.05], "kd": [0.55, 0.55, 0.5], "ks": [0.1, 0.1, 0.1], "shininess": 20},
+            "glass": {"ka": [0.0, 0.0, 0.0], "kd": [0.02, 0.02, 0.02], "ks": [0.6, 0.6, 0.6], "shininess": 200,
+                      "reflectivity": 0.1, "transparency": 0.85, "ior": 1.5},
+            "rod": {"ka": [0.05, 0.04, 0.02], "kd": [0.7, 0.55, 0.2], "ks": [0.6, 0.6, 0.6], "shininess": 80,
+                    "reflectivity": 0.3},
+            "red": {"ka": [0.08, 0.01, 0.01], "kd": [0.8, 0.15, 0.1], "ks": [0.4, 0.4, 0.4], "shininess": 40},
+            "blue": {"ka": [0.01, 0.02, 0.08], "kd": [0.15, 0.3, 0.85], "ks": [0.4, 0.4, 0.4], "shininess": 40},
+        },
+        "objects": objects,
+    }
+    json.dump(scene, open(os.path.join(out, "thin_glass.json"), "w"), indent=1)
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPO, "scenes", "stress")
     os.makedirs(out, exist_ok=True)
     showcase_far(out)
     grazing_sphere(out)
     mirror_corridor(out)
+    thin_glass(out)
     print("wrote", ", ".join(sorted(os.listdir(out))))
 
 
