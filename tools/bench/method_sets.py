@@ -41,11 +41,7 @@ def scene_primitive_types(scene_path):
 
 def distinct_method_sets(names, defaults, primitive_types):
     """Every combination that can change the image or the time for a scene with these primitive types."""
-    choices = []
-    for family in FAMILIES:
-        wanted = FAMILY_PRIMITIVES[family]
-        applies = wanted is None or bool(wanted & primitive_types)
-        choices.append(names[family] if applies else [defaults[family]])
+    choices = [names[family] if applies(family, primitive_types) else [defaults[family]] for family in FAMILIES]
     return [dict(zip(FAMILIES, combo)) for combo in itertools.product(*choices)]
 
 
@@ -55,3 +51,15 @@ def flags(method_set):
 
 def label(method_set):
     return "/".join(method_set[family] for family in FAMILIES)
+
+
+def applies(family, primitive_types):
+    """Whether a family's method can change a scene with these primitive types."""
+    wanted = FAMILY_PRIMITIVES[family]
+    return wanted is None or bool(wanted & primitive_types)
+
+
+def project(method_set, defaults, primitive_types):
+    """The set a scene actually runs for method_set: families it cannot tell apart at their default."""
+    return {family: method_set[family] if applies(family, primitive_types) else defaults[family]
+            for family in FAMILIES}

@@ -112,7 +112,7 @@ def write_page(path, text, raytrace, rounds, built=None):
     """Write a docs/bench page with its stamp under its first heading (on top when it has none)."""
     first, newline, rest = text.partition("\n")
     if first.startswith("#"):
-        text = first + "\n\n" + stamp(raytrace, rounds, built) + newline + rest
+        text = first + "\n\n" + stamp(raytrace, rounds, built) + "\n" + rest.lstrip("\n")
     else:
         text = stamp(raytrace, rounds, built) + "\n" + text
     write_text(path, text)

@@ -1,47 +1,101 @@
 #!/usr/bin/python3
-"""Speed against accuracy (issue 4): every distinct method set, its GPU time and its image error.
+"""Speed against accuracy: every distinct method set, its GPU time and its image error, on the scenes where
+methods differ.
 
-For each scene (default: the showcase) and each method combination that can
-differ on it (see method_sets.py): the median of time_s.render over --runs
-renders, interleaved across all sets so load elsewhere hits every set alike,
-and the error against the float64 render with the default (robust) methods:
-the fraction of 8-bit pixels differing by more than one level, and the
-linear RMSE of the EXR. Writes docs/bench/speed_vs_accuracy.csv, .md and the
-chart .png (time against error, Pareto front, default highlighted).
+For each scene (default: SCENES below) and each method combination that can
+differ on it (see method_sets.py: a family whose primitive the scene lacks is
+left at its default, not timed twice): the median of time_s.render over
+--runs renders, interleaved across all sets of the scene so load elsewhere
+hits every set alike, and the error against the float64 render with the
+default (robust) methods: the fraction of 8-bit pixels differing by more than
+one level, and the linear RMSE of the EXR. Then a summary over the scenes:
+each set's median time relative to the default set, against its worst error.
 
-Usage: tools/bench/speed_vs_accuracy.py [--runs N] [--width W --height H] [--scene S.json ...]
+Before measuring, a pilot renders each scene's default and float64 sets at
+two small sizes (PILOT_RENDERS times each), fits time = start-up + pixels x cost, and prints the
+estimated running time of the whole run (--estimate-only stops there).
+
+Writes docs/bench/speed_vs_accuracy.csv (every scene and set),
+speed_vs_accuracy_summary.csv, speed_vs_accuracy.md, the summary chart
+speed_vs_accuracy.png and one chart per scene, speed_vs_accuracy_SCENE.png.
+
+Usage: tools/bench/speed_vs_accuracy.py [--runs N] [--width W --height H] [--scene S.json ...] [--estimate-only]
 """
 
 import argparse
 import os
+import statistics
 import tempfile
+import time
 
 import image_compare
 import method_sets
 import report
-from raytrace_cli import (REPO, Raytrace, add_binary_argument, add_max_depth_argument, add_out_dir_argument,
-                          add_size_arguments, size_flags)
-from speed_vs_accuracy_chart import draw_chart, pareto_front
+import speed_vs_accuracy_summary as summary
+from raytrace_cli import REPO, Raytrace, add_binary_argument, add_out_dir_argument
+from speed_vs_accuracy_chart import draw_chart, draw_summary_chart, pareto_front
 from timing import CommandFailed, Summary, interleave
 
+# The scenes where the methods differ, and what each one stresses; the showcase is the benign control.
+SCENES = [
+    ("scenes/showcase.json", "the benign control: every primitive kind near the origin"),
+    ("scenes/stress/showcase_far.json", "the showcase moved 1e4 units from the origin, camera too"),
+    ("scenes/stress/mirror_corridor.json", "two facing mirrors, depth 5: errors compound over bounces"),
+    ("scenes/stress/grazing_sphere.json", "a 40 k-triangle UV sphere seen at grazing angles"),
+    ("scenes/stress/thin_glass.json", "a glass pane 1e-3 thick and rods 6e-3 across: thinner than a loose offset"),
+    ("scenes/whitted1980.json", "glass and a mirror: refraction through the ray stack"),
+    ("scenes/mesh_knot.json", "a 102 k-triangle mesh through the BVH"),
+]
 COLUMNS = ["scene", "triangle", "sphere", "cylinder", "offset", "precision", "render_s", "render_min_s",
            "render_max_s", "wall_s", "mrays_per_s", "fraction_over_1_level", "linear_rmse", "is_default",
            "is_reference", "on_pareto_front"]
-DEFAULT_TIME_MARGIN = 0.15  # the issue's target: default within 15 % of the fastest set
+# The benchmark size of the docs/bench pages, and this page's default: a quarter of its pixels, since at
+# 1920x1080 every set on every scene with 3 runs takes over an hour on the 2-core machine (the pilot says
+# how long on the machine at hand, and the page says why it is smaller).
+WIDTH, HEIGHT = 1920, 1080
+RUN_WIDTH, RUN_HEIGHT = 960, 540
+PILOT_SIZES = [(160, 90), (480, 270)]
+PILOT_RENDERS = 3  # per size and set: the median, since one render on a shared machine is noise
 
 
-def measure_scene(raytrace, scene, args, work_dir):
-    """Rows for every distinct method set of one scene; also returns the default set."""
-    name = os.path.splitext(os.path.basename(scene))[0]
-    size = size_flags(args.width, args.height, args.max_depth)
+def size_flags(args, width=None, height=None):
+    flags = ["--width", str(width or args.width), "--height", str(height or args.height)]
+    return flags + (["--max-depth", str(args.max_depth)] if args.max_depth is not None else [])
+
+
+def scene_sets(raytrace, scene, args, work_dir):
+    """(defaults, reference, distinct sets) of one scene."""
     _, stats = raytrace.render(scene, os.path.join(work_dir, "probe.png"), ["--width", "8", "--height", "8"],
                                os.path.join(work_dir, "probe.json"))
     defaults = method_sets.parse_specialization(stats["specialization"])
-    reference = dict(defaults, precision="float64")
     names = method_sets.method_names(raytrace.render_help())
     names = {family: names[family] if family in args.vary else [defaults[family]] for family in names}
     sets = method_sets.distinct_method_sets(names, defaults, method_sets.scene_primitive_types(scene))
-    print(f"{name}: {len(sets)} distinct method sets, reference {method_sets.label(reference)}")
+    return defaults, dict(defaults, precision="float64"), sets
+
+
+def estimate_seconds(raytrace, scene, args, work_dir, sizes):
+    """{(width, height): whole-process seconds one scene's measurement will take}, from the pilot renders."""
+    defaults, reference, sets = scene_sets(raytrace, scene, args, work_dir)
+    pixels = [w * h for w, h in PILOT_SIZES]
+    fits = {}
+    for method_set in (defaults, reference):
+        walls = [statistics.median(raytrace.render(scene, os.path.join(work_dir, "pilot.png"),
+                                                   size_flags(args, w, h) + method_sets.flags(method_set))[0]
+                                   for _ in range(PILOT_RENDERS)) for w, h in PILOT_SIZES]
+        per_pixel = max(0.0, (walls[1] - walls[0]) / (pixels[1] - pixels[0]))
+        fits[method_set["precision"]] = (walls[0] - per_pixel * pixels[0], per_pixel)
+    renders_per_set = 1 + args.runs  # the EXR render, then the timed PNGs
+    return {(w, h): sum(renders_per_set * (start + per_pixel * w * h)
+                        for start, per_pixel in (fits.get(s["precision"], fits["float32"]) for s in sets))
+            for w, h in sizes}, len(sets)
+
+
+def measure_scene(raytrace, scene, args, work_dir):
+    """Every distinct method set of one scene: {name, rows, defaults, primitive_types}."""
+    name = os.path.splitext(os.path.basename(scene))[0]
+    defaults, reference, sets = scene_sets(raytrace, scene, args, work_dir)
+    print(f"{name}: {len(sets)} distinct method sets, reference {method_sets.label(reference)}", flush=True)
 
     def path(method_set, extension):
         return os.path.join(work_dir, f"{name}_{method_sets.label(method_set).replace('/', '_')}.{extension}")
@@ -49,7 +103,7 @@ def measure_scene(raytrace, scene, args, work_dir):
     usable = []
     for method_set in sets:  # the EXR render doubles as warm-up and finds sets the device rejects
         try:
-            raytrace.render(scene, path(method_set, "exr"), size + method_sets.flags(method_set))
+            raytrace.render(scene, path(method_set, "exr"), size_flags(args) + method_sets.flags(method_set))
             usable.append(method_set)
         except CommandFailed as failure:
             print(f"  skipped {method_sets.label(method_set)}: {failure}")
@@ -58,7 +112,7 @@ def measure_scene(raytrace, scene, args, work_dir):
 
     def contender(method_set):
         def run():
-            wall, stats = raytrace.render(scene, path(method_set, "png"), size + method_sets.flags(method_set),
+            wall, stats = raytrace.render(scene, path(method_set, "png"), size_flags(args) + method_sets.flags(method_set),
                                           os.path.join(work_dir, "stats.json"))
             return {"render": stats["time_s"]["render"], "wall": wall, "mrays_per_s": stats["mrays_per_s"]}
         return run
@@ -78,77 +132,78 @@ def measure_scene(raytrace, scene, args, work_dir):
     front = pareto_front(rows, "linear_rmse")
     for row in rows:
         row["on_pareto_front"] = any(row is f for f in front)
-    return name, rows
+    return {"name": name, "rows": rows, "defaults": defaults,
+            "primitive_types": method_sets.scene_primitive_types(scene)}
 
 
-def verdict(rows):
-    """The issue's two targets for the default set, as sentences with the numbers."""
-    default = next(r for r in rows if r["is_default"])
-    fastest = min(rows, key=lambda r: r["render_s"])
-    slower = default["render_s"] / fastest["render_s"] - 1.0
-    float32 = [r for r in rows if r["precision"] == "float32"]
-    best_rmse = min(r["linear_rmse"] for r in float32)
-    best_fraction = min(r["fraction_over_1_level"] for r in float32)
-    lowest = default["linear_rmse"] <= best_rmse and default["fraction_over_1_level"] <= best_fraction
-    return [
-        f"- Default set {method_sets.label(default)}: {default['render_s'] * 1e3:.1f} ms, "
-        f"{100 * slower:+.1f} % against the fastest set ({method_sets.label(fastest)}, "
-        f"{fastest['render_s'] * 1e3:.1f} ms): {'within' if slower <= DEFAULT_TIME_MARGIN else 'NOT within'} "
-        f"{100 * DEFAULT_TIME_MARGIN:.0f} %.",
-        f"- Its error against float64: RMSE {default['linear_rmse']:.3g}, "
-        f"{100 * default['fraction_over_1_level']:.4f} % "
-        f"of pixels > 1 level; lowest among the {len(float32)} float32 sets (RMSE {best_rmse:.3g}, "
-        f"{100 * best_fraction:.4f} %): {'yes' if lowest else 'no'}.",
-    ]
-
-
-def markdown(scene_rows, args, device):
-    parts = ["### Speed against accuracy", "",
-             f"{args.width}x{args.height}, depth {args.max_depth}, on {device}; time = median GPU render time "
-             f"(time_s.render) of {args.runs} interleaved runs per set, error against the float64 render with "
-             "the default methods. " + report.noisy_machine_note(args.runs, 1), ""]
-    for name, rows in scene_rows:
-        chart = "speed_vs_accuracy.png" if name == scene_rows[0][0] else f"speed_vs_accuracy_{name}.png"
-        parts += [f"#### {name}", "", f"![speed against accuracy, {name}]({chart})", "", *verdict(rows), "",
-                  "Pareto front (no other set is both faster and more accurate):", "",
-                  report.markdown_table(
-                      ["methods", "render ms", "RMSE", "pixels > 1 level"],
-                      [[method_sets.label(r) + (" (default)" if r["is_default"] else ""),
-                        f"{r['render_s'] * 1e3:.1f} [{r['render_min_s'] * 1e3:.1f}..{r['render_max_s'] * 1e3:.1f}]",
-                        f"{r['linear_rmse']:.3g}", f"{100 * r['fraction_over_1_level']:.4f} %"]
-                       for r in sorted(rows, key=lambda r: r["render_s"]) if r["on_pareto_front"]])]
-    return "\n".join(parts)
+def size_note(args, at_default_size):
+    """Why the page is not at the benchmark size, in the pilot's own numbers."""
+    if (args.width, args.height) == (WIDTH, HEIGHT):
+        return ""
+    why = (f"over the {args.budget_min:.0f} min budget of one run on this machine"
+           if at_default_size > 60 * args.budget_min else "but a smaller size was asked for")
+    return (f"Not {WIDTH}x{HEIGHT}: there the pilot estimated {at_default_size / 60:.0f} min for the same sets, "
+            f"scenes and runs, {why}; {args.width}x{args.height} keeps every set, every scene and "
+            f"{args.runs} interleaved run{'s' if args.runs != 1 else ''}.")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_binary_argument(parser)
-    parser.add_argument("--runs", type=int, default=3, help="timed renders per method set")
-    add_size_arguments(parser)
-    add_max_depth_argument(parser)
-    parser.add_argument("--scene", action="append", help="scene JSON (default: scenes/showcase.json)")
+    parser.add_argument("--runs", type=int, default=3, help="timed renders per method set, interleaved")
+    parser.add_argument("--width", type=int, default=RUN_WIDTH)
+    parser.add_argument("--height", type=int, default=RUN_HEIGHT)
+    parser.add_argument("--max-depth", type=int, help="override every scene's own max_depth")
+    parser.add_argument("--scene", action="append", help="scene JSON (default: the scenes listed in SCENES)")
     parser.add_argument("--vary", action="append", choices=method_sets.FAMILIES,
                         help="vary only these method families, the others at their default (default: all)")
+    parser.add_argument("--budget-min", type=float, default=25.0, help="warn when the estimate exceeds this")
+    parser.add_argument("--estimate-only", action="store_true", help="print the pilot's estimate and stop")
     add_out_dir_argument(parser)
     args = parser.parse_args()
 
     args.vary = args.vary or method_sets.FAMILIES
+    os.makedirs(args.out_dir, exist_ok=True)  # before the measurement, not after it
     raytrace = Raytrace(args.binary)
     device = raytrace.device_name()
-    scenes = args.scene or [os.path.join(REPO, "scenes", "showcase.json")]
-    scene_rows = []
+    scenes = args.scene or [os.path.join(REPO, scene) for scene, _ in SCENES]
+    started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="bench_speed_") as work_dir:
-        for scene in scenes:
-            scene_rows.append(measure_scene(raytrace, scene, args, work_dir))
-    for index, (name, rows) in enumerate(scene_rows):
-        chart = "speed_vs_accuracy.png" if index == 0 else f"speed_vs_accuracy_{name}.png"
-        draw_chart(rows, os.path.join(args.out_dir, chart),
-                   f"{name}, {args.width}x{args.height}, depth {args.max_depth}: time against error\n{device}")
-        print("\n".join(verdict(rows)))
+        sizes = [(args.width, args.height), (WIDTH, HEIGHT)]
+        estimates = [estimate_seconds(raytrace, scene, args, work_dir, sizes) for scene in scenes]
+        estimate, at_default_size = (sum(seconds[size] for seconds, _ in estimates) for size in sizes)
+        print(f"estimated running time at {args.width}x{args.height}, {args.runs} runs: {estimate / 60:.1f} min for "
+              f"{sum(n for _, n in estimates)} scene x set points "
+              f"(pilot at {', '.join(f'{w}x{h}' for w, h in PILOT_SIZES)}); at {WIDTH}x{HEIGHT}: "
+              f"{at_default_size / 60:.1f} min", flush=True)
+        if estimate > 60 * args.budget_min:
+            print(f"warning: over the {args.budget_min:.0f} min budget; --width/--height or --runs go smaller")
+        if args.estimate_only:
+            return
+        measuring = time.monotonic()
+        results = [measure_scene(raytrace, scene, args, work_dir) for scene in scenes]
+    pilot, elapsed = measuring - started, time.monotonic() - measuring
+    print(f"the measurement took {elapsed / 60:.1f} min (estimated {estimate / 60:.1f} min), "
+          f"after a pilot of {pilot / 60:.1f} min")
+
+    title = f"{args.width}x{args.height}, {args.runs} run{'s' if args.runs != 1 else ''} per set\n{device}"
+    for result in results:
+        draw_chart(result["rows"], os.path.join(args.out_dir, f"speed_vs_accuracy_{result['name']}.png"),
+                   f"{result['name']}: time against error, {title}")
+    sets = summary.summarise(results)
+    draw_summary_chart(sets, os.path.join(args.out_dir, "speed_vs_accuracy.png"),
+                       f"Every method set over {len(results)} scenes: median time against worst error, {title}")
     report.write_csv(os.path.join(args.out_dir, "speed_vs_accuracy.csv"),
-                     [row for _, rows in scene_rows for row in rows], COLUMNS)
-    report.write_text(os.path.join(args.out_dir, "speed_vs_accuracy.md"), markdown(scene_rows, args, device))
-    print(f"wrote {args.out_dir}/speed_vs_accuracy.csv, .md, .png")
+                     [row for result in results for row in result["rows"]], COLUMNS)
+    report.write_csv(os.path.join(args.out_dir, "speed_vs_accuracy_summary.csv"), sets, summary.COLUMNS)
+    what = {os.path.splitext(os.path.basename(scene))[0]: why for scene, why in SCENES}
+    text = summary.markdown(results, sets, what, dict(
+        size=f"{args.width}x{args.height}", runs=args.runs, device=device, estimate_s=estimate, elapsed_s=elapsed,
+        pilot_s=pilot,
+        size_note=size_note(args, at_default_size),
+        depth="each scene's own max_depth" if args.max_depth is None else f"depth {args.max_depth}"))
+    report.write_page(os.path.join(args.out_dir, "speed_vs_accuracy.md"), text, raytrace, args.runs)
+    print(f"wrote {args.out_dir}/speed_vs_accuracy.csv, _summary.csv, .md, .png and one chart per scene")
 
 
 if __name__ == "__main__":
