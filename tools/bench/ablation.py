@@ -65,7 +65,10 @@ def build_variant(name, revision, patch, root):
     try:
         if patch:
             subprocess.run(["git", "-C", source, "apply", os.path.join(PATCHES, patch)], check=True)
-        subprocess.run(["cmake", "-S", source, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],
+        # ccache, where installed, makes a second run's builds near free.
+        launcher = ([f"-DCMAKE_{lang}_COMPILER_LAUNCHER=ccache" for lang in ("C", "CXX")]
+                    if shutil.which("ccache") else [])
+        subprocess.run(["cmake", "-S", source, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release", *launcher],
                        check=True, stdout=subprocess.DEVNULL)
         subprocess.run(["cmake", "--build", build, "--target", "raytrace"], check=True, stdout=subprocess.DEVNULL)
     finally:
@@ -81,11 +84,16 @@ def main():
     parser.add_argument("--build-root", default=os.path.join(REPO, "build", "ablation"))
     add_out_dir_argument(parser)
     parser.add_argument("--build-only", action="store_true", help="build the variants, time nothing")
+    parser.add_argument("--variant", action="append", choices=[v[0].split(" ")[0] for v in VARIANTS],
+                        help="only these variants (default: all; the first in the table is the images' baseline)")
+    parser.add_argument("--size", help="WIDTHxHEIGHT instead of each scene's own (a smoke run)")
     args = parser.parse_args()
 
+    variants = [v for v in VARIANTS if not args.variant or v[0].split(" ")[0] in args.variant]
+    size = ["--width", args.size.split("x")[0], "--height", args.size.split("x")[1]] if args.size else []
     os.makedirs(args.build_root, exist_ok=True)
     binaries = {name: Raytrace(build_variant(name, rev, patch, args.build_root) if rev else args.binary)
-                for name, rev, patch, _ in VARIANTS}
+                for name, rev, patch, _ in variants}
     if args.build_only:
         return
     device = next(iter(binaries.values())).device_name()
@@ -98,14 +106,14 @@ def main():
             def contender(name, rt):
                 def run():
                     out = os.path.join(tmp, f"{stem}-{name.split(' ')[0]}.exr")
-                    _, stats = rt.render(os.path.join(REPO, scene), out, stats_path=os.path.join(tmp, "s.json"))
+                    _, stats = rt.render(os.path.join(REPO, scene), out, size, os.path.join(tmp, "s.json"))
                     rays[name] = stats["rays"]["total"]
                     return {"gpu": stats["time_s"]["render"]}
                 return run
 
             results = interleave({n: contender(n, rt) for n, rt in binaries.items()}, args.rounds, args.warmup)
-            reference = os.path.join(tmp, f"{stem}-{VARIANTS[0][0].split(' ')[0]}.exr")
-            for name, rev, patch, what in VARIANTS:
+            reference = os.path.join(tmp, f"{stem}-{variants[0][0].split(' ')[0]}.exr")
+            for name, rev, patch, what in variants:
                 gpu = Summary(results[name]["gpu"])
                 image = os.path.join(tmp, f"{stem}-{name.split(' ')[0]}.exr")
                 rmse = linear_rmse(reference, image)
@@ -117,9 +125,9 @@ def main():
                              "image_vs_baseline": "identical" if rmse == 0.0 else f"RMSE {rmse:.3g}"})
 
     report.write_csv(os.path.join(args.out_dir, "ablation.csv"), rows, list(rows[0]))
-    built = [f"{rev or report.commit()}{' + ' + patch if patch else ''}" for _, rev, patch, _ in VARIANTS]
+    built = [f"{rev or report.commit()}{' + ' + patch if patch else ''}" for _, rev, patch, _ in variants]
     text = ("# Kernel ablation\n\n"
-            f"Made by `tools/bench/ablation.py` on {device}: 1920x1080 as each scene file says, "
+            f"Made by `tools/bench/ablation.py` on {device}: {args.size or '1920x1080 as each scene file says'}, "
             f"{args.rounds} interleaved rounds after {args.warmup} warm-up; GPU time is `time_s.render` "
             "(timestamp queries). Each row is a git revision of main (plus a patch from "
             "`tools/bench/ablation/` for the rejected attempts), built by the tool, the last row this "
@@ -129,7 +137,8 @@ def main():
                 ["scene", "variant", "GPU ms median", "GPU ms min", "Mrays/s", "image vs baseline", "what"],
                 [[r["scene"], r["variant"], r["gpu_ms_median"], r["gpu_ms_min"], r["mrays_per_s"],
                   r["image_vs_baseline"], r["what"]] for r in rows]))
-    report.write_page(os.path.join(args.out_dir, "ablation.md"), text, binaries[SHIPPING], args.rounds, built)
+    report.write_page(os.path.join(args.out_dir, "ablation.md"), text, binaries.get(SHIPPING) or Raytrace(args.binary),
+                      args.rounds, built)
     print(f"wrote {args.out_dir}/ablation.csv and ablation.md", file=sys.stderr)
 
 

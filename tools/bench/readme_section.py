@@ -4,15 +4,39 @@
 Each tool writes its own markdown next to its CSV (peer.md, scaling.md, ...)
 with links relative to docs/bench/, where the assembled section lives too.
 
-Usage: tools/bench/readme_section.py [--out-dir docs/bench]
+With --readme README.md it also rewrites the README's headline figures from
+the tables in the tree (tools/bench/headline.py), the renderer's default
+methods read from --binary.
+
+Usage: tools/bench/readme_section.py [--out-dir docs/bench] [--readme README.md [--binary B]]
 """
 
 import argparse
 import os
+import tempfile
 
-from raytrace_cli import add_out_dir_argument
+import headline
+import method_sets
+from raytrace_cli import REPO, Raytrace, add_binary_argument, add_out_dir_argument
 
 FRAGMENTS = ["peer.md", "speed_vs_accuracy.md", "scaling.md", "specialization.md", "profile.md"]
+
+
+def default_methods(raytrace):
+    """{family: method} the renderer picks by itself, from the specialization line of an 8x8 render."""
+    with tempfile.TemporaryDirectory(prefix="bench_probe_") as tmp:
+        _, stats = raytrace.render(os.path.join(REPO, "scenes", "showcase.json"), os.path.join(tmp, "p.png"),
+                                   ["--width", "8", "--height", "8"], os.path.join(tmp, "p.json"))
+    return method_sets.parse_specialization(stats["specialization"])
+
+
+def write_readme(path, raytrace):
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    text = headline.replace_block(text, headline.block(REPO, default_methods(raytrace)))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    print(f"wrote the headline figures of {path}")
 
 INTRO = """## Benchmarks
 
@@ -44,6 +68,8 @@ makes where libembree-dev is installed (--embree to use another; without it, a n
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_out_dir_argument(parser)
+    add_binary_argument(parser)
+    parser.add_argument("--readme", help="rewrite this README's headline figures from the tables")
     args = parser.parse_args()
     parts = [INTRO]
     for name in FRAGMENTS:
@@ -57,6 +83,8 @@ def main():
     with open(output, "w", encoding="utf-8") as f:
         f.write("\n".join(parts))
     print(f"wrote {output}")
+    if args.readme:
+        write_readme(args.readme, Raytrace(args.binary))
 
 
 if __name__ == "__main__":

@@ -1,8 +1,16 @@
 #!/bin/sh
-# Run every benchmark and regenerate its CSV, charts and markdown, then the
-# README section that collects them. Full size writes docs/bench/; --quick
-# (small images, one repeat, fewer method sets and sizes) writes
-# build/bench-quick/ so a smoke run never overwrites the committed numbers.
+# Run every benchmark and regenerate its CSV, charts and stamped markdown, then
+# the README section that collects them and the README's headline figures.
+# Full size writes docs/bench/; --quick (small images, one round, fewer method
+# sets and variants) writes build/bench-quick/ so a smoke run never overwrites
+# the committed numbers. Each step's running time is printed, and the whole run's.
+#
+# Running time on the 2-core development machine: --quick about 10 min (the
+# first time longer: it builds af48b2c for startup.py and progress.py, about
+# 5 min with a warm ccache); full about 3 h, an estimate from the pieces (every
+# ablation variant built once, about 1 h 10 min without ccache, then about 25 min
+# of ablation timing, 25 min of speed against accuracy, 20 min of peer and of
+# scaling each, 15 min of loading, 5 min or less for each of the others).
 # Usage: tools/bench/run_all.sh [--quick] [--out-dir DIR]
 set -eu
 here=$(dirname "$0")
@@ -21,18 +29,45 @@ while [ $# -gt 0 ]; do
 done
 mkdir -p "$out"
 
+started=$(date +%s)
+step() {  # step NAME TOOL ARGS...: run one benchmark, print how long it took
+    name=$1; shift
+    begin=$(date +%s)
+    echo "== $name" >&2
+    "$python" "$@"
+    echo "== $name took $(( $(date +%s) - begin )) s" >&2
+}
+
+# The old binary that startup.py and progress.py compare with: the ablation's
+# baseline (af48b2c, main before the speed work), built once into build/ablation/.
+step "build the old revisions" "$here/ablation.py" --build-only $([ $quick = 1 ] && echo --variant baseline)
+old="$repo/build/ablation/baseline/raytrace"
+
 if [ $quick = 1 ]; then
-    "$python" "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
-    "$python" "$here/speed_vs_accuracy.py" --runs 1 --width 160 --height 90 --vary triangle --vary precision \
+    small="--width 160 --height 90"
+    step peer "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 1 $small --vary offset --vary precision \
         --out-dir "$out"
-    "$python" "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
-    "$python" "$here/specialization.py" --rounds 1 --width 160 --height 90 --out-dir "$out"
-    "$python" "$here/profile.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step scaling "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
+    step specialization "$here/specialization.py" --rounds 1 $small --out-dir "$out"
+    step profile "$here/profile.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step startup "$here/startup.py" --old "$old" --rounds 1 $small --out-dir "$out"
+    step loading "$here/loading.py" --rounds 1 --count 20000 --out-dir "$out"
+    step antialiasing "$here/antialiasing.py" --rounds 1 $small --reference-samples 4 --out-dir "$out"
+    step progress "$here/progress.py" --old "$old" --rounds 1 $small --out-dir "$out"
+    step ablation "$here/ablation.py" --rounds 1 --warmup 0 --variant baseline --variant this-tree --size 160x90 \
+        --out-dir "$out"
 else
-    "$python" "$here/peer.py" --out-dir "$out"
-    "$python" "$here/speed_vs_accuracy.py" --out-dir "$out"
-    "$python" "$here/scaling.py" --out-dir "$out"
-    "$python" "$here/specialization.py" --out-dir "$out"
-    "$python" "$here/profile.py" --out-dir "$out"
+    step peer "$here/peer.py" --out-dir "$out"
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --out-dir "$out"
+    step scaling "$here/scaling.py" --out-dir "$out"
+    step specialization "$here/specialization.py" --out-dir "$out"
+    step profile "$here/profile.py" --out-dir "$out"
+    step startup "$here/startup.py" --old "$old" --out-dir "$out"
+    step loading "$here/loading.py" --out-dir "$out"
+    step antialiasing "$here/antialiasing.py" --out-dir "$out"
+    step progress "$here/progress.py" --old "$old" --out-dir "$out"
+    step ablation "$here/ablation.py" --out-dir "$out"
 fi
-"$python" "$here/readme_section.py" --out-dir "$out"
+step "README section" "$here/readme_section.py" --out-dir "$out" $([ $quick = 1 ] || echo --readme "$repo/README.md")
+echo "run_all.sh took $(( $(date +%s) - started )) s" >&2
