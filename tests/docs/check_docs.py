@@ -7,6 +7,8 @@ us here and are not rerun. docs/cli.md's option table lists exactly the
 options `raytrace render --help` does; every message the docs quote
 (`error: ...`, `note: ...`) is printed word for word by a run here; and every
 ```sh block of docs/cli.md runs as pasted (the Slurm ones in farm.slurm_array_job).
+The README's headline figures are what tools/bench/headline.py reads from the
+tables they link, and every benchmark page is stamped with the kernel in the tree.
 
 Usage: check_docs.py REPO RAYTRACE_BINARY
 """
@@ -23,6 +25,11 @@ import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "faults"))
 from render_process import catches, wait_until_rendering  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "bench"))
+import headline  # noqa: E402
+import readme_section  # noqa: E402
+from raytrace_cli import Raytrace  # noqa: E402
 
 REPO, RAYTRACE = sys.argv[1], sys.argv[2]
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
@@ -88,6 +95,30 @@ class ReadmeCommands(unittest.TestCase):
                         argv[i + 1] = os.path.join(out, os.path.basename(argv[i + 1]))
                 done = subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=300)
                 self.assertEqual(done.returncode, 0, f"{command} (as {argv}): {done.stdout}\n{done.stderr}")
+
+
+# --- the README's headline figures against their tables --------------------
+
+class HeadlineFigures(unittest.TestCase):
+    maxDiff = None  # the whole block, so that the message shows which figure moved
+    def test_the_readme_quotes_its_tables(self):
+        readme = read_text(os.path.join(REPO, "README.md"))
+        quoted = headline.current_block(readme)
+        self.assertIsNotNone(quoted, "README.md lost the markers of its headline figures")
+        expected = headline.block(REPO, readme_section.default_methods(Raytrace(RAYTRACE)))
+        self.assertEqual(quoted, expected, "README.md's headline figures differ from their tables: "
+                                           "tools/bench/readme_section.py --readme README.md rewrites them")
+
+    def test_the_headline_figures_speak_as_facts(self):
+        quoted = headline.current_block(read_text(os.path.join(REPO, "README.md"))) or ""
+        for word in ("before", "now", "instead of", "no longer"):
+            self.assertIsNone(re.search(rf"\b{word}\b", quoted, flags=re.I), f"changelog voice: {word!r}")
+
+    def test_the_benchmark_pages_measured_the_kernel_in_the_tree(self):
+        stale = headline.stale_pages(REPO)
+        tree = headline.report.kernel_digest(REPO)
+        self.assertEqual(stale, [], f"docs/bench pages not stamped with the kernel in the tree ({tree}; None: no "
+                                    "stamp): tools/bench/run_all.sh measures them again")
 
 
 # --- docs/cli.md's option table against the CLI's own options -------------

@@ -19,6 +19,8 @@ BEGIN = ("<!-- The headline figures: made by `tools/bench/readme_section.py --re
 END = "<!-- End of the headline figures. -->"
 # The docs/bench pages the figures come from, whose stamps must name the kernel in the tree.
 PAGES = ["peer.md", "ablation.md", "startup.md", "loading_table.md", "antialiasing.md", "speed_vs_accuracy.md"]
+# Every page tools/bench/run_all.sh regenerates: each must carry the stamp of the kernel in the tree too.
+STAMPED_PAGES = PAGES + ["scaling.md", "specialization.md", "profile.md", "progress.md"]
 # peer.csv's own seed scenes other than the showcase, the mesh and the generated ones.
 PEER_SMALL_SCENES = ["triangles_a", "triangles_b", "phong_spheres", "shadow", "reflections", "cylinder"]
 # The stability sweep's case families, by what a failure there means. mesh-double-hit counts
@@ -183,10 +185,10 @@ def current_block(readme_text):
 
 
 def stale_pages(repo):
-    """(page, its digest or None) of every headline page not stamped with the kernel in the tree."""
+    """(page, its digest or None) of every stamped page not stamped with the kernel in the tree."""
     tree = report.kernel_digest(repo)
     stale = []
-    for page in PAGES:
+    for page in STAMPED_PAGES:
         path = os.path.join(repo, "docs", "bench", page)
         digest = None
         if os.path.exists(path):
