@@ -121,6 +121,21 @@ class HeadlineFigures(unittest.TestCase):
                                     "stamp): tools/bench/run_all.sh measures them again")
 
 
+class CrossoverFigure(unittest.TestCase):
+    """docs/cli.md's --accel row quotes the switch the binary makes and the crossover scaling.md measured."""
+
+    def test_the_accel_row_quotes_the_binary_and_the_scaling_table(self):
+        row = next(line for line in read_text(os.path.join(REPO, "docs", "cli.md")).splitlines()
+                   if line.startswith("| `--accel"))
+        help_text = subprocess.run([RAYTRACE, "render", "--help"], capture_output=True, text=True).stdout
+        switch = re.search(r"BVH from (\d+) primitives", help_text).group(1)
+        self.assertIn(f"from {switch} primitives up", row)
+        scaling = read_text(os.path.join(REPO, "docs", "bench", "scaling.md"))
+        measured = re.search(r"^spheres: bvh becomes faster than none .*?about (\d+)", scaling, flags=re.M)
+        self.assertIsNotNone(measured, "docs/bench/scaling.md states no sphere crossover")
+        self.assertIn(f"about {measured.group(1)} spheres", row)
+
+
 # --- docs/cli.md's option table against the CLI's own options -------------
 
 def help_options(command):
