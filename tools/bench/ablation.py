@@ -101,13 +101,14 @@ def main():
     with tempfile.TemporaryDirectory(prefix="ablation_") as tmp:
         for scene in args.scenes:
             stem = os.path.splitext(os.path.basename(scene))[0]
-            rays = {}
+            rays, sizes = {}, {}
 
             def contender(name, rt):
                 def run():
                     out = os.path.join(tmp, f"{stem}-{name.split(' ')[0]}.exr")
                     _, stats = rt.render(os.path.join(REPO, scene), out, size, os.path.join(tmp, "s.json"))
                     rays[name] = stats["rays"]["total"]
+                    sizes[name] = f"{stats['width']}x{stats['height']}"
                     return {"gpu": stats["time_s"]["render"]}
                 return run
 
@@ -121,11 +122,12 @@ def main():
                              "patch": patch or "",
                              "what": what, "gpu_ms_median": round(gpu.median * 1e3, 1),
                              "gpu_ms_min": round(gpu.low * 1e3, 1),
-                             "mrays_per_s": round(rays[name] / gpu.median / 1e6, 2),
+                             "mrays_per_s": round(rays[name] / gpu.median / 1e6, 2), "size": sizes[name],
                              "image_vs_baseline": "identical" if rmse == 0.0 else f"RMSE {rmse:.3g}"})
 
     report.write_csv(os.path.join(args.out_dir, "ablation.csv"), rows, list(rows[0]))
-    built = [f"{rev or report.commit()}{' + ' + patch if patch else ''}" for _, rev, patch, _ in variants]
+    built = [f"{rev}{' + ' + patch if patch else ''}" if rev else f"{report.commit()} (this checkout's build)"
+             for _, rev, patch, _ in variants]
     text = ("# Kernel ablation\n\n"
             f"Made by `tools/bench/ablation.py` on {device}: {args.size or '1920x1080 as each scene file says'}, "
             f"{args.rounds} interleaved rounds after {args.warmup} warm-up; GPU time is `time_s.render` "

@@ -10,6 +10,7 @@ fails the suite. Only this module knows which cell of which table a figure is.
 
 import csv
 import os
+import re
 import textwrap
 
 import report
@@ -71,7 +72,7 @@ def shipping_row(rows, scene):
 
 def kernel_lines(rows):
     show, knot = shipping_row(rows, "showcase"), shipping_row(rows, "mesh_knot")
-    return (f"the showcase at {show['mrays_per_s']} Mrays/s of GPU time (1920×1080, depth 5; "
+    return (f"the showcase at {show['mrays_per_s']} Mrays/s of GPU time ({show.get('size', '1920x1080')}, "
             f"{show['gpu_ms_median']} ms), every step of the speed work and every rejected attempt timed",
             f"the 102 k-triangle `mesh_knot` at {knot['mrays_per_s']} Mrays/s through a 4-wide BVH "
             f"({knot['gpu_ms_median']} ms)")
@@ -126,17 +127,20 @@ def accuracy_line(sets):
             f"(`{fastest['worst_fraction_scene']}`)")
 
 
-def figures(repo, defaults):
-    """The markdown between BEGIN and END. defaults: {family: method} of the renderer."""
-    bench = os.path.join(repo, "docs", "bench")
+def figures(repo, defaults, bench=None):
+    """The markdown between BEGIN and END. defaults: {family: method} of the renderer; bench: the folder of
+    the tables (docs/bench; another for a smoke run of the tools)."""
+    bench = bench or os.path.join(repo, "docs", "bench")
 
     def table(name):
         return read_csv(os.path.join(bench, name))
 
     def bullet(title, text, *links, note=None):
         title = f"**{title}**" + (f" ({note})" if note else "")
-        return textwrap.fill(f"- {title}: {text} — " + ", ".join(links) + ".", width=100,
-                             subsequent_indent="  ", break_on_hyphens=False, break_long_words=False)
+        # A no-break space holds a number to its unit while wrapping; the README gets plain spaces.
+        text = re.sub(r"(\d) (%|k-|ms|s\b|MB)", "\\1\u00a0\\2", text)
+        return textwrap.fill(f"- {title}: {text} — " + ", ".join(links) + ".", width=100, subsequent_indent="  ",
+                             break_on_hyphens=False, break_long_words=False).replace("\u00a0", " ")
 
     peer, ablation, startup = table("peer.csv"), table("ablation.csv"), table("startup.csv")
     loading, aa, sets = table("loading.csv"), table("antialiasing.csv"), table("speed_vs_accuracy_summary.csv")

@@ -12,7 +12,8 @@ one level, and the linear RMSE of the EXR. Then a summary over the scenes:
 each set's median time relative to the default set, against its worst error.
 
 Before measuring, a pilot renders each scene's default and float64 sets at
-two small sizes (PILOT_RENDERS times each), fits time = start-up + pixels x cost, and prints the
+two small sizes (PILOT_RENDERS times each) and compares their images, fits
+time = start-up + pixels x cost to each, and prints the
 estimated running time of the whole run (--estimate-only stops there).
 
 Writes docs/bench/speed_vs_accuracy.csv (every scene and set),
@@ -74,21 +75,41 @@ def scene_sets(raytrace, scene, args, work_dir):
     return defaults, dict(defaults, precision="float64"), sets
 
 
+def linear_fit(pixels, seconds):
+    """(start-up, seconds per pixel) through two (pixels, seconds) points; the slope no less than 0."""
+    per_pixel = max(0.0, (seconds[1] - seconds[0]) / (pixels[1] - pixels[0]))
+    return seconds[0] - per_pixel * pixels[0], per_pixel
+
+
 def estimate_seconds(raytrace, scene, args, work_dir, sizes):
-    """{(width, height): whole-process seconds one scene's measurement will take}, from the pilot renders."""
+    """{(width, height): seconds one scene's measurement will take}, from the pilot: renders of the default and
+    float64 sets and one comparison of their images at each pilot size, fitted linearly in the pixel count."""
     defaults, reference, sets = scene_sets(raytrace, scene, args, work_dir)
     pixels = [w * h for w, h in PILOT_SIZES]
-    fits = {}
-    for method_set in (defaults, reference):
-        walls = [statistics.median(raytrace.render(scene, os.path.join(work_dir, "pilot.png"),
-                                                   size_flags(args, w, h) + method_sets.flags(method_set))[0]
-                                   for _ in range(PILOT_RENDERS)) for w, h in PILOT_SIZES]
-        per_pixel = max(0.0, (walls[1] - walls[0]) / (pixels[1] - pixels[0]))
-        fits[method_set["precision"]] = (walls[0] - per_pixel * pixels[0], per_pixel)
+
+    def pilot(method_set, w, h, extension):
+        return os.path.join(work_dir, f"pilot_{method_set['precision']}_{w}.{extension}")
+
+    walls = {s["precision"]: [] for s in (defaults, reference)}
+    compares = []
+    for w, h in PILOT_SIZES:
+        for method_set in (defaults, reference):
+            flags = size_flags(args, w, h) + method_sets.flags(method_set)
+            raytrace.render(scene, pilot(method_set, w, h, "exr"), flags)
+            walls[method_set["precision"]].append(statistics.median(
+                raytrace.render(scene, pilot(method_set, w, h, "png"), flags)[0] for _ in range(PILOT_RENDERS)))
+        begin = time.monotonic()
+        image_compare.level_difference(pilot(defaults, w, h, "png"), pilot(reference, w, h, "png"))
+        image_compare.linear_rmse(pilot(defaults, w, h, "exr"), pilot(reference, w, h, "exr"))
+        compares.append(time.monotonic() - begin)
+    fits = {precision: linear_fit(pixels, seconds) for precision, seconds in walls.items()}
+    compare = linear_fit(pixels, compares)
     renders_per_set = 1 + args.runs  # the EXR render, then the timed PNGs
-    return {(w, h): sum(renders_per_set * (start + per_pixel * w * h)
-                        for start, per_pixel in (fits.get(s["precision"], fits["float32"]) for s in sets))
-            for w, h in sizes}, len(sets)
+
+    def per_set(method_set, n):
+        start, per_pixel = fits.get(method_set["precision"], fits["float32"])
+        return renders_per_set * (start + per_pixel * n) + compare[0] + compare[1] * n
+    return {(w, h): sum(per_set(s, w * h) for s in sets) for w, h in sizes}, len(sets)
 
 
 def measure_scene(raytrace, scene, args, work_dir):
