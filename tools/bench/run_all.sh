@@ -46,7 +46,7 @@ old="$repo/build/ablation/baseline/raytrace"
 if [ $quick = 1 ]; then
     small="--width 160 --height 90"
     step peer "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
-    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 1 $small --vary offset --vary precision \
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 2 $small --vary offset --vary precision \
         --out-dir "$out"
     step scaling "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
     step specialization "$here/specialization.py" --rounds 1 $small --out-dir "$out"

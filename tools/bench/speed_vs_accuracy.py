@@ -50,11 +50,12 @@ SCENES = [
 COLUMNS = ["scene", "triangle", "sphere", "cylinder", "offset", "precision", "render_s", "render_min_s",
            "render_max_s", "wall_s", "mrays_per_s", "fraction_over_1_level", "linear_rmse", "is_default",
            "is_reference", "on_pareto_front"]
-# The benchmark size of the docs/bench pages, and this page's default: a quarter of its pixels, since at
-# 1920x1080 every set on every scene with 3 runs takes over an hour on the 2-core machine (the pilot says
-# how long on the machine at hand, and the page says why it is smaller).
+# The benchmark size of the docs/bench pages, and this page's default: a sixth of its pixels, since at
+# 1920x1080 every set on every scene with 3 runs takes over an hour on the 2-core machine, 960x540 about
+# 26 min while another build runs (the pilot says how long on the machine at hand, and the page says why
+# it is smaller).
 WIDTH, HEIGHT = 1920, 1080
-RUN_WIDTH, RUN_HEIGHT = 960, 540
+RUN_WIDTH, RUN_HEIGHT = 800, 450
 PILOT_SIZES = [(160, 90), (480, 270)]
 PILOT_RENDERS = 3  # per size and set: the median, since one render on a shared machine is noise
 
@@ -72,7 +73,8 @@ def scene_sets(raytrace, scene, args, work_dir):
     names = method_sets.method_names(raytrace.render_help())
     names = {family: names[family] if family in args.vary else [defaults[family]] for family in names}
     sets = method_sets.distinct_method_sets(names, defaults, method_sets.scene_primitive_types(scene))
-    return defaults, dict(defaults, precision="float64"), sets
+    reference = dict(defaults, precision="float64")
+    return defaults, reference, sets + ([reference] if reference not in sets else [])
 
 
 def linear_fit(pixels, seconds):
@@ -104,7 +106,7 @@ def estimate_seconds(raytrace, scene, args, work_dir, sizes):
         compares.append(time.monotonic() - begin)
     fits = {precision: linear_fit(pixels, seconds) for precision, seconds in walls.items()}
     compare = linear_fit(pixels, compares)
-    renders_per_set = 1 + args.runs  # the EXR render, then the timed PNGs
+    renders_per_set = args.runs  # the EXR round, then the PNG rounds
 
     def per_set(method_set, n):
         start, per_pixel = fits.get(method_set["precision"], fits["float32"])
@@ -121,24 +123,28 @@ def measure_scene(raytrace, scene, args, work_dir):
     def path(method_set, extension):
         return os.path.join(work_dir, f"{name}_{method_sets.label(method_set).replace('/', '_')}.{extension}")
 
-    usable = []
-    for method_set in sets:  # the EXR render doubles as warm-up and finds sets the device rejects
+    def measure(method_set, extension):
+        wall, stats = raytrace.render(scene, path(method_set, extension), size_flags(args) + method_sets.flags(method_set),
+                                      os.path.join(work_dir, "stats.json"))
+        return {"render": stats["time_s"]["render"], "wall": wall, "mrays_per_s": stats["mrays_per_s"]}
+
+    # Round 1 writes the EXR (for the RMSE) and finds sets the device rejects; the other rounds write the
+    # PNG (for the 8-bit levels), interleaved the same way. Every round is timed: time_s.render is the
+    # dispatches' GPU time, which the output format does not change.
+    first = {}
+    for method_set in sets:
         try:
-            raytrace.render(scene, path(method_set, "exr"), size_flags(args) + method_sets.flags(method_set))
-            usable.append(method_set)
+            first[method_sets.label(method_set)] = measure(method_set, "exr")
         except CommandFailed as failure:
             print(f"  skipped {method_sets.label(method_set)}: {failure}")
+    usable = [s for s in sets if method_sets.label(s) in first]
     if reference not in usable:
         raise SystemExit(f"{name}: the float64 reference set does not render on this device")
-
-    def contender(method_set):
-        def run():
-            wall, stats = raytrace.render(scene, path(method_set, "png"), size_flags(args) + method_sets.flags(method_set),
-                                          os.path.join(work_dir, "stats.json"))
-            return {"render": stats["time_s"]["render"], "wall": wall, "mrays_per_s": stats["mrays_per_s"]}
-        return run
-
-    samples = interleave({method_sets.label(s): contender(s) for s in usable}, args.runs, warmup=0)
+    samples = interleave({method_sets.label(s): (lambda s=s: measure(s, "png")) for s in usable}, args.runs - 1,
+                         warmup=0)
+    for label, measured in first.items():
+        for key, value in measured.items():
+            samples[label].setdefault(key, []).insert(0, value)
     rows = []
     for method_set in usable:
         measured = samples[method_sets.label(method_set)]
@@ -171,7 +177,9 @@ def size_note(args, at_default_size):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_binary_argument(parser)
-    parser.add_argument("--runs", type=int, default=3, help="timed renders per method set, interleaved")
+    parser.add_argument("--runs", type=int, default=3,
+                        help="timed renders per method set, interleaved: the first writes the EXR, the rest the PNG "
+                             "(at least 2)")
     parser.add_argument("--width", type=int, default=RUN_WIDTH)
     parser.add_argument("--height", type=int, default=RUN_HEIGHT)
     parser.add_argument("--max-depth", type=int, help="override every scene's own max_depth")
@@ -184,6 +192,8 @@ def main():
     args = parser.parse_args()
 
     args.vary = args.vary or method_sets.FAMILIES
+    if args.runs < 2:
+        parser.error("--runs must be at least 2: one EXR render and one PNG render per set")
     os.makedirs(args.out_dir, exist_ok=True)  # before the measurement, not after it
     raytrace = Raytrace(args.binary)
     device = raytrace.device_name()
