@@ -5,12 +5,14 @@
 # sets and variants) writes build/bench-quick/ so a smoke run never overwrites
 # the committed numbers. Each step's running time is printed, and the whole run's.
 #
-# Running time on the 2-core development machine: --quick about 10 min (the
-# first time longer: it builds af48b2c for startup.py and progress.py, about
-# 5 min with a warm ccache); full about 3 h, an estimate from the pieces (every
-# ablation variant built once, about 1 h 10 min without ccache, then about 25 min
-# of ablation timing, 25 min of speed against accuracy, 20 min of peer and of
-# scaling each, 15 min of loading, 5 min or less for each of the others).
+# Running time on the 2-core development machine, with other builds running
+# (load average 2-3): --quick took 4.5 min (266 s), once af48b2c was built
+# (about 2 min with a warm ccache, more without). The full run is an estimate
+# from its pieces, not a measurement: speed_vs_accuracy about 21 min (its
+# pilot's own estimate, printed first), peer 5, scaling 8, loading 5,
+# antialiasing 5, ablation's timing 6, the other four 1-2 each: about 55 min,
+# plus building the nine old revisions of the ablation the first time
+# (2-5 min each): about 1 h 15 min to 1 h 45 min in all.
 # Usage: tools/bench/run_all.sh [--quick] [--out-dir DIR]
 set -eu
 here=$(dirname "$0")
