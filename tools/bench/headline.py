@@ -100,7 +100,8 @@ def stability_line(rows, defaults):
     others = [r for r in rows if r["method"] not in default_methods and not r["method"].endswith("-float64")
               and r["case"].split("/")[0] != "hostile"]
     worst = max(others, key=lambda r: float(r["failure_rate"]))
-    return (f"the default methods ({', '.join(defaults[f] for f in STABILITY_METHOD_FAMILIES)}) show " + ", ".join(counts)
+    names = ", ".join(defaults[f] for f in STABILITY_METHOD_FAMILIES)
+    return (f"the default methods ({names}) show " + ", ".join(counts)
             + f" over {sum(int(r['rays']) for r in rows if r['method'] in default_methods):,} rays, where other "
             f"methods fail for up to {100 * float(worst['failure_rate']):.0f} % of rays ({worst['method']} on "
             f"{worst['case']}, {worst['difficulty']})")

@@ -124,8 +124,8 @@ def measure_scene(raytrace, scene, args, work_dir):
         return os.path.join(work_dir, f"{name}_{method_sets.label(method_set).replace('/', '_')}.{extension}")
 
     def measure(method_set, extension):
-        wall, stats = raytrace.render(scene, path(method_set, extension), size_flags(args) + method_sets.flags(method_set),
-                                      os.path.join(work_dir, "stats.json"))
+        flags = size_flags(args) + method_sets.flags(method_set)
+        wall, stats = raytrace.render(scene, path(method_set, extension), flags, os.path.join(work_dir, "stats.json"))
         return {"render": stats["time_s"]["render"], "wall": wall, "mrays_per_s": stats["mrays_per_s"]}
 
     # Round 1 writes the EXR (for the RMSE) and finds sets the device rejects; the other rounds write the
