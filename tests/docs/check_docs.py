@@ -110,9 +110,10 @@ class HeadlineFigures(unittest.TestCase):
                                            "tools/bench/readme_section.py --readme README.md rewrites them")
 
     def test_the_headline_figures_speak_as_facts(self):
-        quoted = headline.current_block(read_text(os.path.join(REPO, "README.md"))) or ""
+        readme = read_text(os.path.join(REPO, "README.md"))
+        section = readme.split("\n## Headline figures\n", 1)[1].split("\n## ", 1)[0]
         for word in ("before", "now", "instead of", "no longer"):
-            self.assertIsNone(re.search(rf"\b{word}\b", quoted, flags=re.I), f"changelog voice: {word!r}")
+            self.assertIsNone(re.search(rf"\b{word}\b", section, flags=re.I), f"changelog voice: {word!r}")
 
     def test_the_benchmark_pages_measured_the_kernel_in_the_tree(self):
         stale = headline.stale_pages(REPO)
