@@ -6,13 +6,14 @@
 # the committed numbers. Each step's running time is printed, and the whole run's.
 #
 # Running time on the 2-core development machine, with other builds running
-# (load average 2-3): --quick took 4.5 min (266 s), once af48b2c was built
+# (load average 2-4): --quick took 7 min (428 s), once af48b2c was built
 # (about 2 min with a warm ccache, more without). The full run is an estimate
-# from its pieces, not a measurement: speed_vs_accuracy about 21 min (its
-# pilot's own estimate, printed first), peer 5, scaling 8, loading 5,
-# antialiasing 5, ablation's timing 6, the other four 1-2 each: about 55 min,
-# plus building the nine old revisions of the ablation the first time
-# (2-5 min each): about 1 h 15 min to 1 h 45 min in all.
+# from its pieces, not a measurement: speed_vs_accuracy 25 min or less (it
+# picks the largest size its pilot says fits 25 min, and prints the estimate
+# first) after a 1-2 min pilot, peer 5, scaling 8, loading 5, antialiasing 5,
+# ablation's timing 6, the other four 1-2 each: about 1 h, plus building the
+# nine old revisions of the ablation the first time (2-5 min each): about
+# 1 h 15 min to 1 h 45 min in all.
 # Usage: tools/bench/run_all.sh [--quick] [--out-dir DIR]
 set -eu
 here=$(dirname "$0")
@@ -48,7 +49,7 @@ old="$repo/build/ablation/baseline/raytrace"
 if [ $quick = 1 ]; then
     small="--width 160 --height 90"
     step peer "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
-    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 2 $small --vary offset --vary precision \
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 1 $small --vary offset --vary precision \
         --out-dir "$out"
     step scaling "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
     step specialization "$here/specialization.py" --rounds 1 $small --out-dir "$out"

@@ -12,9 +12,12 @@ one level, and the linear RMSE of the EXR. Then a summary over the scenes:
 each set's median time relative to the default set, against its worst error.
 
 Before measuring, a pilot renders each scene's default and float64 sets at
-two small sizes (PILOT_RENDERS times each) and compares their images, fits
-time = start-up + pixels x cost to each, and prints the
-estimated running time of the whole run (--estimate-only stops there).
+two small sizes (PILOT_RENDERS times each, once more with the shader cache
+off for the compile each new set costs once) and compares their images,
+fits time = start-up + pixels x cost to each, and prints the
+estimated running time of the whole run at each of CANDIDATE_SIZES; it
+measures at the largest that fits --budget-min (25 min) unless --width and
+--height are given (--estimate-only stops there).
 
 Writes docs/bench/speed_vs_accuracy.csv (every scene and set),
 speed_vs_accuracy_summary.csv, speed_vs_accuracy.md, the summary chart
@@ -50,12 +53,11 @@ SCENES = [
 COLUMNS = ["scene", "triangle", "sphere", "cylinder", "offset", "precision", "render_s", "render_min_s",
            "render_max_s", "wall_s", "mrays_per_s", "fraction_over_1_level", "linear_rmse", "is_default",
            "is_reference", "on_pareto_front"]
-# The benchmark size of the docs/bench pages, and this page's default: a sixth of its pixels, since at
-# 1920x1080 every set on every scene with 3 runs takes over an hour on the 2-core machine, 960x540 about
-# 26 min while another build runs (the pilot says how long on the machine at hand, and the page says why
-# it is smaller).
+# The benchmark size of the docs/bench pages, and the sizes tried after it, largest first: unless
+# --width/--height say otherwise, the page is measured at the largest whose estimate fits --budget-min
+# (on the 2-core machine with other builds running, 1920x1080 took an estimated 102 min, 640x360 26).
 WIDTH, HEIGHT = 1920, 1080
-RUN_WIDTH, RUN_HEIGHT = 800, 450
+CANDIDATE_SIZES = [(WIDTH, HEIGHT), (960, 540), (800, 450), (640, 360), (480, 270), (320, 180)]
 PILOT_SIZES = [(160, 90), (480, 270)]
 PILOT_RENDERS = 3  # per size and set: the median, since one render on a shared machine is noise
 
@@ -83,6 +85,16 @@ def linear_fit(pixels, seconds):
     return seconds[0] - per_pixel * pixels[0], per_pixel
 
 
+def uncached_wall(raytrace, scene, output, flags):
+    """Wall seconds of a render that compiles its kernel afresh: Mesa's shader cache off (other drivers
+    ignore the variable, and the estimate then leaves out the compile)."""
+    os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"
+    try:
+        return raytrace.render(scene, output, flags)[0]
+    finally:
+        del os.environ["MESA_SHADER_CACHE_DISABLE"]
+
+
 def estimate_seconds(raytrace, scene, args, work_dir, sizes):
     """{(width, height): seconds one scene's measurement will take}, from the pilot: renders of the default and
     float64 sets and one comparison of their images at each pilot size, fitted linearly in the pixel count."""
@@ -93,24 +105,28 @@ def estimate_seconds(raytrace, scene, args, work_dir, sizes):
         return os.path.join(work_dir, f"pilot_{method_set['precision']}_{w}.{extension}")
 
     walls = {s["precision"]: [] for s in (defaults, reference)}
-    compares = []
+    compares, compiles = [], []
     for w, h in PILOT_SIZES:
         for method_set in (defaults, reference):
             flags = size_flags(args, w, h) + method_sets.flags(method_set)
             raytrace.render(scene, pilot(method_set, w, h, "exr"), flags)
             walls[method_set["precision"]].append(statistics.median(
                 raytrace.render(scene, pilot(method_set, w, h, "png"), flags)[0] for _ in range(PILOT_RENDERS)))
+            if (w, h) == PILOT_SIZES[0]:
+                compiles.append(max(0.0, uncached_wall(raytrace, scene, pilot(method_set, w, h, "png"), flags)
+                                    - walls[method_set["precision"]][0]))
         begin = time.monotonic()
         image_compare.level_difference(pilot(defaults, w, h, "png"), pilot(reference, w, h, "png"))
         image_compare.linear_rmse(pilot(defaults, w, h, "exr"), pilot(reference, w, h, "exr"))
         compares.append(time.monotonic() - begin)
     fits = {precision: linear_fit(pixels, seconds) for precision, seconds in walls.items()}
     compare = linear_fit(pixels, compares)
-    renders_per_set = args.runs  # the EXR round, then the PNG rounds
+    compile_s = max(compiles)  # each set's kernel is compiled once, in its first render
+    renders_per_set = 1 + args.runs  # the EXR warm-up, then the timed PNG rounds
 
     def per_set(method_set, n):
         start, per_pixel = fits.get(method_set["precision"], fits["float32"])
-        return renders_per_set * (start + per_pixel * n) + compare[0] + compare[1] * n
+        return renders_per_set * (start + per_pixel * n) + compile_s + compare[0] + compare[1] * n
     return {(w, h): sum(per_set(s, w * h) for s in sets) for w, h in sizes}, len(sets)
 
 
@@ -128,23 +144,19 @@ def measure_scene(raytrace, scene, args, work_dir):
         wall, stats = raytrace.render(scene, path(method_set, extension), flags, os.path.join(work_dir, "stats.json"))
         return {"render": stats["time_s"]["render"], "wall": wall, "mrays_per_s": stats["mrays_per_s"]}
 
-    # Round 1 writes the EXR (for the RMSE) and finds sets the device rejects; the other rounds write the
-    # PNG (for the 8-bit levels), interleaved the same way. Every round is timed: time_s.render is the
-    # dispatches' GPU time, which the output format does not change.
-    first = {}
+    # The EXR render (for the RMSE) is the warm-up: llvmpipe compiles a new set's kernel during its first
+    # dispatch, inside time_s.render. It also finds sets the device rejects. Then the timed PNG rounds.
+    usable = []
     for method_set in sets:
         try:
-            first[method_sets.label(method_set)] = measure(method_set, "exr")
+            measure(method_set, "exr")
+            usable.append(method_set)
         except CommandFailed as failure:
             print(f"  skipped {method_sets.label(method_set)}: {failure}")
-    usable = [s for s in sets if method_sets.label(s) in first]
     if reference not in usable:
         raise SystemExit(f"{name}: the float64 reference set does not render on this device")
-    samples = interleave({method_sets.label(s): (lambda s=s: measure(s, "png")) for s in usable}, args.runs - 1,
+    samples = interleave({method_sets.label(s): (lambda s=s: measure(s, "png")) for s in usable}, args.runs,
                          warmup=0)
-    for label, measured in first.items():
-        for key, value in measured.items():
-            samples[label].setdefault(key, []).insert(0, value)
     rows = []
     for method_set in usable:
         measured = samples[method_sets.label(method_set)]
@@ -163,52 +175,62 @@ def measure_scene(raytrace, scene, args, work_dir):
             "primitive_types": method_sets.scene_primitive_types(scene)}
 
 
-def size_note(args, at_default_size):
-    """Why the page is not at the benchmark size, in the pilot's own numbers."""
+def size_note(args, total):
+    """Why the page is at its size, in the pilot's own numbers."""
     if (args.width, args.height) == (WIDTH, HEIGHT):
         return ""
-    why = (f"over the {args.budget_min:.0f} min budget of one run on this machine"
-           if at_default_size > 60 * args.budget_min else "but a smaller size was asked for")
-    return (f"Not {WIDTH}x{HEIGHT}: there the pilot estimated {at_default_size / 60:.0f} min for the same sets, "
-            f"scenes and runs, {why}; {args.width}x{args.height} keeps every set, every scene and "
-            f"{args.runs} interleaved run{'s' if args.runs != 1 else ''}.")
+    estimates = ", ".join(f"{w}x{h} {total[(w, h)] / 60:.{0 if total[(w, h)] >= 600 else 1}f} min"
+                          for w, h in CANDIDATE_SIZES)
+    why = (f"the largest size whose estimate fits the {args.budget_min:.0f} min budget of one run" if args.auto_size
+           else "the size asked for")
+    return (f"Not {WIDTH}x{HEIGHT}: the pilot estimated, for every set on every scene with {args.runs} interleaved "
+            f"run{'s' if args.runs != 1 else ''}: {estimates}; {args.width}x{args.height} is {why}.")
+
+
+def choose_size(args, total):
+    """The largest candidate within the budget (else the smallest), unless the size was given."""
+    if not args.auto_size:
+        return args.width, args.height
+    fitting = [size for size in CANDIDATE_SIZES if total[size] <= 60 * args.budget_min]
+    return fitting[0] if fitting else CANDIDATE_SIZES[-1]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_binary_argument(parser)
-    parser.add_argument("--runs", type=int, default=3,
-                        help="timed renders per method set, interleaved: the first writes the EXR, the rest the PNG "
-                             "(at least 2)")
-    parser.add_argument("--width", type=int, default=RUN_WIDTH)
-    parser.add_argument("--height", type=int, default=RUN_HEIGHT)
+    parser.add_argument("--runs", type=int, default=3, help="timed renders per method set, interleaved")
+    parser.add_argument("--width", type=int, help="default: the largest size whose estimate fits --budget-min")
+    parser.add_argument("--height", type=int)
     parser.add_argument("--max-depth", type=int, help="override every scene's own max_depth")
     parser.add_argument("--scene", action="append", help="scene JSON (default: the scenes listed in SCENES)")
     parser.add_argument("--vary", action="append", choices=method_sets.FAMILIES,
                         help="vary only these method families, the others at their default (default: all)")
-    parser.add_argument("--budget-min", type=float, default=25.0, help="warn when the estimate exceeds this")
+    parser.add_argument("--budget-min", type=float, default=25.0, help="the running time to fit (minutes)")
     parser.add_argument("--estimate-only", action="store_true", help="print the pilot's estimate and stop")
     add_out_dir_argument(parser)
     args = parser.parse_args()
 
     args.vary = args.vary or method_sets.FAMILIES
-    if args.runs < 2:
-        parser.error("--runs must be at least 2: one EXR render and one PNG render per set")
+    if (args.width is None) != (args.height is None):
+        parser.error("--width and --height go together")
+    args.auto_size = args.width is None
     os.makedirs(args.out_dir, exist_ok=True)  # before the measurement, not after it
     raytrace = Raytrace(args.binary)
     device = raytrace.device_name()
     scenes = args.scene or [os.path.join(REPO, scene) for scene, _ in SCENES]
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="bench_speed_") as work_dir:
-        sizes = [(args.width, args.height), (WIDTH, HEIGHT)]
+        sizes = list(dict.fromkeys([*CANDIDATE_SIZES, *([(args.width, args.height)] if not args.auto_size else [])]))
         estimates = [estimate_seconds(raytrace, scene, args, work_dir, sizes) for scene in scenes]
-        estimate, at_default_size = (sum(seconds[size] for seconds, _ in estimates) for size in sizes)
-        print(f"estimated running time at {args.width}x{args.height}, {args.runs} runs: {estimate / 60:.1f} min for "
-              f"{sum(n for _, n in estimates)} scene x set points "
-              f"(pilot at {', '.join(f'{w}x{h}' for w, h in PILOT_SIZES)}); at {WIDTH}x{HEIGHT}: "
-              f"{at_default_size / 60:.1f} min", flush=True)
+        total = {size: sum(seconds[size] for seconds, _ in estimates) for size in sizes}
+        args.width, args.height = choose_size(args, total)
+        estimate = total[(args.width, args.height)]
+        print(f"{sum(n for _, n in estimates)} scene x set points, {args.runs} runs; estimated running time "
+              f"(pilot at {', '.join(f'{w}x{h}' for w, h in PILOT_SIZES)}): "
+              + ", ".join(f"{w}x{h} {total[(w, h)] / 60:.1f} min" for w, h in sizes), flush=True)
+        print(f"measuring at {args.width}x{args.height}: estimated {estimate / 60:.1f} min", flush=True)
         if estimate > 60 * args.budget_min:
-            print(f"warning: over the {args.budget_min:.0f} min budget; --width/--height or --runs go smaller")
+            print(f"warning: over the {args.budget_min:.0f} min budget; --runs or --scene go smaller")
         if args.estimate_only:
             return
         measuring = time.monotonic()
@@ -231,7 +253,7 @@ def main():
     text = summary.markdown(results, sets, what, dict(
         size=f"{args.width}x{args.height}", runs=args.runs, device=device, estimate_s=estimate, elapsed_s=elapsed,
         pilot_s=pilot,
-        size_note=size_note(args, at_default_size),
+        size_note=size_note(args, total),
         depth="each scene's own max_depth" if args.max_depth is None else f"depth {args.max_depth}"))
     report.write_page(os.path.join(args.out_dir, "speed_vs_accuracy.md"), text, raytrace, args.runs)
     print(f"wrote {args.out_dir}/speed_vs_accuracy.csv, _summary.csv, .md, .png and one chart per scene")
