@@ -6,7 +6,7 @@
 # the committed numbers. Each step's running time is printed, and the whole run's.
 #
 # Running time on the 2-core development machine, with other builds running
-# (load average 2-4): --quick took 7 min (428 s), once af48b2c was built
+# (load average 2-4): --quick took 6 min (359 s), once af48b2c was built
 # (about 2 min with a warm ccache, more without). The full run is an estimate
 # from its pieces, not a measurement: speed_vs_accuracy 25 min or less (it
 # picks the largest size its pilot says fits 25 min, and prints the estimate
