@@ -92,13 +92,7 @@ uint maxDepth() { return SPECIALIZED != 0 ? MAX_DEPTH : frame.treeDepth.x; }
 #include "lib/trace.glsl"
 #include "lib/spawn.glsl"
 #include "lib/ray_stack.glsl"
-
-// Diffuse and specular light from light li reaching p unblocked.
-vec3 directLight(uint li, rvec3 p, vec3 nf, vec3 v, GpuMaterial m) {
-    vec3 toLight = vec3(rvec3(lightPosition(li)) - p);
-    return phongDirectTerm(nf, normalize(toLight), v, m.kdReflectivity.rgb, m.ks.rgb, m.kaShininess.w,
-                           lightIntensity(li));
-}
+#include "lib/direct_light.glsl"
 
 // Rays traced by this invocation, by kind.
 uint primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
@@ -135,17 +129,7 @@ Shaded shadeHit(Ray ray, SceneHit hit, uint aovPixel) {
     }
 
     sh.local = ambientTerm(sh.m.kaShininess.rgb, frame.ambient.rgb);
-    real epsilon = real(frame.offsetParams.x);
-    rvec3 base = feelerBase(OFFSET_METHOD, sh.geometry, sh.n, epsilon);
-    for (uint li = 0; li < lightCount(); ++li) {
-        // A guarded body rather than `continue`, so the loop unrolls.
-        rvec3 light = rvec3(lightPosition(li));
-        if (dot(sh.n, light - p) > real(0)) {
-            ++shadowRays;
-            if (!occluded(feelerRay(OFFSET_METHOD, base, light, epsilon), real(0), real(1)))
-                sh.local += directLight(li, p, sh.nf, v, sh.m);
-        }
-    }
+    addDirectLight(sh.geometry, sh.n, sh.nf, v, sh.m, real(frame.offsetParams.x), sh.local, shadowRays);
     return sh;
 }
 
@@ -240,9 +224,10 @@ uvec2 tilePixel() {
 // One invocation traces one camera ray: a pixel's centre, or with SAMPLES = N
 // one sample (a, b) of it, the camera ray of pixel (N·i + a, N·j + b) of the
 // N-times larger image; the host averages a pixel's N² sample colours. (One
-// sample per invocation, not a loop over them: llvmpipe stops every loop of
-// an invocation once their iterations together reach 65535, which N² whole
-// ray trees per invocation exceed.)
+// sample per invocation, not a loop over them: llvmpipe of Mesa 22.3 stops
+// every loop of an invocation once their iterations together reach its limit
+// (kLlvmpipeLoopIterations, host/pack/buffer_plan.h), which N² whole ray trees
+// per invocation exceed.)
 void main() {
     const uint samplesPerPixel = SAMPLES * SAMPLES;
     uint outputIndex;  // of this invocation's sample in the tile's output
@@ -279,9 +264,9 @@ void main() {
         pixels[outputIndex] = vec4(radiance(ray, aovPixel), 1.0);
     }
 
-    // llvmpipe runs each loop of an invocation only while the iterations of all
-    // of them together stay below 65535, and then ends every loop after one
-    // pass, silently. A loop that must run twice tells whether that happened.
+    // llvmpipe of Mesa 22.3 runs each loop of an invocation only while the
+    // iterations of all of them together stay below its limit
+    // (kLlvmpipeLoopIterations), and then ends every loop after one pass, silently. A loop that must run twice tells whether that happened.
     // The flat path's loops are bounded on the host (flatLoopIterations), so
     // only the BVH walk, which has no such bound, pays for the check (it cost
     // the flat showcase 10 %).

@@ -12,7 +12,7 @@ from raytrace_cli import REPO
 # The folders whose files decide what the kernel computes and how fast: the GLSL
 # and the host code that packs the scene for it. The one place that names them
 # (tests/docs/check_docs.py compares the pages' digests through kernel_digest).
-KERNEL_SOURCES = ["shaders", "host/gpu"]
+KERNEL_SOURCES = ["shaders", "host/pack"]
 # How a page carries its stamp; check_docs.py reads the digest back with STAMP_DIGEST.
 STAMP_PREFIX = "Stamp:"
 STAMP_DIGEST = re.compile(r"kernel digest `([0-9a-f]+)`")

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bvh_wide.h"
 #include "host_device.h"
 #include "scene.h"
 
@@ -28,8 +29,8 @@ struct GpuScene {
     std::vector<gpu::GpuTriangle> triangles;
     std::vector<gpu::GpuVertexNormals> normals;
     std::vector<gpu::GpuCylinder> cylinders;
-    std::vector<gpu::GpuBvhNode> bvhNodes;    // the binary tree; empty without a BVH
-    std::vector<gpu::GpuBvh4Node> bvh4Nodes;  // the 4-wide tree, collapsed from it
+    std::vector<BvhNode> bvhNodes;    // the binary tree; empty without a BVH
+    std::vector<Bvh4Node> bvh4Nodes;  // the 4-wide tree, collapsed from it
     std::vector<gpu::GpuBvh4QuantizedNode> bvh4Quantized;  // what the kernel walks: bvh4Nodes quantized
     std::vector<uint32_t> bvhPrimitives;             // RT_PRIM_* << RT_PRIM_KIND_SHIFT | index, leaf order
     std::vector<gpu::GpuBvhLeafEntry> bvhLeaves;     // those primitives themselves (leafEntries), what the kernel reads
@@ -37,7 +38,7 @@ struct GpuScene {
     double bvhBuildSeconds = 0.0;
     std::vector<gpu::GpuMaterial> materials;
     std::vector<gpu::GpuLight> lights;
-    Specialization specialization{};
+    Specialization specialization{};  // the scene's constants; a pass sets its own (samples, listed, progress)
     Precision precision = Precision::Float32;
     uint32_t width = 0;
     uint32_t height = 0;
@@ -52,7 +53,23 @@ struct PackOptions {
 
 Accel chooseAccel(const Scene& scene, Accel requested);
 
+// The kernel's arrays, frame and specialization for a scene. Everything is
+// packed relative to the eye (eyeRelative), so the kernel's float32 error
+// grows with the distance from the eye, not from the world's origin.
 GpuScene packScene(const Scene& scene, const PackOptions& options);
+
+// The scene moved so that the eye sits at the origin, each point's
+// difference taken in double and rounded once; directions, materials and
+// settings as they were, vertex normals left out (they do not move). A scene
+// whose coordinates are exact after the move packs to the same arrays
+// wherever it sits.
+Scene eyeRelative(const Scene& scene);
+
+// One primitive as its kernel array holds it (a triangle with the host's
+// zero-area verdict in v0.w); the test kernels' queries are built with these.
+gpu::GpuSphere packSphere(const Sphere& s);
+gpu::GpuTriangle packTriangle(const Triangle& t);
+gpu::GpuCylinder packCylinder(const Cylinder& c);
 
 // The geometry of each primitive bvhPrimitives refers to, copied from the
 // packed arrays in the same order.
