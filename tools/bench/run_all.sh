@@ -1,8 +1,19 @@
 #!/bin/sh
-# Run every benchmark and regenerate its CSV, charts and markdown, then the
-# README section that collects them. Full size writes docs/bench/; --quick
-# (small images, one repeat, fewer method sets and sizes) writes
-# build/bench-quick/ so a smoke run never overwrites the committed numbers.
+# Run every benchmark and regenerate its CSV, charts and stamped markdown, then
+# the README section that collects them and the README's headline figures.
+# Full size writes docs/bench/; --quick (small images, one round, fewer method
+# sets and variants) writes build/bench-quick/ so a smoke run never overwrites
+# the committed numbers. Each step's running time is printed, and the whole run's.
+#
+# Running time on the 2-core development machine, with other builds running
+# (load average 2-4): --quick took 6 min (359 s), once af48b2c was built
+# (about 2 min with a warm ccache, more without). The full run is an estimate
+# from its pieces, not a measurement: speed_vs_accuracy 25 min or less (it
+# picks the largest size its pilot says fits 25 min, and prints the estimate
+# first) after a 1-2 min pilot, peer 5, scaling 8, loading 5, antialiasing 5,
+# ablation's timing 6, the other four 1-2 each: about 1 h, plus building the
+# nine old revisions of the ablation the first time (2-5 min each): about
+# 1 h 15 min to 1 h 45 min in all.
 # Usage: tools/bench/run_all.sh [--quick] [--out-dir DIR]
 set -eu
 here=$(dirname "$0")
@@ -21,18 +32,45 @@ while [ $# -gt 0 ]; do
 done
 mkdir -p "$out"
 
+started=$(date +%s)
+step() {  # step NAME TOOL ARGS...: run one benchmark, print how long it took
+    name=$1; shift
+    begin=$(date +%s)
+    echo "== $name" >&2
+    "$python" "$@"
+    echo "== $name took $(( $(date +%s) - begin )) s" >&2
+}
+
+# The old binary that startup.py and progress.py compare with: the ablation's
+# baseline (af48b2c, main before the speed work), built once into build/ablation/.
+step "build the old revisions" "$here/ablation.py" --build-only $([ $quick = 1 ] && echo --variant baseline)
+old="$repo/build/ablation/baseline/raytrace"
+
 if [ $quick = 1 ]; then
-    "$python" "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
-    "$python" "$here/speed_vs_accuracy.py" --runs 1 --width 160 --height 90 --vary triangle --vary precision \
+    small="--width 160 --height 90"
+    step peer "$here/peer.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --runs 1 $small --vary offset --vary precision \
         --out-dir "$out"
-    "$python" "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
-    "$python" "$here/specialization.py" --rounds 1 --width 160 --height 90 --out-dir "$out"
-    "$python" "$here/profile.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step scaling "$here/scaling.py" --size 160x90 --counts 10 100 1000 --rounds 1 --out-dir "$out"
+    step specialization "$here/specialization.py" --rounds 1 $small --out-dir "$out"
+    step profile "$here/profile.py" --rounds 1 --width 320 --height 180 --out-dir "$out"
+    step startup "$here/startup.py" --old "$old" --rounds 1 $small --out-dir "$out"
+    step loading "$here/loading.py" --rounds 1 --count 20000 --out-dir "$out"
+    step antialiasing "$here/antialiasing.py" --rounds 1 $small --reference-samples 4 --out-dir "$out"
+    step progress "$here/progress.py" --old "$old" --rounds 1 $small --out-dir "$out"
+    step ablation "$here/ablation.py" --rounds 1 --warmup 0 --variant baseline --variant this-tree --size 160x90 \
+        --out-dir "$out"
 else
-    "$python" "$here/peer.py" --out-dir "$out"
-    "$python" "$here/speed_vs_accuracy.py" --out-dir "$out"
-    "$python" "$here/scaling.py" --out-dir "$out"
-    "$python" "$here/specialization.py" --out-dir "$out"
-    "$python" "$here/profile.py" --out-dir "$out"
+    step peer "$here/peer.py" --out-dir "$out"
+    step speed_vs_accuracy "$here/speed_vs_accuracy.py" --out-dir "$out"
+    step scaling "$here/scaling.py" --out-dir "$out"
+    step specialization "$here/specialization.py" --out-dir "$out"
+    step profile "$here/profile.py" --out-dir "$out"
+    step startup "$here/startup.py" --old "$old" --out-dir "$out"
+    step loading "$here/loading.py" --out-dir "$out"
+    step antialiasing "$here/antialiasing.py" --out-dir "$out"
+    step progress "$here/progress.py" --old "$old" --out-dir "$out"
+    step ablation "$here/ablation.py" --out-dir "$out"
 fi
-"$python" "$here/readme_section.py" --out-dir "$out"
+step "README section" "$here/readme_section.py" --out-dir "$out" $([ $quick = 1 ] || echo --readme "$repo/README.md")
+echo "run_all.sh took $(( $(date +%s) - started )) s" >&2
