@@ -4,6 +4,7 @@ add_library(rt_scene STATIC
   duplicate_spheres.cpp
   input_file.cpp
   json_document.cpp
+  json_number.cpp
   json_reader.cpp
   key_suggestion.cpp
   gltf_material.cpp

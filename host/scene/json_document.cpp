@@ -1,6 +1,5 @@
 #include "json_document.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -9,10 +8,12 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <simdjson.h>
 
+#include "json_number.h"
 #include "scene_location.h"
 #include "text_position.h"
 
@@ -45,29 +46,6 @@ std::size_t locateStringProblem(std::string_view text) {
         }
     }
     return inString ? opening : text.size();
-}
-
-// RFC 8259 section 6: -? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?
-bool isJsonNumber(std::string_view token) {
-    std::size_t i = 0;
-    auto digits = [&] {
-        const std::size_t start = i;
-        while (i < token.size() && token[i] >= '0' && token[i] <= '9') ++i;
-        return i > start;
-    };
-    if (i < token.size() && token[i] == '-') ++i;
-    if (i < token.size() && token[i] == '0') {
-        ++i;
-    } else if (!digits()) {
-        return false;
-    }
-    if (i < token.size() && token[i] == '.' && (++i, !digits())) return false;
-    if (i < token.size() && (token[i] == 'e' || token[i] == 'E')) {
-        ++i;
-        if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
-        if (!digits()) return false;
-    }
-    return i == token.size();
 }
 
 std::string_view trimTrailingSpace(std::string_view token) {
@@ -202,12 +180,10 @@ private:
         return true;
     }
 
-    // Every number is read from its own text with std::from_chars (correctly
-    // rounded, Clinger 1990 / Lemire's fast_float in libstdc++), never from
+    // Every number is read from its own text (json_number.h), never from
     // simdjson's get_number, which reads more than 19 significant digits as 0.
-    // Integers stay integers (messages print them as written); one too large
-    // for 64 bits becomes a double, and one beyond a double's range is an
-    // error at its first byte, as is a nonzero number that underflows to 0.
+    // One beyond a double's range is an error at its first byte, as is a
+    // nonzero number that underflows to 0.
     template <class Value>
     Json number(Value& v) {
         std::string_view token;
@@ -218,36 +194,14 @@ private:
         }
         token = trimTrailingSpace(token);
         if (!isJsonNumber(token)) check(simdjson::NUMBER_ERROR);
-        const char* first = token.data();
-        const char* last = token.data() + token.size();
-        if (token.find_first_of(".eE") == std::string_view::npos) {
-            std::int64_t signedValue = 0;
-            if (std::from_chars(first, last, signedValue).ec == std::errc()) return Json(signedValue);
-            std::uint64_t unsignedValue = 0;
-            if (std::from_chars(first, last, unsignedValue).ec == std::errc()) return Json(unsignedValue);
-        }
-        double parsed = 0.0;
-        if (std::from_chars(first, last, parsed).ec != std::errc()) {
-            // Out of a double's range: overflow, or a nonzero value below the smallest subnormal.
+        const std::optional<JsonNumber> number = readJsonNumber(token);
+        if (!number) {
             const bool overflows = std::abs(std::strtod(std::string(token).c_str(), nullptr)) == HUGE_VAL;
-            failAt(file_, toString(positionOfByte(text_, std::size_t(first - text_.data()))),
+            failAt(file_, toString(positionOfByte(text_, std::size_t(token.data() - text_.data()))),
                    "number " + std::string(token.substr(0, kExcerptBytes)) + (token.size() > kExcerptBytes ? "..." : "") + " (at " + displayPath(pathText()) + ") " +
                        (overflows ? "overflows; expected a finite number" : "underflows to 0; write 0 or a larger magnitude"));
         }
-        return Json(keepFloatRoundingExact(parsed, first, last));
-    }
-
-    // The tree keeps one double per number, and a float field reads it as
-    // float(double): rounded twice. That differs from rounding the text once
-    // only when the double lands exactly on the midpoint of two floats while
-    // the text lies beyond it (e.g. 1 + 2^-24 + 2^-60). There the double's
-    // neighbour on the text's side is kept instead, so the float is the
-    // correctly rounded one and the double still within one ulp of the text.
-    static double keepFloatRoundingExact(double parsed, const char* first, const char* last) {
-        float once = 0.0f;
-        if (std::from_chars(first, last, once).ec != std::errc()) return parsed;  // outside float range
-        if (static_cast<float>(parsed) == once) return parsed;
-        return std::nextafter(parsed, static_cast<double>(once));
+        return std::visit([](auto value) { return Json(value); }, *number);
     }
 
     // Nesting deeper than kMaxJsonNesting is refused before descending, so the

@@ -44,20 +44,24 @@ std::string quotedList(const std::vector<std::string>& names) {
     return list;
 }
 
+std::optional<float> floatOfNumber(double number) {
+    // The GPU works in float; a value that would become infinity there is rejected.
+    if (!(std::fabs(number) <= FLT_MAX)) return std::nullopt;
+    const float rounded = static_cast<float>(number);
+    if (rounded == 0.0f && number != 0.0) return std::nullopt;
+    return rounded;
+}
+
 float readFloat(const Json& value, const Location& where) {
     if (!value.is_number()) where.fail("expected a number, found " + describeValue(value));
     const double number = value.get<double>();
-    // The GPU works in float; a value that would become infinity there is rejected here.
+    if (const std::optional<float> rounded = floatOfNumber(number)) return *rounded;
     if (!(std::fabs(number) <= FLT_MAX)) {
         where.fail("number " + value.dump() +
                    " is outside the range of a 32-bit float (magnitude at most about 3.4e38)");
     }
-    const float rounded = static_cast<float>(number);
-    if (rounded == 0.0f && number != 0.0) {
-        where.fail("number " + value.dump() +
-                   " underflows a 32-bit float (nonzero magnitude at least about 1.4e-45); write 0 or a larger value");
-    }
-    return rounded;
+    where.fail("number " + value.dump() +
+               " underflows a 32-bit float (nonzero magnitude at least about 1.4e-45); write 0 or a larger value");
 }
 
 vec3 readVec3(const Json& value, const Location& where) {

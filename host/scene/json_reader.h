@@ -4,6 +4,7 @@
 
 #include <array>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -23,6 +24,8 @@ std::string describeValue(const Json& value);
 std::string quotedList(const std::vector<std::string>& names);
 
 float readFloat(const Json& value, const Location& where);                // any number a float can hold, 0 or not rounding to 0
+// readFloat's rule without the message: nullopt for a number it rejects.
+std::optional<float> floatOfNumber(double number);
 vec3 readVec3(const Json& value, const Location& where);                  // [x, y, z]
 color readColor(const Json& value, const Location& where);                // [r, g, b], each >= 0
 int readInt(const Json& value, const Location& where, int min, int max);  // integral value in [min, max]
