@@ -17,6 +17,7 @@ add_library(rt_scene STATIC
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp
+  plain_object_text.cpp
   ply_reader.cpp
   scene_loader.cpp
   scene_location.cpp

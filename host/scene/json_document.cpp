@@ -173,7 +173,12 @@ private:
         for (auto element : array) {
             od::value child;
             check(std::move(element).get(child));
-            stream_->element(value(child), path_.back().index);
+            // An element the stream reads from its text is left unread here: the array skips it.
+            const char* first = child.raw_json_token().data();
+            const std::string_view rest(first, std::size_t(text_.data() + text_.size() - first));
+            if (!stream_->text || !stream_->text(rest, path_.back().index)) {
+                stream_->element(value(child), path_.back().index);
+            }
             ++path_.back().index;
         }
         path_.pop_back();

@@ -32,6 +32,11 @@ struct ArrayStream {
     // returning false keeps the array in the tree as usual.
     std::function<bool(const Json& topLevelSoFar)> begin;
     std::function<void(Json element, std::size_t index)> element;
+    // Optional, asked before each element's tree is built: the text from the
+    // element's first byte to the end of the input. Returning true says it has
+    // read the element itself, so its tree is never built; it may do so only
+    // for an element it has checked to be well-formed JSON.
+    std::function<bool(std::string_view elementText, std::size_t index)> text = nullptr;
 };
 
 // Accepts and skips one leading UTF-8 byte order mark. Rejects text that is not

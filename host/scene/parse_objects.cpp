@@ -2,6 +2,8 @@
 // below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
 #include <climits>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <unordered_map>
@@ -13,6 +15,7 @@
 #include "json_reader.h"
 #include "mesh_library.h"
 #include "mesh_loader.h"
+#include "plain_object_text.h"
 #include "scene_sections.h"
 #include "duplicate_spheres.h"
 #include "zero_area.h"
@@ -22,7 +25,12 @@ namespace rt {
 struct ObjectParser::Context {
     Scene& scene;
     const std::filesystem::path& baseDir;  // mesh files are relative to the scene file
-    std::unordered_map<std::string, uint32_t> materialIndex;
+    // Transparent, so the fast path looks a name up without making a std::string.
+    struct NameHash {
+        using is_transparent = void;
+        std::size_t operator()(std::string_view name) const { return std::hash<std::string_view>{}(name); }
+    };
+    std::unordered_map<std::string, uint32_t, NameHash, std::equal_to<>> materialIndex;
     Location section;                      // where "objects" is
     std::size_t entry = 0;                 // index in "objects" of the entry being parsed
     std::vector<uint32_t> sphereEntries;   // "objects" index of each sphere, for the duplicate check
@@ -185,6 +193,49 @@ void ObjectParser::parse(const Json& entry, std::size_t index) {
     const Location where = context_->section.index(index);
     const ObjectKind& kind = readKind<ObjectKind>(kObjectKinds, entry, where, "object");
     kind.parse(entry, where, *context_);
+}
+
+bool ObjectParser::parsePlain(std::string_view text, std::size_t index) {
+    const std::optional<PlainObject> object = readPlainObject(text);
+    if (!object) return false;
+    Context& c = *context_;
+    const auto material = c.materialIndex.find(object->material);
+    if (material == c.materialIndex.end()) return false;
+    // What parse() would refuse (requirePositive) or warn about is left to it.
+    switch (object->kind) {
+        case PlainObject::Kind::Sphere: {
+            if (!(object->radius > 0.0f)) return false;
+            Sphere sphere;
+            sphere.center = object->points[0];
+            sphere.radius = object->radius;
+            sphere.material = material->second;
+            c.scene.spheres.push_back(sphere);
+            c.sphereEntries.push_back(uint32_t(index));
+            return true;
+        }
+        case PlainObject::Kind::Triangle: {
+            Triangle triangle;
+            triangle.v0 = object->points[0];
+            triangle.v1 = object->points[1];
+            triangle.v2 = object->points[2];
+            triangle.material = material->second;
+            if (zeroAreaInFloat64(triangle)) return false;
+            c.scene.triangles.push_back(triangle);
+            return true;
+        }
+        case PlainObject::Kind::Cylinder: {
+            Cylinder cylinder;
+            cylinder.base = object->points[0];
+            cylinder.top = object->points[1];
+            cylinder.radius = object->radius;
+            cylinder.caps = object->caps.value_or(cylinder.caps);
+            cylinder.material = material->second;
+            if (!(cylinder.radius > 0.0f) || cylinder.base == cylinder.top) return false;
+            c.scene.cylinders.push_back(cylinder);
+            return true;
+        }
+    }
+    return false;
 }
 
 void ObjectParser::finish(std::vector<std::string>& warnings) {

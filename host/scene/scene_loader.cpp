@@ -60,7 +60,9 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
             } catch (const SceneError&) {
                 objectError = std::current_exception();
             }
-        }};
+        },
+        // After an object error the rest are only checked for syntax, as trees.
+        [&](std::string_view entryText, std::size_t index) { return !objectError && streamed->parsePlain(entryText, index); }};
     const Json document = parseJsonDocument(text, capacity, displayName, &stream);
 
     if (!document.is_object()) top.fail("expected a JSON object with the scene, found " + describeValue(document));

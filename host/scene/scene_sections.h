@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "json_document.h"
@@ -33,6 +34,11 @@ public:
 
     // Appends entry `index` of "objects" to the scene's geometry arrays.
     void parse(const Json& entry, std::size_t index);
+    // The same for the entry whose JSON text begins `text`, read without a tree
+    // when it is a plain sphere, triangle or cylinder (plain_object_text.h)
+    // that parse() would append with no error or warning; otherwise changes
+    // nothing and returns false, and the caller parses the entry's tree.
+    bool parsePlain(std::string_view text, std::size_t index);
     // After the last entry: appends the warnings, in entry order.
     void finish(std::vector<std::string>& warnings);
 

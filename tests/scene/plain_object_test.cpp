@@ -1,0 +1,344 @@
+// The objects' fast path (plain_object_text.h) against the tree path it
+// bypasses. Every entry of "objects" goes through both: ObjectParser::parse on
+// the entry's tree (the oracle, the only path before the fast one existed)
+// and, as the loader does it, parsePlain on its text with parse as the
+// fallback. Both must build the same Scene to the bit and the same warnings,
+// and parsePlain may take only entries the tree path accepts without a word.
+#include <algorithm>
+#include <bit>
+#include <cstdio>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "input_file.h"
+#include "json_document.h"
+#include "plain_object_text.h"
+#include "scene_loader.h"
+#include "scene_sections.h"
+#include "scene_test_util.h"
+
+namespace rt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Bitwise, so -0 against 0 or a float one ulp off is a difference.
+bool sameBits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
+bool sameBits(vec3 a, vec3 b) { return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z); }
+
+void expectSameGeometry(const Scene& a, const Scene& b, const std::string& what) {
+    ASSERT_EQ(a.spheres.size(), b.spheres.size()) << what;
+    for (std::size_t i = 0; i < a.spheres.size(); ++i) {
+        const Sphere &x = a.spheres[i], &y = b.spheres[i];
+        EXPECT_TRUE(sameBits(x.center, y.center) && sameBits(x.radius, y.radius) && x.material == y.material)
+            << what << ": sphere " << i;
+    }
+    ASSERT_EQ(a.triangles.size(), b.triangles.size()) << what;
+    for (std::size_t i = 0; i < a.triangles.size(); ++i) {
+        const Triangle &x = a.triangles[i], &y = b.triangles[i];
+        EXPECT_TRUE(sameBits(x.v0, y.v0) && sameBits(x.v1, y.v1) && sameBits(x.v2, y.v2) &&
+                    x.material == y.material && x.normals == y.normals)
+            << what << ": triangle " << i;
+    }
+    ASSERT_EQ(a.cylinders.size(), b.cylinders.size()) << what;
+    for (std::size_t i = 0; i < a.cylinders.size(); ++i) {
+        const Cylinder &x = a.cylinders[i], &y = b.cylinders[i];
+        EXPECT_TRUE(sameBits(x.base, y.base) && sameBits(x.top, y.top) && sameBits(x.radius, y.radius) &&
+                    x.caps == y.caps && x.material == y.material)
+            << what << ": cylinder " << i;
+    }
+    EXPECT_EQ(a.vertexNormals.size(), b.vertexNormals.size()) << what;
+}
+
+struct BothPaths {
+    Scene tree, fast;                          // built by parse alone, and as the loader builds it
+    std::vector<std::string> treeWarnings, fastWarnings;
+    std::vector<std::optional<std::string>> treeErrors;  // per entry
+    std::size_t taken = 0;                     // entries parsePlain read
+    bool streamed = false;
+};
+
+// Both paths over the "objects" of `text`, whose "materials" must come first.
+BothPaths parseBothWays(const std::string& text, const fs::path& baseDir) {
+    BothPaths both;
+    const std::string file = "test.json";
+    const Location top(file);
+    const Location objectsAt = top.key("objects");
+    const SceneReadScope scope(baseDir);
+    std::optional<ObjectParser> treeParser, fastParser;
+    bool takenNow = false;
+    const ArrayStream stream{
+        "objects",
+        [&](const Json& soFar) {
+            if (const auto materials = soFar.find("materials"); materials != soFar.end()) {
+                both.tree.materials = both.fast.materials = parseMaterials(*materials, top.key("materials"));
+            }
+            treeParser.emplace(both.tree, baseDir, objectsAt);
+            fastParser.emplace(both.fast, baseDir, objectsAt);
+            return both.streamed = true;
+        },
+        [&](Json entry, std::size_t index) {
+            std::optional<std::string> treeError;
+            try {
+                treeParser->parse(entry, index);
+            } catch (const SceneError& error) {
+                treeError = error.what();
+            }
+            both.treeErrors.push_back(treeError);
+            if (std::exchange(takenNow, false)) {
+                EXPECT_FALSE(treeError) << "parsePlain took entry " << index << ", which the tree path refuses: "
+                                        << *treeError;
+                return;
+            }
+            try {
+                fastParser->parse(entry, index);
+            } catch (const SceneError&) {
+            }
+        },
+        [&](std::string_view entryText, std::size_t index) {
+            // Reported as not taken, so the tree is still built for the oracle.
+            takenNow = fastParser->parsePlain(entryText, index);
+            both.taken += takenNow;
+            return false;
+        }};
+    try {
+        parseJsonDocument(text, text.size(), file, &stream);
+    } catch (const SceneError& error) {
+        // Thrown while an entry's tree was built (a syntax error in it): parsePlain must have left it.
+        EXPECT_FALSE(takenNow) << "parsePlain took an entry the tree path finds malformed: " << error.what();
+        throw;
+    }
+    if (treeParser) {
+        treeParser->finish(both.treeWarnings);
+        fastParser->finish(both.fastWarnings);
+    }
+    return both;
+}
+
+std::string readFile(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::vector<fs::path> goodSceneFiles() {
+    std::vector<fs::path> files;
+    for (const fs::path& dir : {fs::path(RT_SCENES_DIR), fs::path(RT_SCENES_DIR) / "stress",
+                               fs::path(RT_SCENE_CORPUS_DIR) / "good"}) {
+        for (const auto& entry : fs::directory_iterator(dir))
+            if (entry.path().extension() == ".json") files.push_back(entry.path());
+    }
+    return files;
+}
+
+TEST(ScenePlainObjects, EveryGoodSceneBuildsTheSameByBothPaths) {
+    std::size_t taken = 0, files = 0;
+    for (const fs::path& path : goodSceneFiles()) {
+        std::string text = readFile(path);
+        if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
+        const BothPaths both = parseBothWays(text, path.parent_path());
+        if (!both.streamed) continue;  // "objects" empty or not an array
+        ++files;
+        taken += both.taken;
+        for (const auto& error : both.treeErrors) EXPECT_FALSE(error) << path << ": " << *error;
+        expectSameGeometry(both.tree, both.fast, path.string());
+        EXPECT_EQ(both.treeWarnings, both.fastWarnings) << path;
+        // And the loader, which skips the entries parsePlain takes inside simdjson's array.
+        const LoadedScene loaded = loadSceneFile(path);
+        expectSameGeometry(both.tree, loaded.scene, "loading " + path.string());
+    }
+    EXPECT_GE(files, 20u);
+    EXPECT_GT(taken, 100u);  // whitted1980 alone has 130 plain entries
+}
+
+// Random entries of the three plain kinds in every spelling JSON allows, and
+// entries each off by one irregularity the fast path must leave to the tree.
+class EntryWriter {
+public:
+    explicit EntryWriter(std::uint32_t seed) : random_(seed) {}
+
+    std::string entry() {
+        const int kind = pick(3);
+        std::vector<std::pair<std::string, std::string>> members;
+        members.push_back({"type", quote(kind == 0 ? "sphere" : kind == 1 ? "triangle" : "cylinder")});
+        if (kind == 0) {
+            members.push_back({"center", vec()});
+            members.push_back({"radius", positive()});
+        } else if (kind == 1) {
+            members.push_back({"vertices", "[" + vec() + comma() + vec() + comma() + vec() + space() + "]"});
+        } else {
+            members.push_back({"base", vec()});
+            members.push_back({"top", vec()});
+            members.push_back({"radius", positive()});
+            if (pick(2)) members.push_back({"caps", pick(2) ? "true" : "false"});
+        }
+        members.push_back({"material", quote(kMaterials[pick(5)])});
+        if (pick(4) == 0) spoil(members);
+        std::shuffle(members.begin(), members.end(), random_);
+        std::string text = "{" + space();
+        for (std::size_t i = 0; i < members.size(); ++i) {
+            if (i) text += comma();
+            text += members[i].first.starts_with("\"") ? members[i].first : quote(members[i].first);
+            text += space() + ":" + space() + members[i].second;
+        }
+        return text + space() + "}";
+    }
+
+    // As JSON text. "\xC3\xBC" is U+00FC; the last two are the names a\b and a\\b,
+    // so a reader comparing the raw text finds the wrong one.
+    static constexpr const char* kMaterials[] = {"m", "glass ball", "\xC3\xBC", "a\\\\b", "a\\\\\\\\b"};
+
+private:
+    int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(random_); }
+
+    std::string space() {
+        static const char* const kSpaces[] = {"", "", " ", "\n  ", "\t", "\r\n", "   "};
+        return kSpaces[pick(7)];
+    }
+    std::string comma() { return space() + "," + space(); }
+    static std::string quote(std::string_view s) { return "\"" + std::string(s) + "\""; }
+
+    // A number in one of JSON's spellings; all name finite floats.
+    std::string number() {
+        const double value = std::uniform_real_distribution<double>(-50.0, 50.0)(random_);
+        char buffer[64];
+        switch (pick(7)) {
+            case 0: return std::to_string(pick(200) - 100);  // an integer
+            case 1: std::snprintf(buffer, sizeof buffer, "%.3e", value); break;
+            case 2: std::snprintf(buffer, sizeof buffer, "%.3E", value); break;
+            case 3: std::snprintf(buffer, sizeof buffer, "%.17g", value); break;
+            case 4: std::snprintf(buffer, sizeof buffer, "%.25f", value); break;  // past double precision
+            case 5: return pick(2) ? "-0" : "0.0e0";
+            default: std::snprintf(buffer, sizeof buffer, "%.5f", value); break;
+        }
+        return buffer;
+    }
+    std::string positive() {
+        static const char* const kRadii[] = {"1", "0.5", "2e-3", "1.5E+1", "3.4028234e38", "1.5e-45", "0.1000000000000000055511151231257827"};
+        return pick(2) ? kRadii[pick(7)] : std::to_string(pick(9) + 1) + "." + std::to_string(pick(1000));
+    }
+    std::string vec() { return "[" + space() + number() + comma() + number() + comma() + number() + space() + "]"; }
+
+    // One irregularity: each is something parse() refuses, warns about, or
+    // accepts in a spelling the fast path does not read; the last four are
+    // syntax errors (the whole scene fails), written only when asked for.
+    void spoil(std::vector<std::pair<std::string, std::string>>& members) {
+        auto& victim = members[std::size_t(pick(int(members.size())))];
+        switch (pick(syntaxErrors ? 23 : 19)) {
+            case 0: members.push_back({"radiuss", "1"}); break;                    // unknown key
+            case 1: members.push_back(victim); break;                                // duplicate key
+            case 2: members.erase(members.begin() + pick(int(members.size()))); break;  // missing key
+            case 3: victim.second = "\"1\""; break;                                  // wrong type
+            case 4: victim.second = "[1, 2]"; break;
+            case 5: victim.second = "null"; break;
+            case 6: victim.second = "1e39"; break;                                   // beyond a float
+            case 7: victim.second = "1e-46"; break;                                  // underflows a float
+            case 8: victim.second = "-0"; break;                                     // radius not > 0
+            case 9: victim.second = "\"\\u006d\""; break;                           // "m", escaped
+            case 10: victim.first = "\"\\u0074ype\""; break;                         // "type", escaped
+            case 11: victim.second = "\"undefined\""; break;                         // no such material
+            case 12: victim.second = "[[0,0,0],[1,1,1],[2,2,2]]"; break;             // zero area
+            case 13: victim.second = "[[0,0,0],[0,0,0],[0,0,0]]"; break;
+            case 14: victim.second = "\"mesh\""; break;                              // not plain
+            case 15: victim.second = "1"; break;
+            case 16: victim.second = "18446744073709551616"; break;                  // past uint64
+            case 17: members.push_back(members[0].second == "\"cylinder\"" ? std::pair{"center", "[0, 0, 0]"}
+                                                                             : std::pair{"caps", "true"});
+                break;                                                               // another kind's key
+            case 18:                                                                 // base == top
+                for (auto& member : members)
+                    if (member.first == "base" || member.first == "top") member.second = "[1, -2e0, 3.0]";
+                break;
+            case 19: victim.second = "[1, 2, 3,]"; break;
+            case 20: victim.second = "01"; break;
+            case 21: victim.second = "tru"; break;
+            default: victim.second = "1e999"; break;                                 // beyond a double
+        }
+    }
+
+public:
+    bool syntaxErrors = false;
+
+private:
+    std::mt19937 random_;
+};
+
+std::string sceneOf(const std::vector<std::string>& entries, bool materialsFirst) {
+    std::string materials = "\"materials\": {";
+    for (const char* name : EntryWriter::kMaterials) materials += std::string(materials.back() == '{' ? "" : ", ") + "\"" + name + "\": {}";
+    materials += "}";
+    std::string objects = "\"objects\": [";
+    for (std::size_t i = 0; i < entries.size(); ++i) objects += (i ? ",\n" : "\n") + entries[i];
+    objects += "]";
+    return "{\"camera\": {\"eye\": [0, 0, -5], \"look_at\": [0, 0, 0]},\n" +
+           (materialsFirst ? materials + ",\n" + objects : objects + ",\n" + materials) + "}";
+}
+
+TEST(ScenePlainObjects, RandomEntriesBuildTheSameByBothPaths) {
+    std::size_t taken = 0, refused = 0, entries = 0;
+    for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+        EntryWriter writer(seed);
+        writer.syntaxErrors = seed % 8 == 0;
+        std::vector<std::string> scene;
+        for (int i = 0; i < 20; ++i) scene.push_back(writer.entry());
+        const std::string text = sceneOf(scene, true);
+        std::optional<BothPaths> both;
+        try {
+            both = parseBothWays(text, ".");
+        } catch (const SceneError&) {
+            // A syntax error, thrown while the entry's tree is built: the fast path
+            // must not have taken that entry (checked there by the tree's absence).
+            continue;
+        }
+        entries += both->treeErrors.size();
+        taken += both->taken;
+        for (const auto& error : both->treeErrors) refused += bool(error);
+        expectSameGeometry(both->tree, both->fast, "seed " + std::to_string(seed));
+        EXPECT_EQ(both->treeWarnings, both->fastWarnings) << "seed " << seed;
+
+        // The loader against the same scene with "objects" first, which is never streamed:
+        // the same Scene and warnings, or the same message.
+        std::optional<LoadedScene> fast, tree;
+        std::string fastError, treeError;
+        try { fast = test::parseText(text); } catch (const SceneError& e) { fastError = e.what(); }
+        try { tree = test::parseText(sceneOf(scene, false)); } catch (const SceneError& e) { treeError = e.what(); }
+        ASSERT_EQ(fastError, treeError) << "seed " << seed;
+        if (fast && tree) {
+            expectSameGeometry(tree->scene, fast->scene, "loading, seed " + std::to_string(seed));
+            EXPECT_EQ(tree->warnings, fast->warnings) << "seed " << seed;
+        }
+    }
+    // The generator must exercise both outcomes, or the comparison proves nothing.
+    EXPECT_GT(taken, entries / 3);
+    EXPECT_GT(refused, 100u);
+}
+
+// A fast read that disagrees with the grammar would desynchronise the array
+// that skips it: the length is the object's own, to its closing brace.
+TEST(ScenePlainObjects, LengthEndsAtTheClosingBrace) {
+    const std::string entry = R"({ "type" : "sphere" , "center":[1,2,3], "radius": 1, "material": "a}b" })";
+    const auto object = readPlainObject(entry + ", {\"type\": 1}]");
+    ASSERT_TRUE(object);
+    EXPECT_EQ(object->length, entry.size());
+    EXPECT_EQ(object->material, "a}b");
+}
+
+TEST(ScenePlainObjects, TextEndingInsideTheEntryIsLeftToTheTree) {
+    const std::string entry = R"({"type": "sphere", "center": [1, 2, 3], "radius": 1, "material": "m"})";
+    for (std::size_t cut = 0; cut < entry.size(); ++cut)
+        EXPECT_FALSE(readPlainObject(std::string_view(entry).substr(0, cut))) << cut;
+    EXPECT_TRUE(readPlainObject(entry));
+}
+
+}  // namespace
+}  // namespace rt
