@@ -14,7 +14,19 @@ namespace {
 // the text lies beyond it (e.g. 1 + 2^-24 + 2^-60). There the double's
 // neighbour on the text's side is kept instead, so the float is the
 // correctly rounded one and the double still within one ulp of the text.
+//
+// Rounding twice can differ from once only where the double is such a
+// midpoint: every midpoint of two floats is a double and rounding to nearest
+// is monotonic, so elsewhere the text and its double lie between the same two
+// midpoints and round to the same float. Only then is the text read again as
+// a float (that second from_chars cost 5 % of a million-sphere load).
 double keepFloatRoundingExact(double parsed, const char* first, const char* last) {
+    const float nearest = static_cast<float>(parsed);
+    if (static_cast<double>(nearest) == parsed) return parsed;
+    if (std::isfinite(nearest)) {
+        const float beyond = std::nextafter(nearest, parsed > double(nearest) ? HUGE_VALF : -HUGE_VALF);
+        if (std::isfinite(beyond) && (double(nearest) + double(beyond)) * 0.5 != parsed) return parsed;
+    }
     float once = 0.0f;
     if (std::from_chars(first, last, once).ec != std::errc()) return parsed;  // outside float range
     if (static_cast<float>(parsed) == once) return parsed;

@@ -4,6 +4,7 @@ add_executable(test_scene
   endless_input_test.cpp
   gltf_material_test.cpp
   hostile_input_test.cpp
+  json_number_test.cpp
   key_suggestion_test.cpp
   mesh_test.cpp
   methods_test.cpp
