@@ -1,6 +1,6 @@
 // Spheres with exactly the same center and radius as an earlier one, found
-// after parsing by one sort (cache-friendly, unlike a hash table probed per
-// sphere, which cost a cache miss each at a million spheres).
+// after parsing by a radix sort of their hashes (cache-friendly, unlike a hash
+// table probed per sphere, which cost a cache miss each at a million spheres).
 #pragma once
 
 #include <cstdint>

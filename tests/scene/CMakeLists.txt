@@ -1,6 +1,7 @@
 add_executable(test_scene
   corpus_test.cpp
   documented_defaults_test.cpp
+  duplicate_spheres_test.cpp
   endless_input_test.cpp
   gltf_material_test.cpp
   hostile_input_test.cpp
