@@ -1,6 +1,10 @@
 #include "json_number.h"
 
+#include <algorithm>
+#include <bit>
+#include <cfloat>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <system_error>
 
@@ -23,6 +27,11 @@ namespace {
 double keepFloatRoundingExact(double parsed, const char* first, const char* last) {
     const float nearest = static_cast<float>(parsed);
     if (static_cast<double>(nearest) == parsed) return parsed;
+    // Between floats of the normal range a midpoint's double has its 29
+    // fraction bits below the float's exactly 100...0: a test without nextafter.
+    const auto bits = std::bit_cast<std::uint64_t>(parsed);
+    if ((bits & 0x1FFFFFFFu) != 0x10000000u && std::fabs(parsed) >= FLT_MIN && std::fabs(parsed) <= FLT_MAX)
+        return parsed;
     if (std::isfinite(nearest)) {
         const float beyond = std::nextafter(nearest, parsed > double(nearest) ? HUGE_VALF : -HUGE_VALF);
         if (std::isfinite(beyond) && (double(nearest) + double(beyond)) * 0.5 != parsed) return parsed;
@@ -60,7 +69,8 @@ bool isJsonNumber(std::string_view token) {
 std::optional<JsonNumber> readJsonNumber(std::string_view token) {
     const char* first = token.data();
     const char* last = token.data() + token.size();
-    if (token.find_first_of(".eE") == std::string_view::npos) {
+    // A loop, not find_first_of(".eE"): that is three memchr calls per number.
+    if (std::none_of(token.begin(), token.end(), [](char c) { return c == '.' || c == 'e' || c == 'E'; })) {
         std::int64_t signedValue = 0;
         if (std::from_chars(first, last, signedValue).ec == std::errc()) return signedValue;
         std::uint64_t unsignedValue = 0;

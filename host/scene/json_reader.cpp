@@ -44,14 +44,6 @@ std::string quotedList(const std::vector<std::string>& names) {
     return list;
 }
 
-std::optional<float> floatOfNumber(double number) {
-    // The GPU works in float; a value that would become infinity there is rejected.
-    if (!(std::fabs(number) <= FLT_MAX)) return std::nullopt;
-    const float rounded = static_cast<float>(number);
-    if (rounded == 0.0f && number != 0.0) return std::nullopt;
-    return rounded;
-}
-
 float readFloat(const Json& value, const Location& where) {
     if (!value.is_number()) where.fail("expected a number, found " + describeValue(value));
     const double number = value.get<double>();

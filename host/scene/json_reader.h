@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <cfloat>
+#include <cmath>
 #include <initializer_list>
 #include <optional>
 #include <span>
@@ -25,7 +27,14 @@ std::string quotedList(const std::vector<std::string>& names);
 
 float readFloat(const Json& value, const Location& where);                // any number a float can hold, 0 or not rounding to 0
 // readFloat's rule without the message: nullopt for a number it rejects.
-std::optional<float> floatOfNumber(double number);
+// Inline: the objects' fast path calls it for every coordinate.
+inline std::optional<float> floatOfNumber(double number) {
+    // The GPU works in float; a value that would become infinity there is rejected.
+    if (!(std::fabs(number) <= FLT_MAX)) return std::nullopt;
+    const float rounded = static_cast<float>(number);
+    if (rounded == 0.0f && number != 0.0) return std::nullopt;
+    return rounded;
+}
 vec3 readVec3(const Json& value, const Location& where);                  // [x, y, z]
 color readColor(const Json& value, const Location& where);                // [r, g, b], each >= 0
 int readInt(const Json& value, const Location& where, int min, int max);  // integral value in [min, max]
