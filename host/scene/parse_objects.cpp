@@ -2,12 +2,7 @@
 // below; a new kind (e.g. "mesh") is one parser plus one row in kObjectKinds.
 #include <climits>
 #include <cstdint>
-#include <atomic>
 #include <functional>
-#include <memory>
-#include <new>
-#include <system_error>
-#include <thread>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -43,24 +38,6 @@ struct ObjectParser::Context {
     std::vector<std::pair<std::size_t, std::string>> warnings;
 
     void warn(const Location& where, std::string_view message) { warnings.emplace_back(entry, where.describe(message)); }
-
-    // A second thread reads the second half of a large "objects" array ahead
-    // (readPlainObjectsAhead); parsePlain takes its result for an entry that
-    // starts where one of them does, else reads the entry itself.
-    struct ReadAhead {
-        const char* text = nullptr;  // what the offsets count from
-        std::size_t from = 0;        // no result starts before text + from
-        std::vector<PlainObjectAt> found;
-        std::size_t next = 0;        // the first result not yet passed
-        std::atomic<bool> stop{false};
-        std::thread thread;
-        ~ReadAhead() {
-            stop = true;
-            if (thread.joinable()) thread.join();
-        }
-    };
-    std::unique_ptr<ReadAhead> ahead;
-    bool aheadTried = false;
 };
 
 namespace {
@@ -218,48 +195,10 @@ void ObjectParser::parse(const Json& entry, std::size_t index) {
     kind.parse(entry, where, *context_);
 }
 
-namespace {
-
-// Below this much text the second thread costs more than it saves.
-constexpr std::size_t kReadAheadBytes = std::size_t(1) << 20;
-
-// The entry at `text` as readPlainObject reads it, from the read-ahead where it has one.
-std::optional<PlainObject> plainObjectAt(std::string_view text, ObjectContext& c) {
-    if (!c.aheadTried) {
-        c.aheadTried = true;
-        if (text.size() >= kReadAheadBytes) {
-            auto ahead = std::make_unique<ObjectContext::ReadAhead>();
-            ahead->text = text.data();
-            ahead->from = text.size() / 2;
-            try {
-                ahead->thread = std::thread([a = ahead.get(), text] {
-                    try {
-                        a->found = readPlainObjectsAhead(text, a->from, a->stop);
-                    } catch (const std::bad_alloc&) {
-                        a->found.clear();  // then the main thread reads every entry itself
-                    }
-                });
-                c.ahead = std::move(ahead);
-            } catch (const std::system_error&) {  // no thread: read on alone
-            }
-        }
-    }
-    if (c.ahead && text.data() >= c.ahead->text + c.ahead->from) {
-        ObjectContext::ReadAhead& a = *c.ahead;
-        if (a.thread.joinable()) a.thread.join();
-        const std::size_t offset = std::size_t(text.data() - a.text);
-        while (a.next < a.found.size() && a.found[a.next].offset < offset) ++a.next;
-        if (a.next < a.found.size() && a.found[a.next].offset == offset) return a.found[a.next++].object;
-    }
-    return readPlainObject(text);
-}
-
-}  // namespace
-
 bool ObjectParser::parsePlain(std::string_view text, std::size_t index) {
-    Context& c = *context_;
-    const std::optional<PlainObject> object = plainObjectAt(text, c);
+    const std::optional<PlainObject> object = readPlainObject(text);
     if (!object) return false;
+    Context& c = *context_;
     const auto material = c.materialIndex.find(object->material);
     if (material == c.materialIndex.end()) return false;
     // What parse() would refuse (requirePositive) or warn about is left to it.

@@ -152,49 +152,4 @@ std::optional<PlainObject> readPlainObject(std::string_view text) {
     return object;
 }
 
-namespace {
-
-bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
-
-// The offset of the '{' of the next "}" "," "{" at or after `at`, or text.size().
-std::size_t nextElementGuess(std::string_view text, std::size_t at) {
-    for (; (at = text.find('}', at)) != std::string_view::npos; ++at) {
-        std::size_t i = at + 1;
-        while (i < text.size() && isSpace(text[i])) ++i;
-        if (i >= text.size() || text[i] != ',') continue;
-        ++i;
-        while (i < text.size() && isSpace(text[i])) ++i;
-        if (i < text.size() && text[i] == '{') return i;
-    }
-    return text.size();
-}
-
-}  // namespace
-
-std::vector<PlainObjectAt> readPlainObjectsAhead(std::string_view text, std::size_t from,
-                                                 const std::atomic<bool>& stop) {
-    std::vector<PlainObjectAt> found;
-    std::size_t at = nextElementGuess(text, from);
-    while (at < text.size() && !stop.load(std::memory_order_relaxed)) {
-        const std::optional<PlainObject> object = readPlainObject(text.substr(at));
-        if (!object) {
-            at = nextElementGuess(text, at + 1);
-            continue;
-        }
-        found.push_back({at, *object});
-        // The next element follows the comma; a "]" ends the array.
-        std::size_t next = at + object->length;
-        while (next < text.size() && isSpace(text[next])) ++next;
-        if (next >= text.size() || text[next] == ']') break;
-        if (text[next] != ',') {
-            at = nextElementGuess(text, next);
-            continue;
-        }
-        ++next;
-        while (next < text.size() && isSpace(text[next])) ++next;
-        at = next < text.size() && text[next] == '{' ? next : nextElementGuess(text, next);
-    }
-    return found;
-}
-
 }  // namespace rt

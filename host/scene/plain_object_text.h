@@ -9,11 +9,9 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstddef>
 #include <optional>
 #include <string_view>
-#include <vector>
 
 #include "scene.h"
 
@@ -32,18 +30,5 @@ struct PlainObject {
 
 // Reads the JSON object that starts at text[0], if it is plain as above.
 std::optional<PlainObject> readPlainObject(std::string_view text);
-
-// readPlainObject(text.substr(offset)) for each offset where an element of an
-// array of objects seems to start, from the first "}" "," "{" at or after
-// `from` on: a guess from the bytes alone, so an offset may lie inside a
-// string, but each result is exactly what readPlainObject gives there. Stops
-// at the array's "]" (or the end). For a second thread to read ahead of the
-// streamed array; its results are used only where an element really starts.
-struct PlainObjectAt {
-    std::size_t offset;
-    PlainObject object;
-};
-std::vector<PlainObjectAt> readPlainObjectsAhead(std::string_view text, std::size_t from,
-                                                 const std::atomic<bool>& stop);
 
 }  // namespace rt
