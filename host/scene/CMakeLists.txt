@@ -4,6 +4,7 @@ add_library(rt_scene STATIC
   duplicate_spheres.cpp
   input_file.cpp
   json_document.cpp
+  json_number.cpp
   json_reader.cpp
   key_suggestion.cpp
   gltf_material.cpp
@@ -16,6 +17,7 @@ add_library(rt_scene STATIC
   parse_lights_materials.cpp
   parse_objects.cpp
   parse_settings.cpp
+  plain_object_text.cpp
   ply_reader.cpp
   scene_loader.cpp
   scene_location.cpp

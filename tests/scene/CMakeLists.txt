@@ -1,12 +1,15 @@
 add_executable(test_scene
   corpus_test.cpp
   documented_defaults_test.cpp
+  duplicate_spheres_test.cpp
   endless_input_test.cpp
   gltf_material_test.cpp
   hostile_input_test.cpp
+  json_number_test.cpp
   key_suggestion_test.cpp
   mesh_test.cpp
   methods_test.cpp
+  plain_object_test.cpp
   scene_files_test.cpp
   scene_parse_test.cpp
   scene_validation_test.cpp
