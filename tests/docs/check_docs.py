@@ -78,7 +78,7 @@ class Links(unittest.TestCase):
     def test_the_documents_are_linked_from_the_readme(self):
         readme = read_text(os.path.join(REPO, "README.md"))
         for doc in ["docs/cli.md", "docs/scene-format.md", "docs/methods.md", "docs/testing.md",
-                    "docs/bench/README_SECTION.md", "docs/stability/README_SECTION.md"]:
+                    "docs/bench/summary.md", "docs/stability/failure_points.md"]:
             self.assertIn(f"]({doc})", readme)
 
 

@@ -191,7 +191,7 @@ TEST(SpawnSweep, DefaultOffsetHasNoAcneAndNoLeaks) {
                         record(leak);
                         // The bar for the default offset: 0 acne and 0 leaks over the
                         // whole range. The other methods' failure points are only reported
-                        // (docs/stability/README_SECTION.md).
+                        // (docs/stability/failure_points.md).
                         if (offset == RT_OFFSET_ERROR_BOUNDS) {
                             EXPECT_EQ(acne.failures, 0u) << "acne: " << suffix << " |p| " << m;
                             EXPECT_EQ(leak.failures, 0u) << "leaks: " << suffix << " |p| " << m;

@@ -164,7 +164,7 @@ def figures(repo, defaults, bench=None):
                link("docs/bench/loading_table.md") if loading else link("docs/bench/loading.md")),
         bullet("Accuracy", stability_line(stability, defaults) if stability
                else missing("docs/stability/stability.csv", "../stability/run_full_sweep.sh"),
-               link("docs/methods.md"), link("docs/stability/README_SECTION.md")),
+               link("docs/methods.md"), link("docs/stability/failure_points.md")),
         bullet("Whitted complete", "refraction through a ray stack and adaptive anti-aliasing; "
                + (antialiasing_line(aa) if aa else missing("antialiasing.csv", "antialiasing.py")),
                link("docs/bench/antialiasing.md")),

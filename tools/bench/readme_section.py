@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Assemble docs/bench/README_SECTION.md from the fragments the benchmark tools wrote.
+"""Assemble docs/bench/summary.md from the fragments the benchmark tools wrote.
 
 Each tool writes its own markdown next to its CSV (peer.md, scaling.md, ...)
 with links relative to docs/bench/, where the assembled section lives too.
@@ -88,7 +88,7 @@ def main():
                 parts.append(f.read())
         else:
             parts.append(f"({name} not generated yet.)\n")
-    output = os.path.join(args.out_dir, "README_SECTION.md")
+    output = os.path.join(args.out_dir, "summary.md")
     with open(output, "w", encoding="utf-8") as f:
         f.write("\n".join(parts))
     print(f"wrote {output}")

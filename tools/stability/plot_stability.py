@@ -4,7 +4,7 @@
 Reads the CSV written by tests/stability (method,case,difficulty,rays,failures,...)
 and writes into OUT_DIR one PNG per case family (failure rate against the swept
 difficulty, one line per method, rays pooled over the sub-cases of the family)
-and README_SECTION.md with the table of measured failure points.
+and failure_points.md with the table of measured failure points.
 Usage: plot_stability.py STABILITY.csv OUT_DIR
 """
 import csv
@@ -89,7 +89,7 @@ def main():
     bad = [f"{r['method']} {r['case']}" for r in hostile if int(r["failures"]) > 0]
     lines += ["", f"Hostile inputs: {len(hostile)} method×case checks, failing: {', '.join(bad) or 'none'}.", ""]
     lines += [f"![{c}]({c})" for c in charts]
-    (out_dir / "README_SECTION.md").write_text("\n".join(lines) + "\n")
+    (out_dir / "failure_points.md").write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

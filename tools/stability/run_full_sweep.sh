@@ -1,6 +1,6 @@
 #!/bin/sh
 # The full stability sweep (ten times the CI rays, finer difficulty steps),
-# then its charts and table: docs/stability/{stability.csv,*.png,README_SECTION.md}.
+# then its charts and table: docs/stability/{stability.csv,*.png,failure_points.md}.
 # Usage: tools/stability/run_full_sweep.sh [BUILD_DIR]   (default: build)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
