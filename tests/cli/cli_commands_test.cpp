@@ -187,10 +187,12 @@ std::vector<Redraw> barRedraws(const std::string& transcript) {
 // going back, the clock redrawn at least every 0.1 s (up to 0.3 s apart in
 // the transcript: 0.1 s of display rounding, 0.1 s of scheduling) and steps of
 // 1 %. The watcher that reads the kernel's count wakes every 2 ms, but on a
-// loaded machine (here 2 cores shared by several builds) it can miss its turn
-// while a cheap tile runs at 12 ms a percent: so at least three steps in four
-// are single percents and none is over 5 % (a tile at a time was 25 %).
-void expectTruthfulBar(const std::string& transcript) {
+// loaded machine (2 cores shared by ctest -j 2 and the driver's own threads)
+// it can miss its turns while a cheap tile runs at 12 ms a percent; CI once
+// saw a step of 6 %. What a bar fed only at tile ends would show instead is a
+// whole tile's share at a time (25 % for four tiles). So at least three steps
+// in four are single percents and none reaches half of `tileShare`.
+void expectTruthfulBar(const std::string& transcript, int tileShare) {
     std::vector<Redraw> redraws = barRedraws(transcript);
     ASSERT_GE(redraws.size(), 2u) << transcript;
     EXPECT_EQ(redraws.back().percent, 100) << transcript;
@@ -200,7 +202,7 @@ void expectTruthfulBar(const std::string& transcript) {
         if (i == 0) continue;
         const int step = redraws[i].percent - redraws[i - 1].percent;
         EXPECT_GE(step, 0) << "the bar went back";
-        EXPECT_LE(step, 5) << "a step of " << step << " % after " << redraws[i - 1].percent << "%";
+        EXPECT_LT(2 * step, tileShare) << "a step of " << step << " % after " << redraws[i - 1].percent << "%";
         steps += step > 0;
         singleSteps += step == 1;
         EXPECT_LE(redraws[i].elapsed - redraws[i - 1].elapsed, 0.3)
@@ -222,7 +224,7 @@ TEST(CliCommands, TerminalBarMovesInStepsOfOnePercentInOneTile) {
     CliResult r = renderInTerminal(dir, {(scenesDir() / "showcase.json").string(), "--width", "3840", "--height",
                                          "2160", "--max-depth", "64", "--tile-pixels", "268435456"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
-    expectTruthfulBar(r.out);
+    expectTruthfulBar(r.out, 100);  // one tile: the whole image
 }
 
 // Four tiles, each far longer than the clock's 0.1 s: the bar still moves by
@@ -233,7 +235,7 @@ TEST(CliCommands, TerminalBarTellsTheTruthThroughSeveralTilesAndAfterThem) {
     CliResult r = renderInTerminal(
         dir, {(scenesDir() / "mesh_knot.json").string(), "--width", "960", "--height", "544", "--tile-pixels", "130560"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
-    expectTruthfulBar(r.out);
+    expectTruthfulBar(r.out, 25);  // 960x544 in tiles of 130560 pixels: four
     std::vector<Redraw> redraws = barRedraws(r.out);
     std::vector<std::string> after;  // the fields shown once the bar is full
     for (const Redraw& d : redraws)
