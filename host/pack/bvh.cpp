@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
+#include <limits>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -34,10 +36,42 @@ Aabb padded(const Aabb& box, float relative) {
 // RT_BVH_STACK_SIZE.
 constexpr uint32_t kSahDepthLimit = 40;
 
+// Four floats in one SIMD register (GCC and Clang vector extensions): a
+// box's corner in xyz. The build spends its time growing boxes, so a corner
+// is grown in one instruction instead of three.
+typedef float Float4 __attribute__((vector_size(16)));
+typedef int32_t Int4 __attribute__((vector_size(16)));
+// Element for element exactly glm::min and glm::max (ties and NaN included),
+// so the tree is the one the scalar build made, bit for bit.
+inline Float4 minOf(Float4 a, Float4 b) { return b < a ? b : a; }
+inline Float4 maxOf(Float4 a, Float4 b) { return a < b ? b : a; }
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Box {
+    Float4 lo = {kInf, kInf, kInf, kInf};
+    Float4 hi = {-kInf, -kInf, -kInf, -kInf};
+};
+inline void grow(Box& a, const Box& b) {
+    a.lo = minOf(a.lo, b.lo);
+    a.hi = maxOf(a.hi, b.hi);
+}
+inline void grow(Box& a, Float4 p) {
+    a.lo = minOf(a.lo, p);
+    a.hi = maxOf(a.hi, p);
+}
+// Aabb::surfaceArea's very arithmetic.
+inline float surfaceArea(const Box& b) {
+    if (!(b.lo[0] <= b.hi[0])) return 0.0f;
+    const Float4 d = b.hi - b.lo;
+    return 2.0f * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0]);
+}
+
+// A primitive's box; its reference rides in the w lane of `hi` (the lanes
+// beyond xyz are never read as coordinates).
 struct BuildPrim {
-    Aabb box;
-    vec3 centroid;
-    uint32_t ref;
+    Box box;
+    uint32_t ref() const { return std::bit_cast<uint32_t>(box.hi[3]); }
+    Float4 centroid() const { return (box.lo + box.hi) * 0.5f; }
 };
 
 // Part of the flattened tree: nodes and primitives whose indices start at 0.
@@ -51,27 +85,16 @@ constexpr uint32_t kMaxBins = 64;
 // Nodes of at least this many primitives are binned by several threads.
 constexpr uint32_t kParallelBinPrims = 1u << 16;
 
-// Inline growth of a box (Aabb::grow lives in another translation unit, and
-// the build grows boxes several times per primitive and level).
-inline void grow(Aabb& a, const Aabb& b) {
-    a.lo = glm::min(a.lo, b.lo);
-    a.hi = glm::max(a.hi, b.hi);
-}
-inline void grow(Aabb& a, const vec3& p) {
-    a.lo = glm::min(a.lo, p);
-    a.hi = glm::max(a.hi, p);
-}
-
 // The box and the centroids' box of a range of primitives.
 struct Extent {
-    Aabb box, centroids;
+    Box box, centroids;
 };
 
 Extent extentOf(const std::vector<BuildPrim>& prims, uint32_t first, uint32_t count) {
     Extent e;
     for (uint32_t i = first; i < first + count; ++i) {
         grow(e.box, prims[i].box);
-        grow(e.centroids, prims[i].centroid);
+        grow(e.centroids, prims[i].centroid());
     }
     return e;
 }
@@ -105,12 +128,13 @@ struct Splitter {
 
     // Past kSahDepthLimit, object-median splits bound the remaining depth by
     // log2(count), so the kernel's fixed traversal stack always suffices.
-    uint32_t medianSplit(uint32_t first, uint32_t count, const Aabb& centroids) {
-        vec3 extent = centroids.hi - centroids.lo;
-        int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    uint32_t medianSplit(uint32_t first, uint32_t count, const Box& centroids) {
+        const Float4 extent = centroids.hi - centroids.lo;
+        int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : extent[1] >= extent[2] ? 1 : 2;
         uint32_t half = count / 2;
-        std::nth_element(prims.begin() + first, prims.begin() + first + half, prims.begin() + first + count,
-                         [axis](const BuildPrim& a, const BuildPrim& b) { return a.centroid[axis] < b.centroid[axis]; });
+        std::nth_element(
+            prims.begin() + first, prims.begin() + first + half, prims.begin() + first + count,
+            [axis](const BuildPrim& a, const BuildPrim& b) { return a.centroid()[axis] < b.centroid()[axis]; });
         return half;
     }
 
@@ -127,23 +151,26 @@ struct Splitter {
     // where no plane separates the centroids (they all coincide).
     std::optional<Node> findSplit(uint32_t first, uint32_t count, const Extent& extent) {
         const uint32_t bins = options.bins;
-        const Aabb& centroids = extent.centroids;
+        const Box& centroids = extent.centroids;
         for (auto& axisBins : binned) std::fill_n(axisBins.begin(), bins, Bin{});
-        float scale[3], lo[3];
+        float scale[3];
         bool splittable[3];
         for (int axis = 0; axis < 3; ++axis) {
-            lo[axis] = centroids.lo[axis];
-            const float width = centroids.hi[axis] - lo[axis];
+            const float width = centroids.hi[axis] - centroids.lo[axis];
             splittable[axis] = width > 0.0f;
             scale[axis] = splittable[axis] ? float(bins) / width : 0.0f;
         }
+        const Float4 lo = centroids.lo, scales = {scale[0], scale[1], scale[2], 0.0f};
         auto binRange = [&](Bins& into, uint32_t from, uint32_t to) {
             for (uint32_t i = from; i < to; ++i) {
                 const BuildPrim& p = prims[i];
+                const Float4 c = p.centroid();
+                // (c - lo) * scale lies in [0, bins] (a hair over at the top), so truncation is uint32_t's.
+                const Int4 at = __builtin_convertvector((c - lo) * scales, Int4);
                 for (int axis = 0; axis < 3; ++axis) {
-                    Bin& bin = into[axis][std::min(bins - 1, uint32_t((p.centroid[axis] - lo[axis]) * scale[axis]))];
+                    Bin& bin = into[axis][std::min(bins - 1, uint32_t(at[axis]))];
                     grow(bin.extent.box, p.box);
-                    grow(bin.extent.centroids, p.centroid);
+                    grow(bin.extent.centroids, c);
                     ++bin.count;
                 }
             }
@@ -176,19 +203,19 @@ struct Splitter {
             if (!splittable[axis]) continue;
             const std::array<Bin, kMaxBins>& bin = binned[axis];
             // Sweep from the right for the areas, then from the left for the cost.
-            Aabb acc;
+            Box acc;
             for (uint32_t b = bins - 1; b > 0; --b) {
                 grow(acc, bin[b].extent.box);
-                rightArea[b] = acc.surfaceArea();
+                rightArea[b] = surfaceArea(acc);
             }
-            Aabb leftBox;
+            Box leftBox;
             uint32_t leftCount = 0;
             for (uint32_t b = 0; b + 1 < bins; ++b) {
                 grow(leftBox, bin[b].extent.box);
                 leftCount += bin[b].count;
                 uint32_t rightCount = count - leftCount;
                 if (leftCount == 0 || rightCount == 0) continue;
-                float cost = leftBox.surfaceArea() * float(leftCount) + rightArea[b + 1] * float(rightCount);
+                float cost = surfaceArea(leftBox) * float(leftCount) + rightArea[b + 1] * float(rightCount);
                 if (cost < bestCost) {
                     bestCost = cost;
                     bestAxis = axis;
@@ -200,7 +227,7 @@ struct Splitter {
         // SAH with traversal cost 1 and intersection cost 1 per primitive,
         // relative to this node's area.
         float leafCost = float(count);
-        float splitCost = 1.0f + bestCost / std::max(extent.box.surfaceArea(), 1e-30f);
+        float splitCost = 1.0f + bestCost / std::max(surfaceArea(extent.box), 1e-30f);
         if (splitCost >= leafCost && count <= 4 * options.maxLeafSize) return Node{0, {}, {}};
         Node node{0, {}, {}};
         const std::array<Bin, kMaxBins>& bin = binned[bestAxis];
@@ -211,16 +238,16 @@ struct Splitter {
         }
         const float axisLo = lo[bestAxis], axisScale = scale[bestAxis];
         auto middle = std::partition(prims.begin() + first, prims.begin() + first + count, [&](const BuildPrim& p) {
-            return std::min(bins - 1, uint32_t((p.centroid[bestAxis] - axisLo) * axisScale)) <= bestBin;
+            return std::min(bins - 1, uint32_t((p.centroid()[bestAxis] - axisLo) * axisScale)) <= bestBin;
         });
         node.split = uint32_t(middle - (prims.begin() + first));
         return node;
     }
 };
 
-void setBounds(BvhNode& node, const Aabb& box) {
-    node.boundsMin = {box.lo.x, box.lo.y, box.lo.z, 0.0f};
-    node.boundsMax = {box.hi.x, box.hi.y, box.hi.z, 0.0f};
+void setBounds(BvhNode& node, const Box& box) {
+    node.boundsMin = {box.lo[0], box.lo[1], box.lo[2], 0.0f};
+    node.boundsMax = {box.hi[0], box.hi[1], box.hi[2], 0.0f};
 }
 
 // Builds the subtree over prims[first, first + count) at node index `node`
@@ -234,7 +261,7 @@ void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t fir
     if (decided.split == 0) {
         out.nodes[node].childOrFirst = uint32_t(out.primitives.size());
         out.nodes[node].count = count;
-        for (uint32_t i = first; i < first + count; ++i) out.primitives.push_back(splitter.prims[i].ref);
+        for (uint32_t i = first; i < first + count; ++i) out.primitives.push_back(splitter.prims[i].ref());
         return;
     }
     uint32_t left = uint32_t(out.nodes.size());
@@ -250,7 +277,7 @@ void buildSubtree(Splitter& splitter, Fragment& out, uint32_t node, uint32_t fir
 // The top of the tree, split on one thread down to kParallelLevels; its
 // leaves are the subtrees the threads build, each into its own Fragment.
 struct TopNode {
-    Aabb box;
+    Box box;
     int left = -1, right = -1;  // indices into the top nodes; -1 for a subtree
     int subtree = -1;           // index into the subtrees
 };
@@ -323,7 +350,11 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     std::vector<BuildPrim> prims;
     prims.reserve(scene.spheres.size() + scene.triangles.size() + scene.cylinders.size());
     auto add = [&](const Aabb& box, uint32_t kind, size_t index) {
-        prims.push_back({box, (box.lo + box.hi) * 0.5f, (kind << RT_PRIM_KIND_SHIFT) | uint32_t(index)});
+        const uint32_t ref = (kind << RT_PRIM_KIND_SHIFT) | uint32_t(index);
+        BuildPrim p;
+        p.box.lo = Float4{box.lo.x, box.lo.y, box.lo.z, 0.0f};
+        p.box.hi = Float4{box.hi.x, box.hi.y, box.hi.z, std::bit_cast<float>(ref)};
+        prims.push_back(p);
     };
     for (size_t i = 0; i < scene.spheres.size(); ++i) add(bounds(scene.spheres[i]), RT_PRIM_SPHERE, i);
     for (size_t i = 0; i < scene.triangles.size(); ++i) add(bounds(scene.triangles[i]), RT_PRIM_TRIANGLE, i);
