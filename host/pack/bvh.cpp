@@ -139,7 +139,7 @@ struct Splitter {
     }
 
     struct Bin {
-        Extent extent;
+        Box box;
         uint32_t count = 0;
     };
     using Bins = std::array<std::array<Bin, kMaxBins>, 3>;
@@ -169,8 +169,7 @@ struct Splitter {
                 const Int4 at = __builtin_convertvector((c - lo) * scales, Int4);
                 for (int axis = 0; axis < 3; ++axis) {
                     Bin& bin = into[axis][std::min(bins - 1, uint32_t(at[axis]))];
-                    grow(bin.extent.box, p.box);
-                    grow(bin.extent.centroids, c);
+                    grow(bin.box, p.box);
                     ++bin.count;
                 }
             }
@@ -190,8 +189,7 @@ struct Splitter {
             for (const Bins& part : partial)
                 for (int axis = 0; axis < 3; ++axis)
                     for (uint32_t b = 0; b < bins; ++b) {
-                        grow(binned[axis][b].extent.box, part[axis][b].extent.box);
-                        grow(binned[axis][b].extent.centroids, part[axis][b].extent.centroids);
+                        grow(binned[axis][b].box, part[axis][b].box);
                         binned[axis][b].count += part[axis][b].count;
                     }
         }
@@ -205,13 +203,13 @@ struct Splitter {
             // Sweep from the right for the areas, then from the left for the cost.
             Box acc;
             for (uint32_t b = bins - 1; b > 0; --b) {
-                grow(acc, bin[b].extent.box);
+                grow(acc, bin[b].box);
                 rightArea[b] = surfaceArea(acc);
             }
             Box leftBox;
             uint32_t leftCount = 0;
             for (uint32_t b = 0; b + 1 < bins; ++b) {
-                grow(leftBox, bin[b].extent.box);
+                grow(leftBox, bin[b].box);
                 leftCount += bin[b].count;
                 uint32_t rightCount = count - leftCount;
                 if (leftCount == 0 || rightCount == 0) continue;
@@ -231,16 +229,16 @@ struct Splitter {
         if (splitCost >= leafCost && count <= 4 * options.maxLeafSize) return Node{0, {}, {}};
         Node node{0, {}, {}};
         const std::array<Bin, kMaxBins>& bin = binned[bestAxis];
-        for (uint32_t b = 0; b < bins; ++b) {
-            Extent& side = b <= bestBin ? node.left : node.right;
-            grow(side.box, bin[b].extent.box);
-            grow(side.centroids, bin[b].extent.centroids);
-        }
+        for (uint32_t b = 0; b < bins; ++b) grow(b <= bestBin ? node.left.box : node.right.box, bin[b].box);
         const float axisLo = lo[bestAxis], axisScale = scale[bestAxis];
         auto middle = std::partition(prims.begin() + first, prims.begin() + first + count, [&](const BuildPrim& p) {
             return std::min(bins - 1, uint32_t((p.centroid()[bestAxis] - axisLo) * axisScale)) <= bestBin;
         });
         node.split = uint32_t(middle - (prims.begin() + first));
+        // The parts' centroid boxes in one pass over the partitioned range:
+        // cheaper than growing them per axis and bin while binning.
+        for (uint32_t i = first; i < first + count; ++i)
+            grow(i < first + node.split ? node.left.centroids : node.right.centroids, prims[i].centroid());
         return node;
     }
 };
