@@ -344,20 +344,56 @@ Aabb bounds(const Triangle& t) { return exactBounds(t); }  // exact: min/max of 
 
 Aabb bounds(const Cylinder& c) { return padded(exactBounds(c), 1e-6f); }
 
+namespace {
+
+BuildPrim buildPrim(const Aabb& box, uint32_t kind, size_t index) {
+    const uint32_t ref = (kind << RT_PRIM_KIND_SHIFT) | uint32_t(index);
+    BuildPrim p;
+    p.box.lo = Float4{box.lo.x, box.lo.y, box.lo.z, 0.0f};
+    p.box.hi = Float4{box.hi.x, box.hi.y, box.hi.z, std::bit_cast<float>(ref)};
+    return p;
+}
+
+vec3 xyz(const gpu::vec4& v) { return {v.x, v.y, v.z}; }
+
+Bvh buildOver(std::vector<BuildPrim>& prims, const BvhOptions& options);
+
+}  // namespace
+
 Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     std::vector<BuildPrim> prims;
     prims.reserve(scene.spheres.size() + scene.triangles.size() + scene.cylinders.size());
-    auto add = [&](const Aabb& box, uint32_t kind, size_t index) {
-        const uint32_t ref = (kind << RT_PRIM_KIND_SHIFT) | uint32_t(index);
-        BuildPrim p;
-        p.box.lo = Float4{box.lo.x, box.lo.y, box.lo.z, 0.0f};
-        p.box.hi = Float4{box.hi.x, box.hi.y, box.hi.z, std::bit_cast<float>(ref)};
-        prims.push_back(p);
-    };
-    for (size_t i = 0; i < scene.spheres.size(); ++i) add(bounds(scene.spheres[i]), RT_PRIM_SPHERE, i);
-    for (size_t i = 0; i < scene.triangles.size(); ++i) add(bounds(scene.triangles[i]), RT_PRIM_TRIANGLE, i);
-    for (size_t i = 0; i < scene.cylinders.size(); ++i) add(bounds(scene.cylinders[i]), RT_PRIM_CYLINDER, i);
+    for (size_t i = 0; i < scene.spheres.size(); ++i) prims.push_back(buildPrim(bounds(scene.spheres[i]), RT_PRIM_SPHERE, i));
+    for (size_t i = 0; i < scene.triangles.size(); ++i)
+        prims.push_back(buildPrim(bounds(scene.triangles[i]), RT_PRIM_TRIANGLE, i));
+    for (size_t i = 0; i < scene.cylinders.size(); ++i)
+        prims.push_back(buildPrim(bounds(scene.cylinders[i]), RT_PRIM_CYLINDER, i));
+    return buildOver(prims, options);
+}
 
+Bvh buildBvh(std::span<const gpu::GpuSphere> spheres, std::span<const gpu::GpuTriangle> triangles,
+             std::span<const gpu::GpuCylinder> cylinders, const BvhOptions& options) {
+    std::vector<BuildPrim> prims;
+    prims.reserve(spheres.size() + triangles.size() + cylinders.size());
+    for (size_t i = 0; i < spheres.size(); ++i) {
+        const gpu::vec4& c = spheres[i].centerRadius;
+        prims.push_back(buildPrim(bounds(Sphere{xyz(c), c.w, 0}), RT_PRIM_SPHERE, i));
+    }
+    for (size_t i = 0; i < triangles.size(); ++i) {
+        const gpu::GpuTriangle& t = triangles[i];
+        prims.push_back(buildPrim(bounds(Triangle{xyz(t.v0), xyz(t.v1), xyz(t.v2), 0}), RT_PRIM_TRIANGLE, i));
+    }
+    for (size_t i = 0; i < cylinders.size(); ++i) {
+        const gpu::GpuCylinder& c = cylinders[i];
+        prims.push_back(buildPrim(bounds(Cylinder{xyz(c.baseRadius), xyz(c.topCaps), c.baseRadius.w, false, 0}),
+                                  RT_PRIM_CYLINDER, i));
+    }
+    return buildOver(prims, options);
+}
+
+namespace {
+
+Bvh buildOver(std::vector<BuildPrim>& prims, const BvhOptions& options) {
     Bvh bvh;
     if (prims.empty()) return bvh;
     if (options.bins < 2 || options.bins > kMaxBins) throw BugError("BVH bins must be in [2, 64]");
@@ -402,5 +438,7 @@ Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     flatten(top, subtrees, 0, bvh);
     return bvh;
 }
+
+}  // namespace
 
 }  // namespace rt

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "bounds.h"
@@ -47,5 +48,9 @@ struct BvhOptions {
 // split on one thread, the subtrees below them built in parallel, and the
 // result laid out as one depth-first recursion would have.
 Bvh buildBvh(const Scene& scene, const BvhOptions& options = {});
+// The same tree over packed primitives, the floats the kernel reads: for
+// primitives packed from a scene's, the tree buildBvh(scene) gives.
+Bvh buildBvh(std::span<const gpu::GpuSphere> spheres, std::span<const gpu::GpuTriangle> triangles,
+             std::span<const gpu::GpuCylinder> cylinders, const BvhOptions& options = {});
 
 }  // namespace rt

@@ -119,7 +119,27 @@ point3 relativeTo(const point3& p, const point3& origin) {
 
 }  // namespace
 
-Scene eyeRelative(const Scene& scene) {
+namespace {
+
+// Each primitive moved by -eye, as eyeRelative and packScene move it.
+Sphere movedBy(Sphere s, const point3& eye) {
+    s.center = relativeTo(s.center, eye);
+    return s;
+}
+Triangle movedBy(Triangle t, const point3& eye) {
+    t.v0 = relativeTo(t.v0, eye);
+    t.v1 = relativeTo(t.v1, eye);
+    t.v2 = relativeTo(t.v2, eye);
+    return t;
+}
+Cylinder movedBy(Cylinder c, const point3& eye) {
+    c.base = relativeTo(c.base, eye);
+    c.top = relativeTo(c.top, eye);
+    return c;
+}
+
+// Everything of eyeRelative(scene) but its primitives.
+Scene eyeRelativeSettings(const Scene& scene) {
     const point3 eye = scene.camera.eye;
     Scene local;
     local.camera = scene.camera;
@@ -130,19 +150,20 @@ Scene eyeRelative(const Scene& scene) {
     local.materials = scene.materials;
     local.lights = scene.lights;
     for (PointLight& l : local.lights) l.position = relativeTo(l.position, eye);
-    local.spheres = scene.spheres;
-    for (Sphere& s : local.spheres) s.center = relativeTo(s.center, eye);
-    local.triangles = scene.triangles;
-    for (Triangle& t : local.triangles) {
-        t.v0 = relativeTo(t.v0, eye);
-        t.v1 = relativeTo(t.v1, eye);
-        t.v2 = relativeTo(t.v2, eye);
-    }
-    local.cylinders = scene.cylinders;
-    for (Cylinder& c : local.cylinders) {
-        c.base = relativeTo(c.base, eye);
-        c.top = relativeTo(c.top, eye);
-    }
+    return local;
+}
+
+}  // namespace
+
+Scene eyeRelative(const Scene& scene) {
+    const point3 eye = scene.camera.eye;
+    Scene local = eyeRelativeSettings(scene);
+    local.spheres.reserve(scene.spheres.size());
+    for (const Sphere& s : scene.spheres) local.spheres.push_back(movedBy(s, eye));
+    local.triangles.reserve(scene.triangles.size());
+    for (const Triangle& t : scene.triangles) local.triangles.push_back(movedBy(t, eye));
+    local.cylinders.reserve(scene.cylinders.size());
+    for (const Cylinder& c : scene.cylinders) local.cylinders.push_back(movedBy(c, eye));
     return local;  // vertex normals are directions: packScene takes them from the scene as given
 }
 
@@ -167,35 +188,39 @@ gpu::FrameParams frameOf(const Scene& scene, uint32_t treeDepth) {
     return frame;
 }
 
-// The primitives, materials and lights as the kernel's arrays, in scene order.
-void packArrays(const Scene& scene, const std::vector<VertexNormals>& vertexNormals, GpuScene& out) {
-    out.spheres.reserve(scene.spheres.size());
-    out.triangles.reserve(scene.triangles.size());
-    out.normals.reserve(vertexNormals.size());
-    out.cylinders.reserve(scene.cylinders.size());
-    for (const Sphere& s : scene.spheres) out.spheres.push_back(packSphere(s));
-    for (const Triangle& t : scene.triangles) out.triangles.push_back(packTriangle(t));
-    for (const VertexNormals& n : vertexNormals)
+// The primitives, moved by -eye (eyeRelative's move, one primitive at a
+// time instead of a moved copy of the scene), and the materials and lights
+// of the eye-relative settings, as the kernel's arrays, in scene order.
+void packArrays(const Scene& given, const Scene& settings, GpuScene& out) {
+    const point3 eye = given.camera.eye;
+    out.spheres.reserve(given.spheres.size());
+    out.triangles.reserve(given.triangles.size());
+    out.normals.reserve(given.vertexNormals.size());
+    out.cylinders.reserve(given.cylinders.size());
+    for (const Sphere& s : given.spheres) out.spheres.push_back(packSphere(movedBy(s, eye)));
+    for (const Triangle& t : given.triangles) out.triangles.push_back(packTriangle(movedBy(t, eye)));
+    for (const VertexNormals& n : given.vertexNormals)
         out.normals.push_back({point4(n.n0), point4(n.n1), point4(n.n2)});
-    for (const Cylinder& c : scene.cylinders) out.cylinders.push_back(packCylinder(c));
-    for (const Material& m : scene.materials)
+    for (const Cylinder& c : given.cylinders) out.cylinders.push_back(packCylinder(movedBy(c, eye)));
+    for (const Material& m : settings.materials)
         out.materials.push_back({point4(m.ka, m.shininess), point4(m.kd, m.reflectivity), point4(m.ks),
                                  {m.transparency, m.ior, 0.0f, 0.0f}});
-    for (const PointLight& l : scene.lights) out.lights.push_back({point4(l.position), point4(l.intensity)});
+    for (const PointLight& l : settings.lights) out.lights.push_back({point4(l.position), point4(l.intensity)});
 }
 
-// The binary BVH over every primitive, collapsed to the 4-wide tree the kernel
-// walks, quantized, with its leaf entries; timed as the build.
-void buildAcceleration(const Scene& scene, GpuScene& out) {
+// The binary BVH over the packed primitives (the very floats the kernel
+// reads), collapsed to the 4-wide tree the kernel walks, quantized, with its
+// leaf entries; all of it timed as the build.
+void buildAcceleration(GpuScene& out) {
     const auto start = Clock::now();
-    Bvh bvh = buildBvh(scene);
-    out.bvhBuildSeconds = secondsSince(start);
+    Bvh bvh = buildBvh(out.spheres, out.triangles, out.cylinders);
     out.bvhNodes = std::move(bvh.nodes);
     out.bvhPrimitives = std::move(bvh.primitives);
     out.bvhDepth = bvh.depth;
     out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
     out.bvh4Quantized = quantizeBvh4(out.bvh4Nodes);
     out.bvhLeaves = leafEntries(out);
+    out.bvhBuildSeconds = secondsSince(start);
 }
 
 // The scene's specialization constants. Those of a pass (samples, a pixel
@@ -227,7 +252,7 @@ Specialization sceneSpecialization(const Scene& scene, const GpuScene& packed, c
 }  // namespace
 
 GpuScene packScene(const Scene& given, const PackOptions& options) {
-    const Scene scene = eyeRelative(given);
+    const Scene scene = eyeRelativeSettings(given);  // primitives are moved as they are packed
     GpuScene out;
     out.width = uint32_t(scene.render.width);
     out.height = uint32_t(scene.render.height);
@@ -240,12 +265,12 @@ GpuScene packScene(const Scene& given, const PackOptions& options) {
     }
     const uint32_t depth = anyReflective || anyTransparent ? uint32_t(scene.render.maxDepth) : 0u;
     out.frame = frameOf(scene, depth);
-    packArrays(scene, given.vertexNormals, out);
+    packArrays(given, scene, out);
     out.frame.sceneCounts = {uint32_t(out.spheres.size()), uint32_t(out.triangles.size()),
                              uint32_t(out.cylinders.size()), uint32_t(out.lights.size())};
 
-    const bool useBvh = chooseAccel(scene, options.accel) == Accel::Bvh;
-    if (useBvh) buildAcceleration(scene, out);
+    const bool useBvh = chooseAccel(given, options.accel) == Accel::Bvh;
+    if (useBvh) buildAcceleration(out);
     out.specialization = sceneSpecialization(scene, out, options, useBvh, anyTransparent);
     return out;
 }
