@@ -144,6 +144,7 @@ struct Splitter {
     };
     using Bins = std::array<std::array<Bin, kMaxBins>, 3>;
     Bins binned;  // scratch of findSplit; each thread has its own Splitter
+    std::array<uint64_t, 3> occupied{};  // per axis, the bins of `binned` that hold primitives
 
     // Partitions prims[first, first + count) at the cheapest binned SAH plane
     // (all three axes binned in one pass) and returns the left part's size
@@ -152,7 +153,9 @@ struct Splitter {
     std::optional<Node> findSplit(uint32_t first, uint32_t count, const Extent& extent) {
         const uint32_t bins = options.bins;
         const Box& centroids = extent.centroids;
-        for (auto& axisBins : binned) std::fill_n(axisBins.begin(), bins, Bin{});
+        // Only the bins the last node filled need emptying.
+        for (int axis = 0; axis < 3; ++axis)
+            for (uint64_t bits = occupied[axis]; bits != 0; bits &= bits - 1) binned[axis][std::countr_zero(bits)] = Bin{};
         float scale[3];
         bool splittable[3];
         for (int axis = 0; axis < 3; ++axis) {
@@ -198,22 +201,35 @@ struct Splitter {
         uint32_t bestBin = 0;
         std::array<float, kMaxBins> rightArea;
         for (int axis = 0; axis < 3; ++axis) {
-            if (!splittable[axis]) continue;
             const std::array<Bin, kMaxBins>& bin = binned[axis];
-            // Sweep from the right for the areas, then from the left for the cost.
+            occupied[axis] = 0;
+            for (uint32_t b = 0; b < bins; ++b) occupied[axis] |= uint64_t(bin[b].count != 0) << b;
+            if (!splittable[axis]) continue;
+            // Sweep from the right for the areas, then from the left for the
+            // cost, over the occupied bins only. That is the full sweep's
+            // answer: an empty bin leaves both boxes and counts as they were,
+            // so its plane costs exactly what the plane before it did and
+            // never wins the strict comparison. rightArea[b] is the area of
+            // the bins from b up, at each occupied b.
             Box acc;
-            for (uint32_t b = bins - 1; b > 0; --b) {
+            for (uint64_t bits = occupied[axis] & ~uint64_t(1); bits != 0; bits &= ~(uint64_t(1) << (63 - std::countl_zero(bits)))) {
+                const uint32_t b = 63u - uint32_t(std::countl_zero(bits));
                 grow(acc, bin[b].box);
                 rightArea[b] = surfaceArea(acc);
             }
             Box leftBox;
             uint32_t leftCount = 0;
-            for (uint32_t b = 0; b + 1 < bins; ++b) {
+            for (uint64_t bits = occupied[axis]; bits != 0;) {
+                const uint32_t b = uint32_t(std::countr_zero(bits));
+                bits &= bits - 1;
+                if (b + 1 >= bins) break;
                 grow(leftBox, bin[b].box);
                 leftCount += bin[b].count;
-                uint32_t rightCount = count - leftCount;
-                if (leftCount == 0 || rightCount == 0) continue;
-                float cost = surfaceArea(leftBox) * float(leftCount) + rightArea[b + 1] * float(rightCount);
+                const uint32_t rightCount = count - leftCount;
+                if (rightCount == 0) break;  // (bits is empty then too)
+                // The next occupied bin above b; its area is that of every bin from b + 1 up.
+                const float right = rightArea[uint32_t(std::countr_zero(bits))];
+                float cost = surfaceArea(leftBox) * float(leftCount) + right * float(rightCount);
                 if (cost < bestCost) {
                     bestCost = cost;
                     bestAxis = axis;
