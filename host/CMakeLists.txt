@@ -54,7 +54,7 @@ configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @O
 add_library(rt_cli STATIC cli/cli_options.cpp cli/render_report.cpp cli/progress.cpp cli/render_window.cpp
                    cli/scene_info.cpp cli/preflight.cpp cli/output_clash.cpp cli/band_identity.cpp cli/kept_tiles.cpp cli/stitch.cpp)
 target_include_directories(rt_cli PUBLIC cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json rt_warnings)
+target_link_libraries(rt_cli PUBLIC rt_vk rt_scene rt_io PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json rt_base rt_warnings)
 
 add_executable(raytrace main.cpp)
 target_include_directories(raytrace PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")

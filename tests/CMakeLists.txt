@@ -6,6 +6,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # One folder per room of host/ (scene, pack, image, io, vk, error, cli) and of
 # shaders/ (shaders, with its kernels); the suites after them drive the binary.
 add_subdirectory(scene)
+add_subdirectory(base)
 add_subdirectory(pack)
 add_subdirectory(image)
 add_subdirectory(io)

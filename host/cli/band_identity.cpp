@@ -5,23 +5,12 @@
 #include <span>
 
 #include "buffer_plan.h"
+#include "content_hash.h"
 #include "error.h"
 #include "gpu_scene.h"
 
 namespace rt {
 namespace {
-
-// FNV-1a, 64-bit (Fowler, Noll, Vo): a content hash, not a defence against forgery.
-struct Fnv1a {
-    uint64_t state = 0xcbf29ce484222325ull;
-    void add(std::span<const std::byte> bytes) {
-        for (std::byte b : bytes) state = (state ^ uint64_t(b)) * 0x100000001b3ull;
-    }
-    template <class T>
-    void addValue(const T& value) {
-        add(std::as_bytes(std::span(&value, 1)));
-    }
-};
 
 // "x0 y0 x1 y1" and "W H", the attributes' own spelling.
 bool parseNumbers(const std::string& text, std::span<uint32_t> into) {
@@ -39,7 +28,7 @@ bool parseNumbers(const std::string& text, std::span<uint32_t> into) {
 }  // namespace
 
 std::string renderFingerprint(const GpuScene& packed, const Scene& scene) {
-    Fnv1a hash;
+    ContentHash hash;
     for (const PlannedBuffer& buffer : planSceneBuffers(packed))
         if (buffer.binding != RT_BINDING_BVH_NODES && buffer.binding != RT_BINDING_BVH_PRIMS) hash.add(buffer.contents);
     // The constants whose only effect is speed, statistics or the AOV outputs, at their defaults.
