@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <future>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -217,9 +218,13 @@ void buildAcceleration(GpuScene& out) {
     out.bvhNodes = std::move(bvh.nodes);
     out.bvhPrimitives = std::move(bvh.primitives);
     out.bvhDepth = bvh.depth;
+    // The leaf entries need only the primitives' order: copied on a second
+    // thread while this one collapses and quantizes the nodes.
+    std::future<std::vector<gpu::GpuBvhLeafEntry>> leaves =
+        std::async(std::launch::async, [&out] { return leafEntries(out); });
     out.bvh4Nodes = collapseToBvh4(out.bvhNodes).nodes;
     out.bvh4Quantized = quantizeBvh4(out.bvh4Nodes);
-    out.bvhLeaves = leafEntries(out);
+    out.bvhLeaves = leaves.get();
     out.bvhBuildSeconds = secondsSince(start);
 }
 
