@@ -66,14 +66,25 @@ void requireContentMatches(std::string_view bytes, MeshFormat format, const std:
     where.fail(name + ": " + why);
 }
 
-void requireFinite(const std::vector<vec3>& values, const char* what, const std::string& name, const Location& where) {
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        const vec3 v = values[i];
-        for (int k = 0; k < 3; ++k)
-            if (!std::isfinite(v[k]))
-                where.fail(name + ": triangle " + std::to_string(i / 3 + 1) + " has a " + what +
-                           " coordinate that is not a finite number");
+// Every coordinate a triangle's corner uses is a finite number; the message
+// names the first triangle that uses one that is not. `corners` as in
+// MeshReadResult: empty when `values` holds 3 entries per triangle.
+void requireFinite(const std::vector<vec3>& values, const std::vector<uint32_t>& corners, const char* what,
+                   const std::string& name, const Location& where) {
+    auto finite = [](const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    std::size_t firstBad = values.size();
+    for (std::size_t i = 0; i < values.size() && firstBad == values.size(); ++i)
+        if (!finite(values[i])) firstBad = i;
+    if (firstBad == values.size()) return;
+    std::size_t corner = firstBad;  // one entry per corner
+    if (!corners.empty()) {
+        corner = corners.size();
+        for (std::size_t c = 0; c < corners.size() && corner == corners.size(); ++c)
+            if (!finite(values[corners[c]])) corner = c;
+        if (corner == corners.size()) return;  // no triangle uses it
     }
+    where.fail(name + ": triangle " + std::to_string(corner / 3 + 1) + " has a " + what +
+               " coordinate that is not a finite number");
 }
 
 }  // namespace
@@ -107,9 +118,11 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
             where.fail(name + ": " + error);
         }
     }
-    requireFinite(read.positions, "vertex", name, where);
-    requireFinite(read.normals, "normal", name, where);
-    if (read.positions.empty()) where.fail(name + ": the mesh has no triangles");
+    requireFinite(read.positions, read.corners, "vertex", name, where);
+    requireFinite(read.normals, read.corners, "normal", name, where);
+    const bool indexed = !read.corners.empty();
+    const std::size_t corners = indexed ? read.corners.size() : read.positions.size();
+    if (corners == 0) where.fail(name + ": the mesh has no triangles");
     if (options.smooth && read.normals.empty())
         where.fail(name + ": \"smooth\": true needs the file's vertex normals; " + read.meshWithoutNormals +
                    " has none");
@@ -130,10 +143,15 @@ void appendLibraryMesh(const std::filesystem::path& path, MeshFormat format, con
     }
     const glm::mat4 toWorld = objectToWorld(options.transform);
     const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
-    auto position = [&](std::size_t i) { return vec3(toWorld * glm::vec4(read.positions[i], 1.0f)); };
-    auto normal = [&](std::size_t i) { return glm::normalize(normalToWorld * read.normals[i]); };
-    scene.triangles.reserve(scene.triangles.size() + read.positions.size() / 3);
-    for (std::size_t i = 0; i + 2 < read.positions.size(); i += 3) {
+    // Into the world in place: once per vertex of an indexed mesh, once per corner otherwise.
+    for (vec3& p : read.positions) p = vec3(toWorld * glm::vec4(p, 1.0f));
+    if (options.smooth)
+        for (vec3& n : read.normals) n = glm::normalize(normalToWorld * n);
+    auto vertexOf = [&](std::size_t corner) -> std::size_t { return indexed ? read.corners[corner] : corner; };
+    auto position = [&](std::size_t corner) { return read.positions[vertexOf(corner)]; };
+    auto normal = [&](std::size_t corner) { return read.normals[vertexOf(corner)]; };
+    scene.triangles.reserve(scene.triangles.size() + corners / 3);
+    for (std::size_t i = 0; i + 2 < corners; i += 3) {
         Triangle tri;
         tri.v0 = position(i);
         tri.v1 = position(i + 1);

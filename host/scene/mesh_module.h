@@ -45,8 +45,10 @@ struct FileMaterialParameters {
 };
 
 struct MeshReadResult {
-    std::vector<glm::vec3> positions;  // 3 per triangle, the file's node transforms applied
-    std::vector<glm::vec3> normals;    // 3 per triangle, likewise; empty when any mesh lacks them
+    std::vector<glm::vec3> positions;  // 3 per triangle, the file's node transforms applied; or per vertex, see corners
+    std::vector<glm::vec3> normals;    // as positions, likewise; empty when any mesh lacks them
+    // Empty, or 3 per triangle: indices into positions and normals, which then hold one entry per vertex.
+    std::vector<uint32_t> corners;
     std::string meshWithoutNormals;    // the first such mesh's name, for the "smooth" error
     std::size_t skippedPrimitives = 0;  // points and lines: no area to render
     std::size_t cameras = 0, lights = 0;  // in the file, and ignored
@@ -65,7 +67,7 @@ struct MeshModuleApi {
     uint32_t version;
     ReadMeshFunction read;
 };
-constexpr uint32_t kMeshModuleVersion = 3;
+constexpr uint32_t kMeshModuleVersion = 4;
 constexpr const char* kMeshModuleEntry = "raytrace_mesh_module";
 constexpr const char* kMeshModuleFile = "raytrace-mesh.so";
 

@@ -184,8 +184,14 @@ private:
         at_ += size;
         uint64_t value = 0;
         if (!bigEndian_ && std::endian::native == std::endian::little) {
-            std::memcpy(&value, p, size);  // the common case, one load
-            return value;
+            // The common case, one load of a size the compiler knows.
+            switch (size) {
+                case 1: return uint64_t(static_cast<unsigned char>(*p));
+                case 2: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+                case 4: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+                case 8: std::memcpy(&value, p, 8); return value;
+                default: break;
+            }
         }
         for (std::size_t i = 0; i < size; ++i)
             value |= uint64_t(static_cast<unsigned char>(p[i])) << (8 * (bigEndian_ ? size - 1 - i : i));
@@ -230,9 +236,13 @@ public:
     void skip(const ScalarType&, uint64_t items = 1) {
         for (uint64_t i = 0; i < items; ++i) next();
     }
-    int64_t listCount(const Property& property) { return integer(*property.count); }
+    int64_t listCount(const Property& property) {
+        const int64_t items = integer(*property.count);
+        listLine_ = line_;
+        return items;
+    }
     // The line of the last list's count, for messages.
-    std::string listPlace() const { return std::to_string(line_); }
+    std::string listPlace() const { return std::to_string(listLine_); }
 
 private:
     template <class T>
@@ -274,6 +284,7 @@ private:
     const Location& where_;
     const Element* element_ = nullptr;
     uint64_t row_ = 0;
+    std::size_t listLine_ = 0;
 };
 
 // How many of `element`'s rows the rest of the file could hold at most, so
@@ -337,22 +348,23 @@ Decoded decodeBody(Body& body, const Header& header, std::size_t bodyBytes, cons
                     continue;
                 }
                 const int64_t items = body.listCount(p);
-                const std::string place = body.listPlace();
+                // Where the list's count stood, for messages (spelt out only for one).
+                auto place = [&body] { return body.listPlace(); };
                 if (p.keep != kFaceCorners) {
                     if (items < 0)
-                        where.fail(name + ":" + place + ": " + element.name + " " + std::to_string(row + 1) +
+                        where.fail(name + ":" + place() + ": " + element.name + " " + std::to_string(row + 1) +
                                    " has a list of " + std::to_string(items) + " items");
                     body.skip(p.type, uint64_t(items));
                     continue;
                 }
                 if (items < 3)
-                    where.fail(name + ":" + place + ": face " + std::to_string(row + 1) + " has " +
+                    where.fail(name + ":" + place() + ": face " + std::to_string(row + 1) + " has " +
                                std::to_string(items) + " corner(s); a face needs 3 or more");
                 uint32_t first = 0, previous = 0;
                 for (int64_t i = 0; i < items; ++i) {
                     const int64_t index = body.integer(p.type);
                     if (index < 0 || uint64_t(index) >= vertices)
-                        where.fail(name + ":" + place + ": face " + std::to_string(row + 1) + " refers to vertex " +
+                        where.fail(name + ":" + place() + ": face " + std::to_string(row + 1) + " refers to vertex " +
                                    std::to_string(index) + ", which does not exist (" + std::to_string(vertices) +
                                    " vertices)");
                     const auto corner = uint32_t(index);
@@ -384,14 +396,17 @@ MeshReadResult readPly(std::string_view bytes, const std::string& name, const Lo
     MeshReadResult result;
     result.commentLikeHeaderLines = header.commentLike;
     result.firstCommentLikeLine = header.firstCommentLike;
-    result.positions.resize(decoded.corners.size());
-    if (decoded.hasNormals) result.normals.resize(decoded.corners.size());
+    // Indexed: each vertex is transformed once, not once per corner.
+    const std::size_t vertices = decoded.vertices.size() / 6;
+    result.positions.resize(vertices);
+    if (decoded.hasNormals) result.normals.resize(vertices);
     else result.meshWithoutNormals = "its vertex element (no nx, ny, nz)";
-    for (std::size_t i = 0; i < decoded.corners.size(); ++i) {
-        const float* v = &decoded.vertices[6 * std::size_t(decoded.corners[i])];
+    for (std::size_t i = 0; i < vertices; ++i) {
+        const float* v = &decoded.vertices[6 * i];
         result.positions[i] = {v[0], v[1], v[2]};
         if (decoded.hasNormals) result.normals[i] = {v[3], v[4], v[5]};
     }
+    result.corners = std::move(decoded.corners);
     return result;
 }
 

@@ -52,7 +52,13 @@ Triangles readByAssimp(const std::string& bytes) {
 Triangles readByUs(const std::string& bytes) {
     const std::string file = "oracle.json", name = "oracle.ply";
     const rt::MeshReadResult read = rt::readPly(bytes, name, rt::Location(file));
-    return {read.positions, read.normals};
+    if (read.corners.empty()) return {read.positions, read.normals};
+    Triangles out;  // the indexed mesh, 3 vertices per triangle as assimp's is laid out above
+    for (uint32_t v : read.corners) {
+        out.positions.push_back(read.positions.at(v));
+        if (!read.normals.empty()) out.normals.push_back(read.normals.at(v));
+    }
+    return out;
 }
 
 double area(const std::vector<glm::vec3>& p) {
