@@ -193,21 +193,53 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
     auto fail = [&](std::size_t lineNo, const std::string& message) {
         where.fail(name + ":" + std::to_string(lineNo) + ": " + message);
     };
-    ObjCounts total;  // positive indices may name elements defined later
-    forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
-        total.vertices += tag == "v";
-        total.texcoords += tag == "vt";
-        total.normals += tag == "vn";
-        total.faces += tag == "f";
-    });
-    if (total.vertices > std::numeric_limits<int32_t>::max() || total.normals > std::numeric_limits<int32_t>::max())
-        where.fail(name + ": more vertices or normals than a mesh holds (2^31)");
+    // One pass. A positive index may name an element defined later in the
+    // file, so one past the elements read so far is pending until the whole
+    // file's count is known: at the end, or, before any other error (or
+    // usemtl and mtllib, whose own errors may end the read), from a count
+    // of the whole text, so that the first error in the file is the one
+    // reported, as a count before the parse would have had it.
+    struct Pending {
+        std::size_t line;
+        std::string_view token;
+        int kind;  // 0 vertex, 1 texture coordinate, 2 normal
+        std::int64_t index;
+    };
+    static const ObjElement kElements[3] = {
+        {"vertex", "vertices"}, {"texture coordinate", "texture coordinates"}, {"normal", "normals"}};
+    std::vector<Pending> pending;
+    std::size_t pendingChecked = 0;
+    std::optional<ObjCounts> wholeFile;
+    auto checkPending = [&](const ObjCounts& total) {
+        for (; pendingChecked < pending.size(); ++pendingChecked) {
+            const Pending& p = pending[pendingChecked];
+            const std::int64_t all = p.kind == 0 ? total.vertices : p.kind == 1 ? total.texcoords : total.normals;
+            if (p.index <= all) continue;
+            std::string problem;
+            resolveObjIndex(p.token, all, all, kElements[p.kind], problem);
+            fail(p.line, problem);
+        }
+    };
+    auto wholeFileCounts = [&]() -> const ObjCounts& {
+        if (!wholeFile) {
+            ObjCounts count;
+            forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
+                count.vertices += tag == "v";
+                count.texcoords += tag == "vt";
+                count.normals += tag == "vn";
+            });
+            wholeFile = count;
+        }
+        return *wholeFile;
+    };
+    auto settlePending = [&] {
+        if (pendingChecked < pending.size()) checkPending(wholeFileCounts());
+    };
+    auto failHere = [&](std::size_t lineNo, const std::string& message) {
+        settlePending();
+        fail(lineNo, message);
+    };
     ObjText out;
-    out.vertices.reserve(3 * std::size_t(total.vertices));
-    out.normals.reserve(3 * std::size_t(total.normals));
-    // Each face is at least one triangle of 3 corners.
-    out.corners.reserve(3 * std::size_t(total.faces));
-    out.material.reserve(std::size_t(total.faces));
     int32_t material = -1;
     ObjCounts sofar;
     // Triangulation needs every vertex a face names, which a positive index
@@ -215,8 +247,6 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
     std::vector<ObjCorner> faceCorners;
     std::vector<std::size_t> faceStart;  // per face: its first corner in faceCorners
     std::vector<int32_t> faceMaterial;
-    faceStart.reserve(std::size_t(total.faces) + 1);
-    faceCorners.reserve(3 * std::size_t(total.faces));
     forEachLine(text, [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
         if (tag == "v" || tag == "vn") {
             std::vector<float>& list = tag == "v" ? out.vertices : out.normals;
@@ -224,8 +254,8 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
             for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next(), ++read) {
                 const std::optional<float> value = finiteObjNumber(token);
                 if (!value)
-                    fail(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " + quotedExcerpt(token) +
-                                     " is not a finite number");
+                    failHere(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
+                                         quotedExcerpt(token) + " is not a finite number");
                 if (read < 3) list.push_back(*value);  // a 4th (w) or colour r g b follow, unused
             }
             for (; read < 3; ++read) list.push_back(0.0f);  // missing coordinates read as 0, as tinyobjloader reads them
@@ -241,35 +271,52 @@ ObjText parseObjText(std::string_view text, const std::string& name, const Locat
                 const std::size_t slash = corner.find('/');
                 const std::size_t second = slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
                 std::string problem;
-                auto resolve = [&](std::string_view index, std::int64_t definedSoFar, std::int64_t all,
-                                   const ObjElement& what) {
-                    const std::int64_t resolved = resolveObjIndex(index, definedSoFar, all, what, problem);
-                    if (!problem.empty()) fail(lineNo, problem);
+                auto resolve = [&](std::string_view index, std::int64_t definedSoFar, int kind) {
+                    // Any positive index is in range until the file's count says otherwise.
+                    const std::int64_t resolved = resolveObjIndex(
+                        index, definedSoFar, std::numeric_limits<std::int64_t>::max(), kElements[kind], problem);
+                    if (!problem.empty()) {
+                        // Refused whatever the count: the message names the file's own count.
+                        settlePending();
+                        const ObjCounts& all = wholeFileCounts();
+                        problem.clear();
+                        resolveObjIndex(index, definedSoFar,
+                                        kind == 0 ? all.vertices : kind == 1 ? all.texcoords : all.normals,
+                                        kElements[kind], problem);
+                        fail(lineNo, problem);
+                    }
+                    if (resolved >= definedSoFar) pending.push_back({lineNo, index, kind, resolved + 1});
                     return resolved;
                 };
                 ObjCorner c;
-                c.vertex = uint32_t(resolve(corner.substr(0, slash), sofar.vertices, total.vertices, {"vertex", "vertices"}));
+                c.vertex = uint32_t(resolve(corner.substr(0, slash), sofar.vertices, 0));
                 if (slash != std::string_view::npos) {
                     const std::string_view texcoord = corner.substr(slash + 1, second - slash - 1);
-                    if (!texcoord.empty() || second == std::string_view::npos)
-                        resolve(texcoord, sofar.texcoords, total.texcoords, {"texture coordinate", "texture coordinates"});
+                    if (!texcoord.empty() || second == std::string_view::npos) resolve(texcoord, sofar.texcoords, 1);
                 }
                 if (second != std::string_view::npos) {
-                    c.normal = int32_t(resolve(corner.substr(second + 1), sofar.normals, total.normals, {"normal", "normals"}));
+                    c.normal = int32_t(resolve(corner.substr(second + 1), sofar.normals, 2));
                 } else if (smooth) {
-                    fail(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
-                                     quotedExcerpt(corner) + " has none");
+                    failHere(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
+                                         quotedExcerpt(corner) + " has none");
                 }
                 faceCorners.push_back(c);
             }
-            if (corners < 3) fail(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
+            if (corners < 3) failHere(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
         } else if (tag == "usemtl") {
+            settlePending();
             material = hooks.use(tokens.next());
         } else if (tag == "mtllib") {
+            settlePending();
             if (tokens.trimmedRest().empty()) fail(lineNo, "mtllib names no file");
             hooks.library(tokens.trimmedRest());
         }
     });
+    checkPending(sofar);  // the whole file's counts now
+    if (sofar.vertices > std::numeric_limits<int32_t>::max() || sofar.normals > std::numeric_limits<int32_t>::max())
+        where.fail(name + ": more vertices or normals than a mesh holds (2^31)");
+    out.corners.reserve(faceCorners.size());
+    out.material.reserve(faceStart.size());
     Triangulator triangulator(out.vertices);
     faceStart.push_back(faceCorners.size());
     for (std::size_t f = 0; f + 1 < faceStart.size(); ++f) {

@@ -128,6 +128,16 @@ TEST_F(MeshTest, BadMeshesNameTheFileAndWhatIsWrong) {
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//4294967297\n", "bad.obj:5: normal index"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", "bad.obj:4: vertex index \"0\" is out of range"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n", "bad.obj:4: vertex index \"3x\" is not a whole number"},
+        // A positive index may name a vertex defined later; past the whole
+        // file's count it is the first error, before a later line's own.
+        {"f 1 2 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+         "bad.obj:1: vertex index \"9\" is out of range: the file has 3 vertices, numbered from 1"},
+        {"f 1 2 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\n", "bad.obj:1: vertex index \"9\" is out of range"},
+        {"v 0 0 0\nf 1 2 3 4\nv 1 0 0\nv 0 1 0\nf 1 2\n", "bad.obj:2: vertex index \"4\" is out of range"},
+        {"f 1/2 2/1 3/1\nvt 0 0\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+         "bad.obj:1: texture coordinate index \"2\" is out of range: the file has 1 texture coordinate, numbered from 1"},
+        {"v 0 0 0\nv 1 0 0\nf 1 2 3\nf 1 2 -99999999999999999999\nv 0 1 0\n",
+         "bad.obj:4: vertex index \"-99999999999999999999\" is out of range: the file has 3 vertices"},
         // Errors tinyobjloader reported without a line: a face of two corners.
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2\n", "bad.obj:5: a face needs at least 3 corners, found 2"},
         {"v 0 0 0\nv 1 0 0\n", "bad.obj: the mesh has no faces"},
@@ -139,6 +149,19 @@ TEST_F(MeshTest, BadMeshesNameTheFileAndWhatIsWrong) {
         EXPECT_NE(message.find("scene.json: objects[0].file: "), std::string::npos) << message;
         EXPECT_NE(message.find(c.expected), std::string::npos) << message;
     }
+}
+
+TEST_F(MeshTest, FacesMayNameVerticesDefinedAfterThem) {
+    writeObj("later.obj", "f 1 2 3\nf -1 -2 -3\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 3 2 1\n");
+    // The second face counts back from the vertices before it (none): refused.
+    EXPECT_NE(errorFor(R"({"type": "mesh", "file": "later.obj", "material": "m"})")
+                  .find("later.obj:2: vertex index \"-1\" is out of range: counting back, only 0 vertices come before it"),
+              std::string::npos);
+    writeObj("later.obj", "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 3 2 1\n");
+    const Scene s = load(R"({"type": "mesh", "file": "later.obj", "material": "m"})").scene;
+    ASSERT_EQ(s.triangles.size(), 2u);
+    EXPECT_EQ(s.triangles[0].v1, vec3(1, 0, 0));
+    EXPECT_EQ(s.triangles[1].v0, vec3(0, 1, 0));
 }
 
 // On 31cd6c6 both were refused ("material [ 'Red' ] not found in .mtl"): an
