@@ -16,11 +16,10 @@ using Specialization = std::array<uint32_t, RT_SPEC_COUNT>;
 
 enum class Accel { Auto, None, Bvh };
 
-// `auto` switches from the flat loop to the BVH at this many primitives.
-// tools/bench/scaling.py on lavapipe of Mesa 25.0 (1920x1080, depth 5, the
-// quantized 4-wide BVH) puts the crossover at about 19 spheres and below 16
-// mesh triangles (docs/bench/scaling.md; Mesa 22.3 had about 30 spheres): 16
-// costs spheres little between 16 and 19 while meshes gain from it.
+// `auto` switches from the flat loop to the BVH at this many primitives,
+// where tools/bench/scaling.py (docs/bench/scaling.md, which states the
+// measured crossover, and docs/cli.md) puts the crossover for spheres and
+// meshes on lavapipe of Mesa 25.0.
 constexpr size_t kBvhCrossoverPrimitives = 16;
 
 struct GpuScene {
