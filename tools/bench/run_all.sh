@@ -7,13 +7,13 @@
 #
 # Running time on the 2-core development machine, with other builds running
 # (load average 2-4): --quick took 6 min (359 s), once af48b2c was built
-# (about 2 min with a warm ccache, more without). The full run is an estimate
-# from its pieces, not a measurement: speed_vs_accuracy 25 min or less (it
-# picks the largest size its pilot says fits 25 min, and prints the estimate
-# first) after a 1-2 min pilot, peer 5, scaling 8, loading 5, antialiasing 5,
-# ablation's timing 6, the other four 1-2 each: about 1 h, plus building the
-# nine old revisions of the ablation the first time (2-5 min each): about
-# 1 h 15 min to 1 h 45 min in all.
+# (about 2 min with a warm ccache, more without). The full run, measured:
+# 67 min (4020 s) on 2026-12-21 and 72 min (4308 s) on 2026-12-22 (peer 395 s,
+# speed_vs_accuracy 2141 s with its pilot, scaling 744 s, loading 113 s,
+# antialiasing 364 s, ablation 392 s, the other four 8-73 s each), the nine old
+# revisions of the ablation already built (the first time, 2-5 min each more).
+# speed_vs_accuracy picks the largest size its pilot says fits 25 min; on a
+# slow day that is its smallest, 320x180, and the run takes longer than 25 min.
 # Usage: tools/bench/run_all.sh [--quick] [--out-dir DIR]
 set -eu
 here=$(dirname "$0")
