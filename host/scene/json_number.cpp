@@ -81,6 +81,44 @@ std::optional<JsonNumber> readJsonNumber(std::string_view token) {
     return keepFloatRoundingExact(parsed, first, last);
 }
 
+std::optional<double> readJsonNumberAsDouble(std::string_view token) {
+    // Clinger's fast path (1990): a decimal of at most 15 digits and at most
+    // 22 after the point is m / 10^k with both exact doubles, and one IEEE
+    // division rounds that correctly: from_chars's double, in one pass.
+    static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                              1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                              1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    constexpr int kMaxDigits = 15;
+    const char* at = token.data();
+    const char* const end = at + token.size();
+    auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+    const bool negative = at < end && *at == '-';
+    at += negative;
+    std::uint64_t mantissa = 0;
+    int digits = 0, decimals = 0;
+    if (at < end && *at == '0') {
+        ++at;
+    } else {
+        for (; at < end && isDigit(*at); ++at, ++digits) mantissa = mantissa * 10 + std::uint64_t(*at - '0');
+        if (digits == 0) return std::nullopt;  // no integer part: not a JSON number
+    }
+    const bool integer = at == end;
+    if (at < end && *at == '.') {
+        for (++at; at < end && isDigit(*at); ++at, ++digits, ++decimals)
+            mantissa = mantissa * 10 + std::uint64_t(*at - '0');
+    }
+    if (at == end && digits <= kMaxDigits && (integer || decimals > 0)) {
+        // An integer token stays an integer: "-0" reads as +0, as its int64 does.
+        if (integer) return double(negative ? -std::int64_t(mantissa) : std::int64_t(mantissa));
+        const double value = double(mantissa) / kPowersOfTen[decimals];
+        return keepFloatRoundingExact(negative ? -value : value, token.data(), end);
+    }
+    if (!isJsonNumber(token)) return std::nullopt;  // the rest: an exponent, long, or not a number
+    const std::optional<JsonNumber> number = readJsonNumber(token);
+    if (!number) return std::nullopt;
+    return jsonNumberAsDouble(*number);
+}
+
 double jsonNumberAsDouble(const JsonNumber& number) {
     return std::visit([](auto value) { return static_cast<double>(value); }, number);
 }

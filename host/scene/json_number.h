@@ -27,4 +27,9 @@ std::optional<JsonNumber> readJsonNumber(std::string_view token);
 // What a float field reads from the number: float(double(value)).
 double jsonNumberAsDouble(const JsonNumber& number);
 
+// jsonNumberAsDouble(readJsonNumber(token)) where isJsonNumber(token), else
+// nullopt (as for a number out of range): the same bits, in one pass for a
+// short decimal without exponent, the numbers scene files are mostly made of.
+std::optional<double> readJsonNumberAsDouble(std::string_view token);
+
 }  // namespace rt

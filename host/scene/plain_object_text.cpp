@@ -70,10 +70,8 @@ public:
         while (at_ < end_ && ((*at_ >= '0' && *at_ <= '9') || *at_ == '-' || *at_ == '+' || *at_ == '.' ||
                               *at_ == 'e' || *at_ == 'E'))
             ++at_;
-        const std::string_view token(start, std::size_t(at_ - start));
-        std::optional<JsonNumber> value;
-        if (isJsonNumber(token)) value = readJsonNumber(token);
-        const std::optional<float> rounded = value ? floatOfNumber(jsonNumberAsDouble(*value)) : std::nullopt;
+        const std::optional<double> value = readJsonNumberAsDouble(std::string_view(start, std::size_t(at_ - start)));
+        const std::optional<float> rounded = value ? floatOfNumber(*value) : std::nullopt;
         if (!rounded) ok = false;
         return rounded.value_or(0.0f);
     }
