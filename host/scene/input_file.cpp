@@ -74,7 +74,13 @@ void readAll(int fd, std::uint64_t limit, std::size_t sizeHint, const std::strin
     std::string& text = input.text;
     std::size_t used = 0;
     for (;;) {
-        if (used == text.size()) text.resize(used + kChunkBytes);
+        // A chunk, but never past the size hint while under it: a file of its
+        // fstat size then never makes the string double (and copy itself) for
+        // its last chunk, which cost a million-sphere scene a tenth of its load.
+        if (used == text.size()) {
+            const std::size_t next = used + kChunkBytes;
+            text.resize(sizeHint > used && sizeHint < next ? sizeHint : next);
+        }
         const ssize_t got = ::read(fd, text.data() + used, std::min(text.size() - used, kChunkBytes));
         if (got < 0) {
             if (errno == EINTR) continue;
@@ -182,6 +188,12 @@ int openSceneInput(const std::filesystem::path& requested, const InputKind& kind
 }
 
 std::vector<OpenedInput> takeOpenedInputs() { return std::exchange(tOpenedInputs, {}); }
+
+std::size_t openedInputCount() { return tOpenedInputs.size(); }
+
+void forgetOpenedInputsAfter(std::size_t count) {
+    if (count < tOpenedInputs.size()) tOpenedInputs.resize(count);
+}
 
 namespace {
 

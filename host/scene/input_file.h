@@ -68,6 +68,10 @@ struct OpenedInput {
 
 // The inputs opened on this thread since the last call, handed over once.
 std::vector<OpenedInput> takeOpenedInputs();
+// How many are recorded so far, and forgetting those after the first `count`
+// (a read that is abandoned and done again).
+std::size_t openedInputCount();
+void forgetOpenedInputsAfter(std::size_t count);
 
 // THE way to open an input for reading; every reader (and any library that
 // opens files itself, through its I/O hooks) goes through it. Refuses, with
