@@ -13,6 +13,7 @@ add_library(rt_scene STATIC
   mesh_loader.cpp
   methods.cpp
   mtl_material.cpp
+  object_array_text.cpp
   obj_text.cpp
   parse_lights_materials.cpp
   parse_objects.cpp

@@ -37,6 +37,11 @@ struct ObjectParser::Context {
     // Warnings so far, by entry; finish() merges the duplicate-sphere warnings in.
     std::vector<std::pair<std::size_t, std::string>> warnings;
 
+    // The material appendPlain found last, by its name's text: entries tend to
+    // repeat one, and comparing a few bytes costs less than hashing them.
+    std::string_view lastMaterialName;
+    uint32_t lastMaterial = UINT32_MAX;
+
     void warn(const Location& where, std::string_view message) { warnings.emplace_back(entry, where.describe(message)); }
 };
 
@@ -197,39 +202,55 @@ void ObjectParser::parse(const Json& entry, std::size_t index) {
 
 bool ObjectParser::parsePlain(std::string_view text, std::size_t index) {
     const std::optional<PlainObject> object = readPlainObject(text);
-    if (!object) return false;
+    return object && appendPlain(*object, index);
+}
+
+void ObjectParser::reserve(std::size_t spheres, std::size_t triangles, std::size_t cylinders) {
+    Scene& scene = context_->scene;
+    scene.spheres.reserve(scene.spheres.size() + spheres);
+    context_->sphereEntries.reserve(context_->sphereEntries.size() + spheres);
+    scene.triangles.reserve(scene.triangles.size() + triangles);
+    scene.cylinders.reserve(scene.cylinders.size() + cylinders);
+}
+
+bool ObjectParser::appendPlain(const PlainObject& object, std::size_t index) {
     Context& c = *context_;
-    const auto material = c.materialIndex.find(object->material);
-    if (material == c.materialIndex.end()) return false;
+    if (c.lastMaterial == UINT32_MAX || object.material != c.lastMaterialName) {
+        const auto found = c.materialIndex.find(object.material);
+        if (found == c.materialIndex.end()) return false;
+        c.lastMaterialName = object.material;
+        c.lastMaterial = found->second;
+    }
+    const uint32_t materialIndex = c.lastMaterial;
     // What parse() would refuse (requirePositive) or warn about is left to it.
-    switch (object->kind) {
+    switch (object.kind) {
         case PlainObject::Kind::Sphere: {
-            if (!(object->radius > 0.0f)) return false;
+            if (!(object.radius > 0.0f)) return false;
             Sphere sphere;
-            sphere.center = object->points[0];
-            sphere.radius = object->radius;
-            sphere.material = material->second;
+            sphere.center = object.points[0];
+            sphere.radius = object.radius;
+            sphere.material = materialIndex;
             c.scene.spheres.push_back(sphere);
             c.sphereEntries.push_back(uint32_t(index));
             return true;
         }
         case PlainObject::Kind::Triangle: {
             Triangle triangle;
-            triangle.v0 = object->points[0];
-            triangle.v1 = object->points[1];
-            triangle.v2 = object->points[2];
-            triangle.material = material->second;
+            triangle.v0 = object.points[0];
+            triangle.v1 = object.points[1];
+            triangle.v2 = object.points[2];
+            triangle.material = materialIndex;
             if (zeroAreaInFloat64(triangle)) return false;
             c.scene.triangles.push_back(triangle);
             return true;
         }
         case PlainObject::Kind::Cylinder: {
             Cylinder cylinder;
-            cylinder.base = object->points[0];
-            cylinder.top = object->points[1];
-            cylinder.radius = object->radius;
-            cylinder.caps = object->caps.value_or(cylinder.caps);
-            cylinder.material = material->second;
+            cylinder.base = object.points[0];
+            cylinder.top = object.points[1];
+            cylinder.radius = object.radius;
+            cylinder.caps = object.caps.value_or(cylinder.caps);
+            cylinder.material = materialIndex;
             if (!(cylinder.radius > 0.0f) || cylinder.base == cylinder.top) return false;
             c.scene.cylinders.push_back(cylinder);
             return true;

@@ -1,6 +1,7 @@
 // JSON scene file (version 1) -> validated rt::Scene.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -38,8 +39,20 @@ struct LoadedScene {
 // Reads and validates a scene file. path "-" reads standard input (display name "<stdin>").
 LoadedScene loadSceneFile(const std::filesystem::path& path);
 
+// How a large scene's "objects" array is read: straight from the text, on up
+// to `threads` threads (0: one per core, at most 8), when the file has at
+// least minBytes, each thread's range at least minRangeBytes
+// (object_array_text.h); else, and wherever that reader gives up, by the
+// path that walks the whole document. Both give the same scene and
+// warnings; errors always come from the second. Tests lower the thresholds.
+struct ObjectArrayOptions {
+    std::size_t minBytes = std::size_t(1) << 20;
+    unsigned threads = 0;
+    std::size_t minRangeBytes = std::size_t(1) << 20;
+};
+
 // Parses scene text; displayName is used in messages, baseDir resolves relative paths.
-LoadedScene parseScene(std::string_view text, const std::string& displayName,
-                       const std::filesystem::path& baseDir);
+LoadedScene parseScene(std::string_view text, const std::string& displayName, const std::filesystem::path& baseDir,
+                       const ObjectArrayOptions& options = {});
 
 }  // namespace rt

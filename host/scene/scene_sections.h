@@ -15,6 +15,8 @@
 
 namespace rt {
 
+struct PlainObject;
+
 Camera parseCamera(const Json& section, const Location& where);
 RenderSettings parseRender(const Json& section, const Location& where);
 Methods parseMethods(const Json& section, const Location& where);
@@ -39,6 +41,10 @@ public:
     // that parse() would append with no error or warning; otherwise changes
     // nothing and returns false, and the caller parses the entry's tree.
     bool parsePlain(std::string_view text, std::size_t index);
+    // The same for an entry readPlainObject has read.
+    bool appendPlain(const PlainObject& object, std::size_t index);
+    // Room for this many more of each kind.
+    void reserve(std::size_t spheres, std::size_t triangles, std::size_t cylinders);
     // After the last entry: appends the warnings, in entry order.
     void finish(std::vector<std::string>& warnings);
 

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "input_file.h"
+#include "object_array_text.h"
 #include "json_document.h"
 #include "plain_object_text.h"
 #include "scene_loader.h"
@@ -338,6 +339,180 @@ TEST(ScenePlainObjects, TextEndingInsideTheEntryIsLeftToTheTree) {
     for (std::size_t cut = 0; cut < entry.size(); ++cut)
         EXPECT_FALSE(readPlainObject(std::string_view(entry).substr(0, cut))) << cut;
     EXPECT_TRUE(readPlainObject(entry));
+}
+
+// The range reader (object_array_text.h) against the text path, which walks
+// the whole document with simdjson and is the oracle: for any text, both give
+// the same Scene to the bit and the same warnings, or the same message.
+constexpr ObjectArrayOptions kTextPathOnly{SIZE_MAX, 1, 1};
+
+struct Outcome {
+    std::optional<LoadedScene> loaded;
+    std::string error;
+};
+
+Outcome parseWith(const std::string& text, const fs::path& baseDir, const ObjectArrayOptions& options) {
+    Outcome outcome;
+    try {
+        outcome.loaded = parseScene(text, "test.json", baseDir, options);
+    } catch (const SceneError& error) {
+        outcome.error = error.what();
+    }
+    return outcome;
+}
+
+void expectSameOutcome(const Outcome& expected, const Outcome& got, const std::string& what) {
+    ASSERT_EQ(expected.error, got.error) << what;
+    ASSERT_EQ(bool(expected.loaded), bool(got.loaded)) << what;
+    if (!expected.loaded) return;
+    expectSameGeometry(expected.loaded->scene, got.loaded->scene, what);
+    EXPECT_EQ(expected.loaded->warnings, got.loaded->warnings) << what;
+    EXPECT_EQ(expected.loaded->scene.materials.size(), got.loaded->scene.materials.size()) << what;
+    EXPECT_EQ(expected.loaded->scene.lights.size(), got.loaded->scene.lights.size()) << what;
+}
+
+// Ranges as small as one byte, so that even a short text is cut wherever a cut can fall.
+void expectRangesAgree(const std::string& text, const fs::path& baseDir, const std::string& what) {
+    const Outcome expected = parseWith(text, baseDir, kTextPathOnly);
+    for (const unsigned threads : {1u, 2u, 3u, 7u}) {
+        for (const std::size_t minRange : {std::size_t(1), std::size_t(61), std::size_t(1000)}) {
+            expectSameOutcome(expected, parseWith(text, baseDir, {0, threads, minRange}),
+                              what + ", " + std::to_string(threads) + " threads, ranges >= " +
+                                  std::to_string(minRange) + " bytes");
+        }
+    }
+}
+
+// Whether the range reader itself took the text (it gives up, and the text path reads it, otherwise).
+bool rangesTake(const std::string& text, unsigned threads = 3, std::size_t minRange = 1) {
+    const auto open = findTopLevelValue(text, "objects");
+    return open && text[*open] == '[' && readObjectArrayText(text, *open, threads, minRange);
+}
+
+TEST(SceneObjectRanges, RandomScenesBuildWhatTheWholeDocumentBuilds) {
+    std::size_t taken = 0, failed = 0;
+    for (std::uint32_t seed = 1; seed <= 120; ++seed) {
+        EntryWriter writer(seed);
+        writer.syntaxErrors = seed % 6 == 0;
+        std::vector<std::string> entries;
+        for (int i = 0; i < 12 + int(seed % 40); ++i) entries.push_back(writer.entry());
+        const std::string text = sceneOf(entries, seed % 3 != 0);
+        taken += rangesTake(text);
+        failed += !parseWith(text, ".", kTextPathOnly).error.empty();
+        expectRangesAgree(text, ".", "seed " + std::to_string(seed));
+    }
+    EXPECT_GT(taken, 60u);  // the reader must run, or the comparison proves nothing
+    EXPECT_GT(failed, 20u);
+}
+
+TEST(SceneObjectRanges, EverySceneFileBuildsWhatTheWholeDocumentBuilds) {
+    std::size_t files = 0;
+    for (const fs::path& path : goodSceneFiles()) {
+        expectRangesAgree(readFile(path), path.parent_path(), path.string());
+        ++files;
+    }
+    for (const auto& entry : fs::directory_iterator(fs::path(RT_SCENE_CORPUS_DIR) / "bad")) {
+        if (entry.path().extension() != ".json") continue;
+        expectRangesAgree(readFile(entry.path()), entry.path().parent_path(), entry.path().string());
+        ++files;
+    }
+    EXPECT_GT(files, 150u);
+}
+
+// Texts made to mislead a reader that cuts the array by its bytes: each must
+// still load as the whole document loads (and the guesses must be refused).
+TEST(SceneObjectRanges, MisleadingTextIsReadAsTheWholeDocumentReadsIt) {
+    const std::string sphere = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"})";
+    auto many = [&](const std::string& entry, int n) {
+        std::string list;
+        for (int i = 0; i < n; ++i) list += (i ? ", " : "") + entry;
+        return list;
+    };
+    const std::string fooling = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "x}, {y"})";
+    const std::string materials = R"("materials": {"m": {}, "x}, {y": {}, "a\"b": {}})";
+    auto scene = [&](const std::string& objects, const std::string& after = "") {
+        return R"({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, )" + materials + R"(, "objects": [)" +
+               objects + "]" + after + "}";
+    };
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"a material name that looks like a cut", scene(many(sphere, 20) + ", " + many(fooling, 20))},
+        {"an escaped quote in a name", scene(many(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "a\"b"})", 30))},
+        {"an entry holding an array of objects", scene(many(sphere, 10) + R"(, {"type": "sphere", "x": [{"a": 1}, {"b": 2}, {"c": 3}]}, )" + many(sphere, 10))},
+        {"objects twice", scene(many(sphere, 10), R"(, "objects": [])")},
+        {"a trailing comma", scene(many(sphere, 10) + ",")},
+        {"a missing comma", scene(many(sphere, 5) + " " + many(sphere, 5))},
+        {"an entry that is not an object", scene(many(sphere, 5) + ", 17, " + many(sphere, 5))},
+        {"an array after the objects", scene(many(sphere, 10), R"(, "lights": [{"position": [0, 5, 0]}, {"position": [0, 6, 0]}])")},
+        {"text after the document", scene(many(sphere, 10)) + " {}"},
+        {"a byte order mark", "\xEF\xBB\xBF" + scene(many(sphere, 10))},
+        {"a mesh among spheres", scene(many(sphere, 10) + R"(, {"type": "mesh", "file": "no_such.obj", "material": "m"})")},
+        {"an empty array", scene("")},
+        {"blank array", scene("  \n ")},
+        {"a cut inside a number", scene(many(R"({"type":"sphere","center":[12345678.5,0,0],"radius":1,"material":"m"})", 30))},
+        {"a zero-area triangle and a zero-length cylinder", scene(many(sphere, 5) + R"(, {"type": "triangle", "vertices": [[0,0,0],[1,1,1],[2,2,2]], "material": "m"}, {"type": "cylinder", "base": [1,1,1], "top": [1,1,1], "radius": 1, "material": "m"}, )" + many(sphere, 5))},
+        {"an unknown material", scene(many(sphere, 5) + R"(, {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "nope"})")},
+        {"a syntax error after an object error", scene(R"({"type": "sphere", "center": [0, 0, 0], "radius": 0, "material": "m"}, )" + many(sphere, 5) + R"(, {"type": tru})")},
+        {"the document not an object", "[" + many(sphere, 10) + "]"},
+        {"invalid UTF-8 in a name", scene(many(sphere, 5) + ", " + R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m)" + "\xC3" + R"("})")},
+        {"a control character in a name", scene(many(sphere, 5) + ", " + R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m)" + "\x01" + R"("})")},
+        {"an unclosed string", scene(many(sphere, 5) + R"(, {"type": "sphere", "material": "m)")},
+    };
+    for (const auto& [what, text] : cases) expectRangesAgree(text, ".", what);
+    EXPECT_TRUE(rangesTake(scene(many(sphere, 40))));
+    EXPECT_FALSE(rangesTake(scene(many(sphere, 20) + ", " + many(fooling, 20)), 4, 1)) << "a wrong cut must be refused";
+    EXPECT_FALSE(rangesTake(scene(many(sphere, 10) + ",")));
+    EXPECT_FALSE(rangesTake(scene(many(sphere, 5) + " " + many(sphere, 5))));
+}
+
+// Whatever cuts the reader makes, a result it gives is the one a single range
+// reads: the same entries at the same offsets, and the same end. A cut inside
+// an entry that holds a complete, closed list of plain objects reads a false
+// range that is consistent on its own; only the chain of ranges refutes it.
+TEST(SceneObjectRanges, AnyCutGivesTheEntriesOfOneRange) {
+    const std::string sphere = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"})";
+    std::string objects;
+    for (int i = 0; i < 8; ++i) objects += sphere + ", ";
+    objects += R"({"type": "sphere", "x": [)" + sphere + ", " + sphere + ", " + sphere + "]}";
+    for (int i = 0; i < 8; ++i) objects += ", " + sphere;
+    const std::string text = R"({"materials": {"m": {}}, "objects": [)" + objects + "]}";
+    const std::size_t open = *findTopLevelValue(text, "objects");
+    const auto whole = readObjectArrayText(text, open, 1, 1);
+    ASSERT_TRUE(whole);
+    ASSERT_EQ(whole->ranges.size(), 1u);
+    ASSERT_EQ(whole->ranges[0].size(), 17u);
+    int refused = 0;
+    for (unsigned threads = 2; threads <= 40; ++threads) {
+        const auto cut = readObjectArrayText(text, open, threads, 1);
+        refused += !cut;
+        if (!cut) continue;
+        std::vector<std::size_t> offsets;
+        for (const auto& range : cut->ranges)
+            for (const auto& entry : range) offsets.push_back(entry.offset);
+        ASSERT_EQ(offsets.size(), 17u) << threads << " threads";
+        for (std::size_t i = 0; i < offsets.size(); ++i) EXPECT_EQ(offsets[i], whole->ranges[0][i].offset) << i;
+        EXPECT_EQ(cut->close, whole->close) << threads << " threads";
+    }
+    EXPECT_GT(refused, 0) << "no cut fell inside the entry that holds a list";
+}
+
+// Nesting at the text path's limit: an entry as deep as the limit allows loads,
+// one level more is refused, by whichever reader.
+TEST(SceneObjectRanges, NestingLimitIsTheWholeDocumentsLimit) {
+    for (std::size_t depth = kMaxJsonNesting - 4; depth <= kMaxJsonNesting + 1; ++depth) {
+        std::string deep;
+        for (std::size_t i = 1; i < depth; ++i) deep += "[";
+        for (std::size_t i = 1; i < depth; ++i) deep += "]";
+        const std::string text = R"({"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]}, "materials": {"m": {}}, "objects": [)"
+                                 R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}, {"x": )" +
+                                 deep + "}]}";
+        const Outcome expected = parseWith(text, ".", kTextPathOnly);
+        expectRangesAgree(text, ".", "entry nesting " + std::to_string(depth));
+        // The document, the array and the entry's own levels: the entry's first
+        // level is the document's third.
+        EXPECT_NE(expected.error.find(depth + 2 > kMaxJsonNesting ? "nest deeper" : "missing required key \"type\""),
+                  std::string::npos)
+            << depth << ": " << expected.error;
+    }
 }
 
 }  // namespace
