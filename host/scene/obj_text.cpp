@@ -1,5 +1,6 @@
 #include "obj_text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -7,6 +8,9 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <system_error>
+#include <thread>
+#include <exception>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -186,145 +190,369 @@ private:
     std::vector<glm::vec2> points_;
 };
 
-}  // namespace
+// What a pass over lines builds, before triangulation: for the whole file,
+// or for one range of its lines (its counts then start from the elements
+// defined before the range).
+struct ObjLines {
+    std::vector<float> vertices, normals;
+    std::vector<ObjCorner> corners;      // of every face, in order
+    std::vector<std::size_t> faceStart;  // per face: its first corner in `corners`
+    std::vector<int32_t> faceMaterial;   // per face: `material` when it was read
+    ObjCounts sofar;
+    int32_t material = -1;
+};
 
-ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
-                     const ObjMaterialHooks& hooks) {
-    auto fail = [&](std::size_t lineNo, const std::string& message) {
-        where.fail(name + ":" + std::to_string(lineNo) + ": " + message);
-    };
-    // One pass. A positive index may name an element defined later in the
-    // file, so one past the elements read so far is pending until the whole
-    // file's count is known: at the end, or, before any other error (or
-    // usemtl and mtllib, whose own errors may end the read), from a count
-    // of the whole text, so that the first error in the file is the one
-    // reported, as a count before the parse would have had it.
+const ObjElement kElements[3] = {
+    {"vertex", "vertices"}, {"texture coordinate", "texture coordinates"}, {"normal", "normals"}};
+
+// One line, the same for both passes; the policy decides how a corner index
+// is checked and what an error, usemtl and mtllib do:
+//   fail(line, message), resolve(line, token, definedSoFar, kind) -> index,
+//   use(line, name, lines), library(line, files).
+template <class Policy>
+void parseObjLine(std::size_t lineNo, Tokens& tokens, std::string_view tag, bool smooth, ObjLines& lines,
+                  Policy& policy) {
+    if (tag == "v" || tag == "vn") {
+        std::vector<float>& list = tag == "v" ? lines.vertices : lines.normals;
+        int read = 0;
+        for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next(), ++read) {
+            const std::optional<float> value = finiteObjNumber(token);
+            if (!value)
+                policy.fail(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
+                                        quotedExcerpt(token) + " is not a finite number");
+            if (read < 3) list.push_back(*value);  // a 4th (w) or colour r g b follow, unused
+        }
+        for (; read < 3; ++read) list.push_back(0.0f);  // missing coordinates read as 0, as tinyobjloader reads them
+        (tag == "v" ? lines.sofar.vertices : lines.sofar.normals) += 1;
+    } else if (tag == "vt") {
+        ++lines.sofar.texcoords;
+    } else if (tag == "f") {
+        std::size_t corners = 0;
+        lines.faceStart.push_back(lines.corners.size());
+        lines.faceMaterial.push_back(lines.material);
+        for (std::string_view corner = tokens.next(); !corner.empty(); corner = tokens.next(), ++corners) {
+            // v, v/vt, v//vn or v/vt/vn
+            const std::size_t slash = corner.find('/');
+            const std::size_t second = slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
+            ObjCorner c;
+            c.vertex = uint32_t(policy.resolve(lineNo, corner.substr(0, slash), lines.sofar.vertices, 0));
+            if (slash != std::string_view::npos) {
+                const std::string_view texcoord = corner.substr(slash + 1, second - slash - 1);
+                if (!texcoord.empty() || second == std::string_view::npos)
+                    policy.resolve(lineNo, texcoord, lines.sofar.texcoords, 1);
+            }
+            if (second != std::string_view::npos) {
+                c.normal = int32_t(policy.resolve(lineNo, corner.substr(second + 1), lines.sofar.normals, 2));
+            } else if (smooth) {
+                policy.fail(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
+                                        quotedExcerpt(corner) + " has none");
+            }
+            lines.corners.push_back(c);
+        }
+        if (corners < 3) policy.fail(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
+    } else if (tag == "usemtl") {
+        policy.use(lineNo, tokens.next(), lines);
+    } else if (tag == "mtllib") {
+        policy.library(lineNo, tokens.trimmedRest());
+    }
+}
+
+std::int64_t countOf(const ObjCounts& counts, int kind) {
+    return kind == 0 ? counts.vertices : kind == 1 ? counts.texcoords : counts.normals;
+}
+
+// The pass over the whole file, whose messages are the reader's. A positive
+// index may name an element defined later in the file, so one past the
+// elements read so far is pending until the whole file's count is known: at
+// the end, or, before any other error (or usemtl and mtllib, whose own errors
+// may end the read), from a count of the whole text, so that the first error
+// in the file is the one reported, as a count before the parse would have had it.
+class WholeFilePass {
+public:
+    WholeFilePass(std::string_view text, const std::string& name, const Location& where, const ObjMaterialHooks& hooks)
+        : text_(text), name_(name), where_(where), hooks_(hooks) {}
+
+    [[noreturn]] void fail(std::size_t lineNo, const std::string& message) {
+        settlePending();
+        failNow(lineNo, message);
+    }
+    std::int64_t resolve(std::size_t lineNo, std::string_view index, std::int64_t definedSoFar, int kind) {
+        // Any positive index is in range until the file's count says otherwise.
+        std::string problem;
+        const std::int64_t resolved =
+            resolveObjIndex(index, definedSoFar, std::numeric_limits<std::int64_t>::max(), kElements[kind], problem);
+        if (!problem.empty()) {
+            // Refused whatever the count: the message names the file's own count.
+            settlePending();
+            problem.clear();
+            resolveObjIndex(index, definedSoFar, countOf(wholeFileCounts(), kind), kElements[kind], problem);
+            failNow(lineNo, problem);
+        }
+        if (resolved >= definedSoFar) pending_.push_back({lineNo, index, kind, resolved + 1});
+        return resolved;
+    }
+    void use(std::size_t, std::string_view material, ObjLines& lines) {
+        settlePending();
+        lines.material = hooks_.use(material);
+    }
+    void library(std::size_t lineNo, std::string_view files) {
+        settlePending();
+        if (files.empty()) failNow(lineNo, "mtllib names no file");
+        hooks_.library(files);
+    }
+    // At the end: the whole file's counts are the ones read.
+    void finish(const ObjCounts& total) { checkPending(total); }
+
+private:
     struct Pending {
         std::size_t line;
         std::string_view token;
         int kind;  // 0 vertex, 1 texture coordinate, 2 normal
         std::int64_t index;
     };
-    static const ObjElement kElements[3] = {
-        {"vertex", "vertices"}, {"texture coordinate", "texture coordinates"}, {"normal", "normals"}};
-    std::vector<Pending> pending;
-    std::size_t pendingChecked = 0;
-    std::optional<ObjCounts> wholeFile;
-    auto checkPending = [&](const ObjCounts& total) {
-        for (; pendingChecked < pending.size(); ++pendingChecked) {
-            const Pending& p = pending[pendingChecked];
-            const std::int64_t all = p.kind == 0 ? total.vertices : p.kind == 1 ? total.texcoords : total.normals;
+
+    [[noreturn]] void failNow(std::size_t lineNo, const std::string& message) {
+        where_.fail(name_ + ":" + std::to_string(lineNo) + ": " + message);
+    }
+    void checkPending(const ObjCounts& total) {
+        for (; pendingChecked_ < pending_.size(); ++pendingChecked_) {
+            const Pending& p = pending_[pendingChecked_];
+            const std::int64_t all = countOf(total, p.kind);
             if (p.index <= all) continue;
             std::string problem;
             resolveObjIndex(p.token, all, all, kElements[p.kind], problem);
-            fail(p.line, problem);
+            failNow(p.line, problem);
         }
-    };
-    auto wholeFileCounts = [&]() -> const ObjCounts& {
-        if (!wholeFile) {
+    }
+    const ObjCounts& wholeFileCounts() {
+        if (!wholeFile_) {
             ObjCounts count;
-            forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
+            forEachLine(text_, [&](std::size_t, Tokens&, std::string_view tag) {
                 count.vertices += tag == "v";
                 count.texcoords += tag == "vt";
                 count.normals += tag == "vn";
             });
-            wholeFile = count;
+            wholeFile_ = count;
         }
-        return *wholeFile;
-    };
-    auto settlePending = [&] {
-        if (pendingChecked < pending.size()) checkPending(wholeFileCounts());
-    };
-    auto failHere = [&](std::size_t lineNo, const std::string& message) {
-        settlePending();
-        fail(lineNo, message);
-    };
-    ObjText out;
-    int32_t material = -1;
-    ObjCounts sofar;
-    // Triangulation needs every vertex a face names, which a positive index
-    // may define later: faces are kept as corners until the end.
-    std::vector<ObjCorner> faceCorners;
-    std::vector<std::size_t> faceStart;  // per face: its first corner in faceCorners
-    std::vector<int32_t> faceMaterial;
-    forEachLine(text, [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
-        if (tag == "v" || tag == "vn") {
-            std::vector<float>& list = tag == "v" ? out.vertices : out.normals;
-            int read = 0;
-            for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next(), ++read) {
-                const std::optional<float> value = finiteObjNumber(token);
-                if (!value)
-                    failHere(lineNo, std::string(tag == "v" ? "vertex" : "normal") + " coordinate " +
-                                         quotedExcerpt(token) + " is not a finite number");
-                if (read < 3) list.push_back(*value);  // a 4th (w) or colour r g b follow, unused
-            }
-            for (; read < 3; ++read) list.push_back(0.0f);  // missing coordinates read as 0, as tinyobjloader reads them
-            (tag == "v" ? sofar.vertices : sofar.normals) += 1;
-        } else if (tag == "vt") {
-            ++sofar.texcoords;
-        } else if (tag == "f") {
-            std::size_t corners = 0;
-            faceStart.push_back(faceCorners.size());
-            faceMaterial.push_back(material);
-            for (std::string_view corner = tokens.next(); !corner.empty(); corner = tokens.next(), ++corners) {
-                // v, v/vt, v//vn or v/vt/vn
-                const std::size_t slash = corner.find('/');
-                const std::size_t second = slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
-                std::string problem;
-                auto resolve = [&](std::string_view index, std::int64_t definedSoFar, int kind) {
-                    // Any positive index is in range until the file's count says otherwise.
-                    const std::int64_t resolved = resolveObjIndex(
-                        index, definedSoFar, std::numeric_limits<std::int64_t>::max(), kElements[kind], problem);
-                    if (!problem.empty()) {
-                        // Refused whatever the count: the message names the file's own count.
-                        settlePending();
-                        const ObjCounts& all = wholeFileCounts();
-                        problem.clear();
-                        resolveObjIndex(index, definedSoFar,
-                                        kind == 0 ? all.vertices : kind == 1 ? all.texcoords : all.normals,
-                                        kElements[kind], problem);
-                        fail(lineNo, problem);
-                    }
-                    if (resolved >= definedSoFar) pending.push_back({lineNo, index, kind, resolved + 1});
-                    return resolved;
-                };
-                ObjCorner c;
-                c.vertex = uint32_t(resolve(corner.substr(0, slash), sofar.vertices, 0));
-                if (slash != std::string_view::npos) {
-                    const std::string_view texcoord = corner.substr(slash + 1, second - slash - 1);
-                    if (!texcoord.empty() || second == std::string_view::npos) resolve(texcoord, sofar.texcoords, 1);
-                }
-                if (second != std::string_view::npos) {
-                    c.normal = int32_t(resolve(corner.substr(second + 1), sofar.normals, 2));
-                } else if (smooth) {
-                    failHere(lineNo, "\"smooth\": true needs a vertex normal (vn) at every corner; corner " +
-                                         quotedExcerpt(corner) + " has none");
-                }
-                faceCorners.push_back(c);
-            }
-            if (corners < 3) failHere(lineNo, "a face needs at least 3 corners, found " + std::to_string(corners));
-        } else if (tag == "usemtl") {
-            settlePending();
-            material = hooks.use(tokens.next());
-        } else if (tag == "mtllib") {
-            settlePending();
-            if (tokens.trimmedRest().empty()) fail(lineNo, "mtllib names no file");
-            hooks.library(tokens.trimmedRest());
+        return *wholeFile_;
+    }
+    void settlePending() {
+        if (pendingChecked_ < pending_.size()) checkPending(wholeFileCounts());
+    }
+
+    std::string_view text_;
+    const std::string& name_;
+    const Location& where_;
+    const ObjMaterialHooks& hooks_;
+    std::vector<Pending> pending_;
+    std::size_t pendingChecked_ = 0;
+    std::optional<ObjCounts> wholeFile_;
+};
+
+// The pass over one range of lines, on a thread of its own. It knows the
+// counts before its range and in the whole file (from a first pass that
+// counts them), so every index is checked as it is read. It has no
+// messages: at any problem it gives up (GiveUp), and the whole file is read
+// again by WholeFilePass, which reports it. usemtl and mtllib lines are
+// kept, for the calls to replay in file order once every range is read;
+// a face's material is meanwhile the index of its range's last usemtl (-1:
+// the one in effect where the range starts).
+struct GiveUp {};
+
+struct MaterialLine {
+    bool library = false;  // mtllib (else usemtl)
+    std::string_view text;
+};
+
+class RangePass {
+public:
+    explicit RangePass(const ObjCounts& total) : total_(total) {}
+
+    [[noreturn]] void fail(std::size_t, const std::string&) { throw GiveUp{}; }
+    std::int64_t resolve(std::size_t, std::string_view index, std::int64_t definedSoFar, int kind) {
+        std::string problem;
+        const std::int64_t resolved = resolveObjIndex(index, definedSoFar, countOf(total_, kind), kElements[kind], problem);
+        if (!problem.empty()) throw GiveUp{};
+        return resolved;
+    }
+    void use(std::size_t, std::string_view material, ObjLines& lines) {
+        lines.material = int32_t(materialLines.size());
+        materialLines.push_back({false, material});
+    }
+    void library(std::size_t, std::string_view files) {
+        if (files.empty()) throw GiveUp{};
+        materialLines.push_back({true, files});
+    }
+
+    std::vector<MaterialLine> materialLines;
+
+private:
+    ObjCounts total_;
+};
+
+ObjCounts countElements(std::string_view text) {
+    ObjCounts count;
+    forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
+        count.vertices += tag == "v";
+        count.texcoords += tag == "vt";
+        count.normals += tag == "vn";
+        count.faces += tag == "f";
+    });
+    return count;
+}
+
+// Runs body(k) for k in [0, n): the first on this thread, the rest on threads
+// of their own (or here, where none can be had).
+template <class Body>
+void forEachRange(std::size_t n, Body&& body) {
+    std::vector<std::jthread> helpers;
+    helpers.reserve(n);
+    for (std::size_t k = 1; k < n; ++k) {
+        try {
+            helpers.emplace_back([&body, k] { body(k); });
+        } catch (const std::system_error&) {
+            body(k);
+        }
+    }
+    body(0);
+}
+
+// The whole file in ranges of lines, or nullopt where WholeFilePass must read it.
+std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const ObjMaterialHooks& hooks,
+                                      std::size_t rangeCount) {
+    // Ranges end after a newline, so each holds whole lines.
+    std::vector<std::string_view> ranges;
+    std::size_t start = 0;
+    for (std::size_t k = 1; k < rangeCount && start < text.size(); ++k) {
+        std::size_t cut = std::max(start, text.size() / rangeCount * k);
+        cut = text.find('\n', cut);
+        if (cut == std::string_view::npos) break;
+        ranges.push_back(text.substr(start, cut + 1 - start));
+        start = cut + 1;
+    }
+    ranges.push_back(text.substr(start));
+    const std::size_t n = ranges.size();
+
+    std::vector<ObjCounts> counts(n);
+    forEachRange(n, [&](std::size_t k) { counts[k] = countElements(ranges[k]); });
+    ObjCounts total;
+    std::vector<ObjCounts> before(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        before[k] = total;
+        total.vertices += counts[k].vertices;
+        total.texcoords += counts[k].texcoords;
+        total.normals += counts[k].normals;
+        total.faces += counts[k].faces;
+    }
+
+    std::vector<ObjLines> parts(n);
+    std::vector<RangePass> passes(n, RangePass(total));
+    std::vector<std::exception_ptr> errors(n);
+    forEachRange(n, [&](std::size_t k) {
+        try {
+            ObjLines& lines = parts[k];
+            lines.sofar = before[k];
+            lines.vertices.reserve(3 * std::size_t(counts[k].vertices));
+            lines.normals.reserve(3 * std::size_t(counts[k].normals));
+            lines.faceStart.reserve(std::size_t(counts[k].faces));
+            lines.faceMaterial.reserve(std::size_t(counts[k].faces));
+            lines.corners.reserve(3 * std::size_t(counts[k].faces));
+            forEachLine(ranges[k], [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
+                parseObjLine(lineNo, tokens, tag, smooth, lines, passes[k]);
+            });
+        } catch (...) {
+            errors[k] = std::current_exception();
         }
     });
-    checkPending(sofar);  // the whole file's counts now
-    if (sofar.vertices > std::numeric_limits<int32_t>::max() || sofar.normals > std::numeric_limits<int32_t>::max())
+    for (const std::exception_ptr& error : errors) {
+        if (!error) continue;
+        try {
+            std::rethrow_exception(error);
+        } catch (const GiveUp&) {
+            return std::nullopt;
+        }
+    }
+
+    // Every line read without a problem: the material lines' calls, in file order, then the parts joined.
+    ObjLines whole = std::move(parts[0]);
+    int32_t material = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+        const ObjLines& part = k == 0 ? whole : parts[k];
+        std::vector<int32_t> ids;
+        for (const MaterialLine& line : passes[k].materialLines) {
+            if (line.library) {
+                hooks.library(line.text);
+            } else {
+                material = hooks.use(line.text);
+            }
+            ids.push_back(material);
+        }
+        const int32_t inherited = k == 0 ? -1 : whole.material;
+        if (k > 0) {
+            const std::size_t cornerBase = whole.corners.size();
+            whole.vertices.insert(whole.vertices.end(), part.vertices.begin(), part.vertices.end());
+            whole.normals.insert(whole.normals.end(), part.normals.begin(), part.normals.end());
+            whole.corners.insert(whole.corners.end(), part.corners.begin(), part.corners.end());
+            for (const std::size_t first : part.faceStart) whole.faceStart.push_back(cornerBase + first);
+            for (const int32_t local : part.faceMaterial)
+                whole.faceMaterial.push_back(local < 0 ? inherited : ids[std::size_t(local)]);
+        } else {
+            for (int32_t& local : whole.faceMaterial) local = local < 0 ? -1 : ids[std::size_t(local)];
+        }
+        whole.material = material;
+        whole.sofar = total;
+    }
+    return whole;
+}
+
+// The mesh of what a pass read: each face split into triangles.
+ObjText triangulate(ObjLines& lines, const std::string& name, const Location& where) {
+    if (lines.sofar.vertices > std::numeric_limits<int32_t>::max() ||
+        lines.sofar.normals > std::numeric_limits<int32_t>::max())
         where.fail(name + ": more vertices or normals than a mesh holds (2^31)");
-    out.corners.reserve(faceCorners.size());
-    out.material.reserve(faceStart.size());
+    // Triangulation needs every vertex a face names, which a positive index
+    // may define later: faces are kept as corners until the end.
+    ObjText out;
+    out.vertices = std::move(lines.vertices);
+    out.normals = std::move(lines.normals);
+    out.corners.reserve(lines.corners.size());
+    out.material.reserve(lines.faceStart.size());
     Triangulator triangulator(out.vertices);
-    faceStart.push_back(faceCorners.size());
-    for (std::size_t f = 0; f + 1 < faceStart.size(); ++f) {
+    lines.faceStart.push_back(lines.corners.size());
+    for (std::size_t f = 0; f + 1 < lines.faceStart.size(); ++f) {
         const std::size_t before = out.corners.size();
-        triangulator.split({faceCorners.data() + faceStart[f], faceStart[f + 1] - faceStart[f]}, out.corners);
-        out.material.insert(out.material.end(), (out.corners.size() - before) / 3, faceMaterial[f]);
+        triangulator.split({lines.corners.data() + lines.faceStart[f], lines.faceStart[f + 1] - lines.faceStart[f]},
+                           out.corners);
+        out.material.insert(out.material.end(), (out.corners.size() - before) / 3, lines.faceMaterial[f]);
     }
     return out;
+}
+
+}  // namespace
+
+std::optional<ObjText> parseObjTextInRanges(std::string_view text, const std::string& name, const Location& where,
+                                            bool smooth, const ObjMaterialHooks& hooks, std::size_t ranges) {
+    std::optional<ObjLines> read = parseInRanges(text, smooth, hooks, std::max<std::size_t>(ranges, 1));
+    if (!read) return std::nullopt;
+    return triangulate(*read, name, where);
+}
+
+ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
+                     const ObjMaterialHooks& hooks, const ObjReadOptions& options) {
+    const unsigned threads =
+        options.threads != 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+    const std::size_t ranges =
+        std::min<std::size_t>(threads, text.size() / std::max<std::size_t>(options.minRangeBytes, 1));
+    if (ranges > 1) {
+        if (std::optional<ObjText> read = parseObjTextInRanges(text, name, where, smooth, hooks, ranges)) return std::move(*read);
+    }
+    ObjLines lines;
+    WholeFilePass pass(text, name, where, hooks);
+    forEachLine(text, [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
+        parseObjLine(lineNo, tokens, tag, smooth, lines, pass);
+    });
+    pass.finish(lines.sofar);  // the whole file's counts now
+    return triangulate(lines, name, where);
 }
 
 }  // namespace rt

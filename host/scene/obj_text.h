@@ -9,8 +9,10 @@
 // are read, the rest (o, g, s, l, p, free-form geometry) is skipped.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,7 +50,23 @@ struct ObjMaterialHooks {
 // shorter diagonal (as tinyobjloader splits it), a larger convex one as a
 // fan, a concave one by ear clipping in the plane of its Newell normal (up
 // to 64 corners; a fan beyond).
+//
+// A large file is read in ranges of whole lines, one per thread: a first
+// pass counts each range's v, vt, vn and f lines, so that the second knows
+// every index's range. At the first problem in any range (or none to be had)
+// the whole file is read again in one pass, which gives the messages; both
+// build the same mesh and make the same hook calls in the same order.
+struct ObjReadOptions {
+    unsigned threads = 0;                               // 0: one per core, at most 8
+    std::size_t minRangeBytes = std::size_t(1) << 20;   // no range shorter (tests lower it)
+};
+
 ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
-                     const ObjMaterialHooks& hooks);
+                     const ObjMaterialHooks& hooks, const ObjReadOptions& options = {});
+
+// The ranges alone, `ranges` of them (or fewer: each ends at a newline);
+// nullopt where they give up, before any hook call.
+std::optional<ObjText> parseObjTextInRanges(std::string_view text, const std::string& name, const Location& where,
+                                            bool smooth, const ObjMaterialHooks& hooks, std::size_t ranges);
 
 }  // namespace rt

@@ -9,6 +9,7 @@ add_executable(test_scene
   key_suggestion_test.cpp
   mesh_test.cpp
   methods_test.cpp
+  obj_ranges_test.cpp
   plain_object_test.cpp
   scene_files_test.cpp
   scene_parse_test.cpp
