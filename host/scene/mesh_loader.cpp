@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -173,10 +174,13 @@ void appendObjMesh(const std::filesystem::path& objPath, const std::string& objN
 
     const glm::mat4 toWorld = objectToWorld(options.transform);
     const glm::mat3 normalToWorld = glm::transpose(glm::inverse(glm::mat3(toWorld)));
-    auto position = [&](ObjCorner c) {
-        const float* v = &obj.vertices[3 * std::size_t(c.vertex)];
-        return vec3(toWorld * glm::vec4(v[0], v[1], v[2], 1.0f));
-    };
+    // Each vertex moved into the world once (a height field's vertex has 6 corners).
+    std::vector<vec3> world(obj.vertices.size() / 3);
+    for (std::size_t i = 0; i < world.size(); ++i) {
+        const float* v = &obj.vertices[3 * i];
+        world[i] = vec3(toWorld * glm::vec4(v[0], v[1], v[2], 1.0f));
+    }
+    auto position = [&](ObjCorner c) { return world[c.vertex]; };
     auto normal = [&](ObjCorner c) {
         const float* n = &obj.normals[3 * std::size_t(c.normal)];
         return glm::normalize(normalToWorld * vec3(n[0], n[1], n[2]));

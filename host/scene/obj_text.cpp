@@ -452,11 +452,13 @@ std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const 
         try {
             ObjLines& lines = parts[k];
             lines.sofar = before[k];
-            lines.vertices.reserve(3 * std::size_t(counts[k].vertices));
-            lines.normals.reserve(3 * std::size_t(counts[k].normals));
-            lines.faceStart.reserve(std::size_t(counts[k].faces));
-            lines.faceMaterial.reserve(std::size_t(counts[k].faces));
-            lines.corners.reserve(3 * std::size_t(counts[k].faces));
+            // The first range's arrays become the whole file's: room for all of it.
+            const ObjCounts& room = k == 0 ? total : counts[k];
+            lines.vertices.reserve(3 * std::size_t(room.vertices));
+            lines.normals.reserve(3 * std::size_t(room.normals));
+            lines.faceStart.reserve(std::size_t(room.faces));
+            lines.faceMaterial.reserve(std::size_t(room.faces));
+            lines.corners.reserve(3 * std::size_t(room.faces));
             forEachLine(ranges[k], [&](std::size_t lineNo, Tokens& tokens, std::string_view tag) {
                 parseObjLine(lineNo, tokens, tag, smooth, lines, passes[k]);
             });
@@ -475,6 +477,13 @@ std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const 
 
     // Every line read without a problem: the material lines' calls, in file order, then the parts joined.
     ObjLines whole = std::move(parts[0]);
+    whole.vertices.reserve(3 * std::size_t(total.vertices));
+    whole.normals.reserve(3 * std::size_t(total.normals));
+    whole.faceStart.reserve(std::size_t(total.faces));
+    whole.faceMaterial.reserve(std::size_t(total.faces));
+    std::size_t corners = 0;
+    for (const ObjLines& part : parts) corners += part.corners.size();
+    whole.corners.reserve(corners);
     int32_t material = -1;
     for (std::size_t k = 0; k < n; ++k) {
         const ObjLines& part = k == 0 ? whole : parts[k];
@@ -515,6 +524,11 @@ ObjText triangulate(ObjLines& lines, const std::string& name, const Location& wh
     ObjText out;
     out.vertices = std::move(lines.vertices);
     out.normals = std::move(lines.normals);
+    if (lines.corners.size() == 3 * lines.faceStart.size()) {  // triangles only: nothing to split
+        out.corners = std::move(lines.corners);
+        out.material = std::move(lines.faceMaterial);
+        return out;
+    }
     out.corners.reserve(lines.corners.size());
     out.material.reserve(lines.faceStart.size());
     Triangulator triangulator(out.vertices);
