@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <new>
 #include <optional>
 #include <span>
 #include <system_error>
 #include <thread>
-#include <exception>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -472,18 +473,25 @@ std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const 
             std::rethrow_exception(error);
         } catch (const GiveUp&) {
             return std::nullopt;
+        } catch (const std::bad_alloc&) {  // the whole-file pass holds one copy, not the ranges and their join
+            return std::nullopt;
         }
     }
 
-    // Every line read without a problem: the material lines' calls, in file order, then the parts joined.
+    // Every line read without a problem: the room for the whole (still free
+    // to give up), then the material lines' calls in file order, the parts joined.
     ObjLines whole = std::move(parts[0]);
-    whole.vertices.reserve(3 * std::size_t(total.vertices));
-    whole.normals.reserve(3 * std::size_t(total.normals));
-    whole.faceStart.reserve(std::size_t(total.faces));
-    whole.faceMaterial.reserve(std::size_t(total.faces));
-    std::size_t corners = 0;
-    for (const ObjLines& part : parts) corners += part.corners.size();
-    whole.corners.reserve(corners);
+    try {
+        whole.vertices.reserve(3 * std::size_t(total.vertices));
+        whole.normals.reserve(3 * std::size_t(total.normals));
+        whole.faceStart.reserve(std::size_t(total.faces));
+        whole.faceMaterial.reserve(std::size_t(total.faces));
+        std::size_t corners = 0;
+        for (const ObjLines& part : parts) corners += part.corners.size();
+        whole.corners.reserve(corners);
+    } catch (const std::bad_alloc&) {
+        return std::nullopt;
+    }
     int32_t material = -1;
     for (std::size_t k = 0; k < n; ++k) {
         const ObjLines& part = k == 0 ? whole : parts[k];

@@ -47,6 +47,11 @@ std::size_t guessEntryStart(std::string_view text, std::size_t from) {
 
 using Entry = ObjectArrayText::Entry;
 
+// An entry that is not plain costs its Entry (about 100 bytes) however short
+// its text: "{}," is 3 bytes. Past this many in a range the reader gives up,
+// so that a file of them needs no more memory than the text path needs.
+constexpr std::size_t kMaxIrregularEntries = 4096;
+
 // One thread's share: entries from `first` on, up to the first that starts
 // at or past `limit` (the next range's first) or to the array's ']'.
 struct Range {
@@ -60,6 +65,7 @@ struct Range {
 };
 
 void readRange(std::string_view text, Range& range) {
+    std::size_t irregular = 0;
     for (std::size_t at = range.first;;) {
         if (at >= range.limit) {
             range.stop = at;
@@ -72,7 +78,8 @@ void readRange(std::string_view text, Range& range) {
         std::size_t length = 0;
         if ((entry.plain = readPlainObject(rest))) {
             length = entry.plain->length;
-        } else if (const std::optional<ValueExtent> extent = valueExtent(rest)) {
+        } else if (const std::optional<ValueExtent> extent = valueExtent(rest);
+                   extent && ++irregular <= kMaxIrregularEntries) {
             entry.extent = *extent;
             length = extent->length;
         } else {
@@ -198,7 +205,7 @@ std::optional<ObjectArrayText> readObjectArrayText(std::string_view text, std::s
     }
     for (std::size_t k = 0; k < ranges.size(); ++k) {
         Range& range = ranges[k];
-        if (range.error) std::rethrow_exception(range.error);
+        if (range.error) std::rethrow_exception(range.error);  // out of memory: the caller gives up
         if (!range.ok) return std::nullopt;
         out.ranges.push_back(std::move(range.entries));
         if (range.closes) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <exception>
+#include <new>
 #include <optional>
 #include <thread>
 
@@ -115,6 +116,7 @@ LoadedScene parseSceneText(std::string_view text, std::size_t capacity, const st
             if (std::optional<LoadedScene> loaded = parseSceneInRanges(text, capacity, displayName, baseDir, options))
                 return std::move(*loaded);
         } catch (const SceneError&) {  // read again below, for that path's message
+        } catch (const std::bad_alloc&) {  // the ranges' memory is free again; the text path may need less
         }
         forgetOpenedInputsAfter(opened);
     }

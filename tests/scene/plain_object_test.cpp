@@ -461,6 +461,14 @@ TEST(SceneObjectRanges, MisleadingTextIsReadAsTheWholeDocumentReadsIt) {
     EXPECT_TRUE(rangesTake(scene(many(sphere, 40))));
     EXPECT_FALSE(rangesTake(scene(many(sphere, 20) + ", " + many(fooling, 20)), 4, 1)) << "a wrong cut must be refused";
     EXPECT_FALSE(rangesTake(scene(many(sphere, 10) + ",")));
+    // Past 4096 entries that are not plain in one range the reader gives up (each
+    // costs it far more memory than its text), and the text path reads them.
+    const std::string escaped = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "\u006d"})";
+    EXPECT_TRUE(rangesTake(scene(many(escaped, 4000)), 1, 1));
+    EXPECT_FALSE(rangesTake(scene(many(escaped, 4100)), 1, 1));
+    const Outcome irregular = parseWith(scene(many(escaped, 4100)), ".", {0, 1, 1});
+    ASSERT_TRUE(irregular.loaded) << irregular.error;
+    EXPECT_EQ(irregular.loaded->scene.spheres.size(), 4100u);
     EXPECT_FALSE(rangesTake(scene(many(sphere, 5) + " " + many(sphere, 5))));
 }
 
