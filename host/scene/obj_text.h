@@ -1,6 +1,7 @@
-// Wavefront OBJ text -> vertices, normals and triangles, in one pointer scan
+// Wavefront OBJ text -> vertices, normals and triangles, by pointer scans
 // of the text the input layer read (std::from_chars, no streams, no
-// allocation per line). It replaced tinyobjloader's parse (still used for
+// allocation per line): one over the whole file, or, for a large one, one per
+// range of lines on threads of their own (below). It replaced tinyobjloader's parse (still used for
 // .mtl files), whose stream per line and face vectors were most of a 1 M
 // triangle load (docs/bench/loading.md), and the separate check pass that
 // had to run before it because tinyobjloader reads indices with atoi.
