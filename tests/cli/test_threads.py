@@ -36,9 +36,15 @@ def render(out, args, env=None, affinity=None):
     most = 0
     while process.poll() is None:
         try:
-            names = [read(f"/proc/{process.pid}/task/{t}/comm").strip() for t in os.listdir(f"/proc/{process.pid}/task")]
+            tasks = os.listdir(f"/proc/{process.pid}/task")
         except (FileNotFoundError, ProcessLookupError):
-            break
+            break  # the process has gone
+        names = []
+        for t in tasks:
+            try:
+                names.append(read(f"/proc/{process.pid}/task/{t}/comm").strip())
+            except (FileNotFoundError, ProcessLookupError):
+                pass  # a short-lived thread (the device's, a loader's) ended since the listing
         most = max(most, sum(1 for n in names if n.startswith("llvmpipe-")))
         time.sleep(0.005)
     err = process.stderr.read()
