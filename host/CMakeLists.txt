@@ -46,9 +46,12 @@ set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-imag
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/driver_facts.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp
-                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp vk/tile_loop.cpp)
+                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp vk/tile_loop.cpp vk/specialize_spirv.cpp)
 target_include_directories(rt_vk PUBLIC vk)
-target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_pack rt_image rt_error PRIVATE rt_base rt_shaders rt_warnings)
+# SPIRV-Tools' optimizer specializes the kernel before the driver sees it (vk/specialize_spirv.h).
+find_package(SPIRV-Tools-opt CONFIG REQUIRED)
+target_link_libraries(rt_vk PUBLIC Vulkan::Vulkan rt_pack rt_image rt_error PRIVATE rt_base rt_shaders rt_warnings
+                      SPIRV-Tools-opt)
 
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.h" @ONLY)
 add_library(rt_cli STATIC cli/cli_options.cpp cli/render_report.cpp cli/progress.cpp cli/render_window.cpp

@@ -210,8 +210,10 @@ std::future<rt::ImageModule> loadImageModuleIfNeeded(const rt::RenderArgs& a, co
 // refused (exit 2) before anything renders.
 rt::Image renderOnDevice(const rt::RenderArgs& a, const rt::vk::Context& ctx, const rt::GpuScene& gpuScene,
                          const rt::PixelRect& window, const rt::vk::Sampling& sampling, rt::vk::RenderStats& stats,
-                         rt::AovImages& aovImages, rt::ProgressDisplay& progress, rt::vk::FinishedPart& finished) {
+                         rt::AovImages& aovImages, rt::ProgressDisplay& progress, rt::vk::FinishedPart& finished,
+                         const rt::vk::SpecializedKernel& specialized) {
     rt::vk::RenderOptions options;
+    options.specialized = &specialized;
     options.region = window;
     options.cancel = &gCancel;
     options.finished = &finished;
@@ -335,6 +337,16 @@ void runRender(const rt::RenderArgs& a) {
     report.times.pack = secondsSince(phase);
     report.times.bvhBuild = gpuScene.bvhBuildSeconds;
     preflightHostMemory(a, gpuScene, window, aovs.any());
+    // The first pass's kernel, specialized on its own thread while the device
+    // starts (AOV images are always given; the progress mode decides the count).
+    // Not under an address-space cap, where each step's room is checked alone.
+    const rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
+    const rt::ProgressDisplay::Mode progressMode = rt::ProgressDisplay::modeFor(a.quiet);
+    const rt::vk::SpecializedKernel specialized =
+        capped ? rt::vk::SpecializedKernel()
+               : rt::vk::SpecializedKernel(rt::vk::renderKernelModule(gpuScene.precision),
+                                           rt::vk::firstPassSpecialization(
+                                               gpuScene, sampling, rt::ProgressDisplay::countsWithinTiles(progressMode), true));
 
     // Render.
     const rt::vk::Context& ctx = device.get();
@@ -350,12 +362,12 @@ void runRender(const rt::RenderArgs& a) {
     std::future<rt::ImageModule> imageModule = loadImageModuleIfNeeded(a, aovs);
     if (capped && imageModule.valid()) imageModule.wait();
     rt::AovImages aovImages;
-    const rt::vk::Sampling sampling{uint32_t(scene.render.samples), scene.render.aaThreshold};
-    rt::ProgressDisplay progress(rt::ProgressDisplay::modeFor(a.quiet));
+    rt::ProgressDisplay progress(progressMode);
     rt::vk::FinishedPart finished;
     rt::Image image;
     try {
-        image = renderOnDevice(a, ctx, gpuScene, remaining, sampling, report.stats, aovImages, progress, finished);
+        image = renderOnDevice(a, ctx, gpuScene, remaining, sampling, report.stats, aovImages, progress, finished,
+                               specialized);
     } catch (const rt::vk::RenderCancelled&) {
         keepFinishedRows(a, identity, kept, finished);
     }

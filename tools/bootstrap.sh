@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake ninja-build g++ pkg-config
-  libvulkan-dev vulkan-validationlayers vulkan-tools glslang-tools
+  libvulkan-dev vulkan-validationlayers vulkan-tools glslang-tools spirv-tools
   libglm-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libtinyobjloader-dev libpng-dev libsimdjson-dev libassimp-dev
   python3 python3-matplotlib povray parallel

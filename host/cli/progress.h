@@ -60,7 +60,8 @@ public:
     void finish();
     // Whether the display wants progress from within a tile: the bar does;
     // plain lines are rare enough that tile ends do.
-    bool countsWithinTiles() const { return mode_ == Mode::Bar; }
+    bool countsWithinTiles() const { return countsWithinTiles(mode_); }
+    static bool countsWithinTiles(Mode mode) { return mode == Mode::Bar; }
 
 private:
     using Clock = std::chrono::steady_clock;

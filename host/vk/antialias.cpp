@@ -3,9 +3,18 @@
 #include <cstring>
 
 #include "supersampling.h"
+#include "tile_loop.h"
 
 namespace rt::vk {
 namespace {
+
+bool isAdaptive(const Sampling& sampling) { return sampling.samples > 1 && sampling.threshold; }
+
+// AOVs are the centre rays': a supersampled pass writes none, so a render
+// that wants them takes them from a pass of centre rays first.
+bool centreAovsFirst(const GpuScene& scene, const Sampling& sampling, bool wantsAovs) {
+    return !isAdaptive(sampling) && sampling.samples > 1 && wantsAovs && scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+}
 
 // Sums the work of a second pass into the first's statistics.
 void addPass(RenderStats& into, const RenderStats& pass) {
@@ -47,15 +56,18 @@ void cancelled(Keep keep, Pass pass) {
 
 }  // namespace
 
+Specialization firstPassSpecialization(const GpuScene& scene, const Sampling& sampling, bool countProgress,
+                                       bool wantsAovs) {
+    const bool centreFirst = isAdaptive(sampling) || centreAovsFirst(scene, sampling, wantsAovs);
+    return passSpecialization(scene, Pass{centreFirst ? 1u : sampling.samples, {}, countProgress});
+}
+
 Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptions& options, const Sampling& sampling,
                     RenderStats& stats, AovImages* aovs) {
     const PixelRect region = windowOrWholeImage(options.region, scene.width, scene.height);
     const uint64_t regionPixels = uint64_t(region.width()) * region.height();
-    const bool adaptive = sampling.samples > 1 && sampling.threshold;
-    // AOVs are the centre rays': a supersampled pass writes none, so a render
-    // that wants them takes them from a pass of centre rays first.
-    const bool centreAovs =
-        !adaptive && sampling.samples > 1 && aovs && scene.specialization[RT_SPEC_WRITE_AOVS] != 0;
+    const bool adaptive = isAdaptive(sampling);
+    const bool centreAovs = centreAovsFirst(scene, sampling, aovs != nullptr);
     const PixelRect covered = withNeighbours(region, scene.width, scene.height);
 
     // The passes, each planned before any renders, so that what the device

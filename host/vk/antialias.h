@@ -23,4 +23,9 @@ struct Sampling {
 Image renderSampled(const Context& ctx, const GpuScene& scene, const RenderOptions& options, const Sampling& sampling,
                     RenderStats& stats, AovImages* aovs = nullptr);
 
+// The specialization of the first pass renderSampled runs (wantsAovs: it is
+// given AOV images), for the kernel to be specialized before the device exists.
+Specialization firstPassSpecialization(const GpuScene& scene, const Sampling& sampling, bool countProgress,
+                                       bool wantsAovs);
+
 }  // namespace rt::vk

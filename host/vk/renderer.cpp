@@ -33,17 +33,6 @@ void bindPlanned(const Context& ctx, Kernel& kernel, uint32_t set, const Planned
     bindTexelBuffer(ctx, kernel, set, planned.binding, buffer, format);
 }
 
-// The scene's constants with the pass's own: samples per axis, a listed pass.
-// AOVs come from centre rays only: a listed or supersampled pass writes none.
-Specialization passSpecialization(const GpuScene& scene, const Pass& pass) {
-    Specialization specialization = scene.specialization;
-    specialization[RT_SPEC_SAMPLES] = pass.samples;
-    specialization[RT_SPEC_LISTED] = pass.listed() ? 1u : 0u;
-    specialization[RT_SPEC_COUNT_PROGRESS] = pass.countProgress ? 1u : 0u;
-    if (pass.listed() || pass.samples > 1) specialization[RT_SPEC_WRITE_AOVS] = 0u;
-    return specialization;
-}
-
 VkBufferUsageFlags usageOf(BufferKind kind) {
     switch (kind) {
         case BufferKind::Uniform: return VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
@@ -55,9 +44,10 @@ VkBufferUsageFlags usageOf(BufferKind kind) {
 
 // The render kernel specialized to the scene and pass, with one descriptor set per tile in flight.
 Kernel buildPipeline(const Context& ctx, const GpuScene& scene, const BufferPlan& plan,
-                     const Specialization& specialization) {
+                     const Specialization& specialization, const SpecializedKernel* specialized) {
     KernelDesc desc;
     desc.spirv = renderKernelSpirv(ctx, scene.precision);
+    if (specialized) desc.spirv = specialized->moduleFor(desc.spirv, specialization);
     desc.bindings.assign(RT_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     for (const PlannedBuffer& planned : plan.buffers) desc.bindings[planned.binding] = descriptorType(planned.kind);
     desc.pushConstantSize = sizeof(gpu::TileParams);
@@ -107,13 +97,24 @@ void createTileSlots(const Context& ctx, const BufferPlan& plan, const UploadedS
 
 }  // namespace
 
+// AOVs come from centre rays only: a listed or supersampled pass writes none.
+Specialization passSpecialization(const GpuScene& scene, const Pass& pass) {
+    Specialization specialization = scene.specialization;
+    specialization[RT_SPEC_SAMPLES] = pass.samples;
+    specialization[RT_SPEC_LISTED] = pass.listed() ? 1u : 0u;
+    specialization[RT_SPEC_COUNT_PROGRESS] = pass.countProgress ? 1u : 0u;
+    if (pass.listed() || pass.samples > 1) specialization[RT_SPEC_WRITE_AOVS] = 0u;
+    return specialization;
+}
+
+std::span<const uint32_t> renderKernelModule(Precision precision) {
+    return precision == Precision::Float64 ? spirv::raytrace_f64() : spirv::raytrace_f32();
+}
+
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision) {
-    if (precision == Precision::Float64) {
-        if (!ctx.float64Enabled)
-            throw FailureError("precision float64 needs shaderFloat64, which " + ctx.info.name + " lacks");
-        return spirv::raytrace_f64();
-    }
-    return spirv::raytrace_f32();
+    if (precision == Precision::Float64 && !ctx.float64Enabled)
+        throw FailureError("precision float64 needs shaderFloat64, which " + ctx.info.name + " lacks");
+    return renderKernelModule(precision);
 }
 
 BufferPlan planRender(const Context& ctx, const GpuScene& scene, const RenderOptions& options,
@@ -182,7 +183,7 @@ Image renderPass(const Context& ctx, const UploadedScene& uploaded, const Buffer
     auto start = Clock::now();
     const Pass pass{options.samples, options.pixelList, options.countProgress && bool(options.onProgress)};
     const Specialization specialization = passSpecialization(scene, pass);
-    res.kernel = buildPipeline(ctx, scene, plan, specialization);
+    res.kernel = buildPipeline(ctx, scene, plan, specialization, options.specialized);
     stats.pipelineSeconds = secondsSince(start);
     createTileSlots(ctx, plan, uploaded, res);
     Readback out = allocateReadback(region, scene.width, pass, options.listTarget,

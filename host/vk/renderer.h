@@ -15,6 +15,7 @@
 #include "buffer.h"
 #include "context.h"
 #include "error.h"
+#include "specialize_spirv.h"
 #include "gpu_scene.h"
 #include "image.h"
 #include "pixel_rect.h"
@@ -50,6 +51,8 @@ struct RenderOptions {
     // image, inside region) into *listTarget, an image of the region.
     std::span<const uint32_t> pixelList;
     Image* listTarget = nullptr;
+    // A kernel specialized ahead, used by the pass it was made for (specialize_spirv.h).
+    const SpecializedKernel* specialized = nullptr;
 };
 
 struct RenderStats {
@@ -76,6 +79,8 @@ public:
 
 // The SPIR-V variant for a precision on this device; FailureError if unavailable.
 std::span<const uint32_t> renderKernelSpirv(const Context& ctx, Precision precision);
+// The same module, unchecked against a device: for specializing it before there is one.
+std::span<const uint32_t> renderKernelModule(Precision precision);
 
 // The buffer plan of one pass with these options on this device; its problem,
 // when set, says what the device cannot hold (refuseProblem). listedPixels,

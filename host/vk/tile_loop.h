@@ -65,6 +65,10 @@ struct Pass {
     bool listed() const { return !pixelList.empty(); }
 };
 
+// The scene's constants with the pass's own: samples per axis, a listed pass,
+// the progress count; AOVs come from centre rays only.
+Specialization passSpecialization(const GpuScene& scene, const Pass& pass);
+
 // Where finished tiles go: the region's colour image and, when the scene
 // writes them and the caller asked, its AOV images; a listed pass writes its
 // pixels into the caller's image of the region instead.

@@ -1,0 +1,52 @@
+#include "specialize_spirv.h"
+
+#include <exception>
+#include <unordered_map>
+
+#include <spirv-tools/optimizer.hpp>
+
+namespace rt::vk {
+
+std::optional<std::vector<uint32_t>> specializeSpirv(std::span<const uint32_t> module, const Specialization& values) {
+    // constant_id i = values[i], as createKernel's map entries say; each a
+    // 32-bit value (the kernel's constants are all uint), which the pass
+    // writes as the constant's bit pattern whatever its type.
+    std::unordered_map<uint32_t, std::vector<uint32_t>> defaults;
+    for (uint32_t i = 0; i < values.size(); ++i) defaults[i] = {values[i]};
+    spvtools::Optimizer optimizer(SPV_ENV_VULKAN_1_1);
+    optimizer.SetMessageConsumer([](spv_message_level_t, const char*, const spv_position_t&, const char*) {});
+    optimizer.RegisterPass(spvtools::CreateSetSpecConstantDefaultValuePass(defaults))
+        .RegisterPass(spvtools::CreateFreezeSpecConstantValuePass())
+        .RegisterPass(spvtools::CreateFoldSpecConstantOpAndCompositePass())
+        .RegisterPass(spvtools::CreateDeadBranchElimPass())
+        .RegisterPass(spvtools::CreateEliminateDeadFunctionsPass());
+    spvtools::OptimizerOptions options;
+    options.set_run_validator(false);  // the module as built is valid; the driver gets it if this fails
+    std::vector<uint32_t> out;
+    if (!optimizer.Run(module.data(), module.size(), &out, options) || out.empty()) return std::nullopt;
+    return out;
+}
+
+SpecializedKernel::SpecializedKernel(std::span<const uint32_t> module, const Specialization& values)
+    : base_(module), values_(values) {
+    try {
+        result_ = std::async(std::launch::async, [module, values]() -> std::optional<std::vector<uint32_t>> {
+                      try {
+                          return specializeSpirv(module, values);
+                      } catch (const std::exception&) {  // out of memory: the module as built does
+                          return std::nullopt;
+                      }
+                  }).share();
+    } catch (const std::system_error&) {  // no thread to be had: the module as built
+    }
+}
+
+std::span<const uint32_t> SpecializedKernel::moduleFor(std::span<const uint32_t> module,
+                                                        const Specialization& values) const {
+    if (!result_.valid() || module.data() != base_.data() || module.size() != base_.size() || values != values_)
+        return module;
+    const std::optional<std::vector<uint32_t>>& specialized = result_.get();
+    return specialized ? std::span<const uint32_t>(*specialized) : module;
+}
+
+}  // namespace rt::vk
