@@ -41,7 +41,7 @@ gtest_discover_tests(test_shaders DISCOVERY_TIMEOUT 60 PROPERTIES LABELS device)
 
 # Whole renders checked against colours computed from the geometry.
 add_executable(test_render render/render_test.cpp render/bvh_test.cpp render/whitted_test.cpp render/antialias_test.cpp
-                           render/translation_test.cpp)
+                           render/translation_test.cpp render/specialized_kernel_test.cpp)
 target_link_libraries(test_render PRIVATE rt_gpu_test_env rt_scene GTest::gtest_main rt_warnings)
 target_compile_definitions(test_render PRIVATE RT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # It loads every seed scene, PLY meshes included: beside the mesh reader module, as the binary is.
