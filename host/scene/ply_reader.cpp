@@ -406,6 +406,10 @@ MeshReadResult readPly(std::string_view bytes, const std::string& name, const Lo
         result.positions[i] = {v[0], v[1], v[2]};
         if (decoded.hasNormals) result.normals[i] = {v[3], v[4], v[5]};
     }
+    // A PLY's positions are per vertex, so without corners it has no
+    // triangles (the caller would read its vertices as a triangle soup).
+    if (decoded.corners.empty())
+        where.fail(name + ": the mesh has no triangles (no face element with a vertex_indices list)");
     result.corners = std::move(decoded.corners);
     return result;
 }

@@ -27,6 +27,9 @@ seeds = {
                                               index_type=("i", "int"))),
     "ply_stray_header_line": (PLY, cube_ply.replace(b"property float y", b"ply\nproperty float y", 1)),
     "ply_comment_among_properties": (PLY, cube_ply.replace(b"property float y", b"comment y\nproperty float y", 1)),
+    # Found by the fuzzer: no face list the reader knows, six vertices (once loaded as an empty mesh).
+    "ply_without_face_indices": (PLY, mf.ply_binary(mf.CUBE_VERTICES[:6], mf.CUBE_FACES).replace(b"vertex_indices",
+                                                                                                b"vertex_)ndices")),
     "stl_ascii_solids": (STL, mf.stl_ascii([("a", mf.cube_triangles()[:4]), ("b", mf.cube_triangles()[4:])])),
     "stl_binary": (STL, mf.stl_binary(mf.cube_triangles())),
     "stl_count_lies": (STL, mf.stl_binary(mf.cube_triangles(), count=13)),

@@ -275,6 +275,15 @@ class Refused(unittest.TestCase):
         faces = mf.CUBE_FACES[:-1] + [(0, 4)]
         self.refused("line.ply", mf.ply_binary(mf.CUBE_VERTICES, faces), "face 6 has 2 corner(s)")
 
+    def test_ply_without_face_indices(self):
+        # Six vertices and no face list the reader knows (a misspelt one, or none): a
+        # PLY's vertices are not a triangle soup, so it has no triangles. Found by the
+        # mesh fuzzer: the renderer loaded such a file as an empty mesh.
+        six = mf.CUBE_VERTICES[:6]
+        misspelt = mf.ply_binary(six, mf.CUBE_FACES).replace(b"vertex_indices", b"vertex_)ndices")
+        self.refused("misspelt.ply", misspelt, "misspelt.ply: the mesh has no triangles")
+        self.refused("none.ply", mf.ply_ascii(six, []), "none.ply: the mesh has no triangles")
+
     def test_ply_negative_index(self):
         faces = mf.CUBE_FACES[:-1] + [(0, 4, -1)]
         self.refused("neg.ply", mf.ply_binary(mf.CUBE_VERTICES, faces, index_type=("i", "int")),
