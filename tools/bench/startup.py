@@ -115,7 +115,12 @@ def main():
             "sets, oiiotool --fail 0).\n"
             "- The four method constants compiled in as plain constants instead of specialization "
             "constants: the SPIR-V shrank by 0.2 % (glslang removes no dead branch) and the pipeline took "
-            "as long (0.13-0.18 s, 5 alternating runs).\n")
+            "as long (0.13-0.18 s, 5 alternating runs).\n"
+            "- Kept: the first pass's kernel specialized by SPIRV-Tools (its values written in and frozen, "
+            "spec-constant ops folded, dead branches and functions removed: the showcase's 125 KB -> 61 KB) "
+            "on a thread while the device starts (`host/vk/specialize_spirv.cpp`); the pipeline phase "
+            "0.077-0.113 -> 0.055-0.065 s, the whole 64x36 render 0.168 -> 0.159 s (medians of 20 "
+            "interleaved rounds), the same pixels ([attempts.md](attempts.md)).\n")
     report.write_page(os.path.join(args.out_dir, "startup.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
