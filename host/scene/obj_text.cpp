@@ -10,12 +10,12 @@
 #include <new>
 #include <optional>
 #include <span>
-#include <system_error>
-#include <thread>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+
+#include "reader_threads.h"
 
 namespace rt {
 namespace {
@@ -262,6 +262,18 @@ std::int64_t countOf(const ObjCounts& counts, int kind) {
     return kind == 0 ? counts.vertices : kind == 1 ? counts.texcoords : counts.normals;
 }
 
+// The v, vt, vn and f lines of `text`.
+ObjCounts countElements(std::string_view text) {
+    ObjCounts count;
+    forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
+        count.vertices += tag == "v";
+        count.texcoords += tag == "vt";
+        count.normals += tag == "vn";
+        count.faces += tag == "f";
+    });
+    return count;
+}
+
 // The pass over the whole file, whose messages are the reader's. A positive
 // index may name an element defined later in the file, so one past the
 // elements read so far is pending until the whole file's count is known: at
@@ -326,15 +338,7 @@ private:
         }
     }
     const ObjCounts& wholeFileCounts() {
-        if (!wholeFile_) {
-            ObjCounts count;
-            forEachLine(text_, [&](std::size_t, Tokens&, std::string_view tag) {
-                count.vertices += tag == "v";
-                count.texcoords += tag == "vt";
-                count.normals += tag == "vn";
-            });
-            wholeFile_ = count;
-        }
+        if (!wholeFile_) wholeFile_ = countElements(text_);
         return *wholeFile_;
     }
     void settlePending() {
@@ -390,33 +394,6 @@ public:
 private:
     ObjCounts total_;
 };
-
-ObjCounts countElements(std::string_view text) {
-    ObjCounts count;
-    forEachLine(text, [&](std::size_t, Tokens&, std::string_view tag) {
-        count.vertices += tag == "v";
-        count.texcoords += tag == "vt";
-        count.normals += tag == "vn";
-        count.faces += tag == "f";
-    });
-    return count;
-}
-
-// Runs body(k) for k in [0, n): the first on this thread, the rest on threads
-// of their own (or here, where none can be had).
-template <class Body>
-void forEachRange(std::size_t n, Body&& body) {
-    std::vector<std::jthread> helpers;
-    helpers.reserve(n);
-    for (std::size_t k = 1; k < n; ++k) {
-        try {
-            helpers.emplace_back([&body, k] { body(k); });
-        } catch (const std::system_error&) {
-            body(k);
-        }
-    }
-    body(0);
-}
 
 // The whole file in ranges of lines, or nullopt where WholeFilePass must read it.
 std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const ObjMaterialHooks& hooks,
@@ -478,20 +455,18 @@ std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const 
         }
     }
 
-    // Every line read without a problem: the room for the whole (still free
-    // to give up), then the material lines' calls in file order, the parts joined.
+    // Every line read without a problem: the room for the corners of polygons
+    // (the first range reserved the rest; still free to give up), then the
+    // material lines' calls in file order, the parts joined.
     ObjLines whole = std::move(parts[0]);
     try {
-        whole.vertices.reserve(3 * std::size_t(total.vertices));
-        whole.normals.reserve(3 * std::size_t(total.normals));
-        whole.faceStart.reserve(std::size_t(total.faces));
-        whole.faceMaterial.reserve(std::size_t(total.faces));
         std::size_t corners = 0;
         for (const ObjLines& part : parts) corners += part.corners.size();
         whole.corners.reserve(corners);
     } catch (const std::bad_alloc&) {
         return std::nullopt;
     }
+    whole.sofar = total;
     int32_t material = -1;
     for (std::size_t k = 0; k < n; ++k) {
         const ObjLines& part = k == 0 ? whole : parts[k];
@@ -517,7 +492,6 @@ std::optional<ObjLines> parseInRanges(std::string_view text, bool smooth, const 
             for (int32_t& local : whole.faceMaterial) local = local < 0 ? -1 : ids[std::size_t(local)];
         }
         whole.material = material;
-        whole.sofar = total;
     }
     return whole;
 }
@@ -561,10 +535,8 @@ std::optional<ObjText> parseObjTextInRanges(std::string_view text, const std::st
 
 ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
                      const ObjMaterialHooks& hooks, const ObjReadOptions& options) {
-    const unsigned threads =
-        options.threads != 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-    const std::size_t ranges =
-        std::min<std::size_t>(threads, text.size() / std::max<std::size_t>(options.minRangeBytes, 1));
+    const std::size_t ranges = std::min<std::size_t>(readerThreads(options.threads),
+                                                     text.size() / std::max<std::size_t>(options.minRangeBytes, 1));
     if (ranges > 1) {
         if (std::optional<ObjText> read = parseObjTextInRanges(text, name, where, smooth, hooks, ranges)) return std::move(*read);
     }

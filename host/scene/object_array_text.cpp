@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <exception>
-#include <system_error>
-#include <thread>
+
+#include "reader_threads.h"
 
 namespace rt {
 
@@ -183,26 +183,14 @@ std::optional<ObjectArrayText> readObjectArrayText(std::string_view text, std::s
         ranges.back().limit = guess;
         ranges.emplace_back().first = guess;
     }
-    {
-        std::vector<std::jthread> helpers;  // joined on the way out, exceptions included
-        for (std::size_t k = 1; k < ranges.size(); ++k) {
-            Range& range = ranges[k];
-            auto read = [text, &range] {
-                try {
-                    readRange(text, range);
-                } catch (...) {
-                    range.ok = false;
-                    range.error = std::current_exception();
-                }
-            };
-            try {
-                helpers.emplace_back(read);
-            } catch (const std::system_error&) {  // no thread to be had: read it here
-                read();
-            }
+    forEachRange(ranges.size(), [&](std::size_t k) {
+        try {
+            readRange(text, ranges[k]);
+        } catch (...) {
+            ranges[k].ok = false;
+            ranges[k].error = std::current_exception();
         }
-        readRange(text, ranges[0]);
-    }
+    });
     for (std::size_t k = 0; k < ranges.size(); ++k) {
         Range& range = ranges[k];
         if (range.error) std::rethrow_exception(range.error);  // out of memory: the caller gives up

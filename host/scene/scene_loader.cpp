@@ -1,16 +1,15 @@
 #include "scene_loader.h"
 
-#include <algorithm>
 #include <climits>
 #include <exception>
 #include <new>
 #include <optional>
-#include <thread>
 
 #include "input_file.h"
 #include "json_document.h"
 #include "json_reader.h"
 #include "object_array_text.h"
+#include "reader_threads.h"
 #include "scene_sections.h"
 #include "text_position.h"
 
@@ -59,9 +58,8 @@ std::optional<LoadedScene> parseSceneInRanges(std::string_view text, std::size_t
                                               const ObjectArrayOptions& options) {
     const std::optional<std::size_t> open = findTopLevelValue(text, "objects");
     if (!open || text[*open] != '[') return std::nullopt;
-    const unsigned threads =
-        options.threads != 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-    const std::optional<ObjectArrayText> array = readObjectArrayText(text, *open, threads, options.minRangeBytes);
+    const std::optional<ObjectArrayText> array =
+        readObjectArrayText(text, *open, readerThreads(options.threads), options.minRangeBytes);
     if (!array) return std::nullopt;
 
     std::string skeleton;

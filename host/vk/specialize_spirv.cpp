@@ -1,6 +1,7 @@
 #include "specialize_spirv.h"
 
 #include <exception>
+#include <system_error>
 #include <unordered_map>
 
 #include <spirv-tools/optimizer.hpp>
