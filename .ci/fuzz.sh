@@ -64,7 +64,11 @@ fuzz() {
   grep -E "stat::number_of_executed_units" "$build/fuzz-$name.log"
 }
 
-fuzz scene scenes/*.json tests/scene/corpus/good/*.json tests/scene/corpus/bad/*.json tests/robustness/scenes/*.json
+# tests/fuzz/scene_corpus: hostile seeds for the range reader of large scenes
+# (names that look like a cut, 400-digit and float-overflowing numbers, an
+# entry nested past the limit, escapes, lists of objects, a trailing comma).
+fuzz scene scenes/*.json tests/scene/corpus/good/*.json tests/scene/corpus/bad/*.json tests/robustness/scenes/*.json \
+  tests/fuzz/scene_corpus/*.json
 
 mkdir -p "$build/obj-seeds"
 for obj in scenes/models/*.obj scenes/stress/*.obj; do

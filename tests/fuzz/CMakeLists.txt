@@ -15,7 +15,8 @@ add_executable(scene_fuzz_replay replay_main.cpp)
 target_link_libraries(scene_fuzz_replay PRIVATE rt_scene_fuzz_target rt_warnings)
 add_test(NAME fuzz.seed_corpus_replay
   COMMAND scene_fuzz_replay "${PROJECT_SOURCE_DIR}/scenes" "${PROJECT_SOURCE_DIR}/tests/scene/corpus/good"
-          "${PROJECT_SOURCE_DIR}/tests/scene/corpus/bad" "${PROJECT_SOURCE_DIR}/tests/robustness/scenes")
+          "${PROJECT_SOURCE_DIR}/tests/scene/corpus/bad" "${PROJECT_SOURCE_DIR}/tests/robustness/scenes"
+          "${CMAKE_CURRENT_SOURCE_DIR}/scene_corpus")
 
 add_executable(obj_fuzz_replay replay_main.cpp)
 target_link_libraries(obj_fuzz_replay PRIVATE rt_obj_fuzz_target rt_warnings)
