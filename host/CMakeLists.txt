@@ -1,4 +1,5 @@
-# What every room may use, below the error types: the stopwatch of phase times.
+# What every room may use, below the error types: the stopwatch of phase times,
+# the content hash and the threads for work cut into ranges.
 add_library(rt_base INTERFACE)
 target_include_directories(rt_base INTERFACE base)
 
@@ -32,7 +33,7 @@ add_library(rt_image STATIC image/image.cpp image/aov_files.cpp image/encode_png
                      image/source_date.cpp
                      image/image_module.cpp)
 target_include_directories(rt_image PUBLIC image)
-target_link_libraries(rt_image PUBLIC rt_io rt_error PRIVATE PNG::PNG rt_module rt_warnings)
+target_link_libraries(rt_image PUBLIC rt_io rt_error PRIVATE PNG::PNG rt_module rt_base rt_warnings)
 
 # The encoder for every other format, the only code linked to OpenImageIO: a
 # module loaded with dlopen when a render writes such a file, so that nothing

@@ -29,7 +29,7 @@ target_include_directories(rt_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rt_scene PUBLIC cxx_std_20)
 target_link_libraries(rt_scene
   PUBLIC glm::glm rt_error
-  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_module rt_warnings
+  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson tinyobjloader::tinyobjloader rt_module rt_base rt_warnings
 )
 # zero_area.cpp reproduces the kernel's float arithmetic operation by operation.
 set_source_files_properties(zero_area.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

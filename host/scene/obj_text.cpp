@@ -15,7 +15,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "reader_threads.h"
+#include "worker_threads.h"
 
 namespace rt {
 namespace {
@@ -535,7 +535,7 @@ std::optional<ObjText> parseObjTextInRanges(std::string_view text, const std::st
 
 ObjText parseObjText(std::string_view text, const std::string& name, const Location& where, bool smooth,
                      const ObjMaterialHooks& hooks, const ObjReadOptions& options) {
-    const std::size_t ranges = std::min<std::size_t>(readerThreads(options.threads),
+    const std::size_t ranges = std::min<std::size_t>(workerThreads(options.threads),
                                                      text.size() / std::max<std::size_t>(options.minRangeBytes, 1));
     if (ranges > 1) {
         if (std::optional<ObjText> read = parseObjTextInRanges(text, name, where, smooth, hooks, ranges)) return std::move(*read);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <exception>
 
-#include "reader_threads.h"
+#include "worker_threads.h"
 
 namespace rt {
 

@@ -9,7 +9,7 @@
 #include "json_document.h"
 #include "json_reader.h"
 #include "object_array_text.h"
-#include "reader_threads.h"
+#include "worker_threads.h"
 #include "scene_sections.h"
 #include "text_position.h"
 
@@ -59,7 +59,7 @@ std::optional<LoadedScene> parseSceneInRanges(std::string_view text, std::size_t
     const std::optional<std::size_t> open = findTopLevelValue(text, "objects");
     if (!open || text[*open] != '[') return std::nullopt;
     const std::optional<ObjectArrayText> array =
-        readObjectArrayText(text, *open, readerThreads(options.threads), options.minRangeBytes);
+        readObjectArrayText(text, *open, workerThreads(options.threads), options.minRangeBytes);
     if (!array) return std::nullopt;
 
     std::string skeleton;

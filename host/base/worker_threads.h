@@ -1,5 +1,5 @@
-// The threads of the readers that cut a large input into ranges
-// (object_array_text.h, obj_text.h): how many, and running one body per range.
+// Threads for work cut into ranges (the scene and OBJ readers, the image
+// encoder's sRGB conversion): how many, and running one body per range.
 #pragma once
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 namespace rt {
 
 // `requested`, or one per core (at most 8) when it is 0.
-inline unsigned readerThreads(unsigned requested) {
+inline unsigned workerThreads(unsigned requested) {
     return requested != 0 ? requested : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
 }
 
