@@ -88,7 +88,8 @@ std::vector<std::filesystem::path> aovSidecarPaths(const std::filesystem::path& 
 
 std::vector<ImageFile> outputFiles(const std::filesystem::path& output, const Image& color, const AovImages& aovs,
                                    const AovSelection& selection, const WriteOptions& options) {
-    std::vector<ImageFile> files = {colorFile(output, color, options)};
+    std::vector<ImageFile> files;
+    files.push_back(colorFile(output, color, options));  // moved, not copied as from an initializer list
     const bool layered = isExr(output);
     for (const std::string& aov : selectedAovs(selection)) {
         if (!layered) files.push_back(emptyFile(aovSidecarPath(output, aov), color));

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <png.h>
+#include <zlib.h>
 
 #include "file_extension.h"
 
@@ -50,12 +51,17 @@ bool writePng(PngWrite& w) {
     const ImageFile& f = *w.file;
     const size_t channels = f.channels.size();
     png_set_write_fn(png, w.bytes, appendBytes, flushNothing);
-    // What OpenImageIO 2.4 sets (pngoutput.cpp, png_pvt.h write_info), with
-    // zlib level 1 as the project asked of it: level 6 (the default) spends most
-    // of a 1080p write compressing, level 1 is several times faster for files a
-    // few percent larger. Then the sRGB chunk trio, a zero oFFs and one tEXt
-    // per attribute in the order they were added to its ImageSpec.
+    // What OpenImageIO 2.4 sets (pngoutput.cpp, png_pvt.h write_info), but
+    // compressed for speed: zlib level 1 (the default, 6, spends most of a
+    // 1080p write compressing), and every row Paeth-filtered and run-length
+    // coded (Z_RLE) instead of libpng trying all five filters on each row. On
+    // five 1080p renders that halved the encode again (0.070-0.122 s to
+    // 0.034-0.062 s) and made four of the files 16-47 % smaller, one 3 % larger
+    // (docs/bench/attempts.md, "Writing the image"). Then the sRGB chunk trio, a zero
+    // oFFs and one tEXt per attribute in the order they were added to its ImageSpec.
     png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, Z_RLE);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
     png_set_IHDR(png, info, f.width, f.height, 8, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
@@ -91,9 +97,11 @@ bool writePng(PngWrite& w) {
 bool isPng(const std::filesystem::path& path) { return lowerExtension(path) == ".png"; }
 
 std::vector<uint8_t> encodePng(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options) {
-    if ((file.channels.size() != 1 && file.channels.size() != 3) || srgb8.size() != file.values.size())
+    if ((file.channels.size() != 1 && file.channels.size() != 3) ||
+        srgb8.size() != size_t(file.width) * file.height * file.channels.size())
         throw ImageError(file.path.string() + ": this PNG writer takes 1 or 3 8-bit channels");
     std::vector<uint8_t> bytes;
+    bytes.reserve(srgb8.size() / 4 + 4096);  // most renders compress below a quarter: few regrowths
     PngWrite w{&file, srgb8.data(), &options, &bytes, {}};
     if (!writePng(w)) throw ImageError(file.path.string() + ": cannot encode: " + w.error);
     return bytes;

@@ -12,6 +12,7 @@
 #include "encode_png.h"
 #include "file_extension.h"
 #include "image_module.h"
+#include "worker_threads.h"
 
 namespace rt {
 
@@ -69,6 +70,20 @@ uint8_t encodeSrgb8Fast(float linear) {
     return uint8_t(level);
 }
 
+namespace {
+
+// Runs body(begin, end) over `count` items cut into one range per core, each
+// range at least kMinRange long (a 1080p image's 2 M pixels split in two;
+// a thumbnail stays on this thread).
+template <class Body>
+void inRanges(size_t count, Body&& body) {
+    constexpr size_t kMinRange = size_t(1) << 18;
+    const size_t n = std::clamp<size_t>(count / kMinRange, 1, workerThreads(0));
+    forEachRange(n, [&](size_t k) { body(count * k / n, count * (k + 1) / n); });
+}
+
+}  // namespace
+
 bool isSupportedOutputExtension(const std::filesystem::path& path) {
     static const char* known[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".ppm", ".exr", ".hdr"};
     std::string ext = lowerExtension(path);
@@ -92,9 +107,19 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
     file.path = path;
     file.width = image.width;
     file.height = image.height;
-    Storage storage = !isFloatFormat(path)                                 ? Storage::Srgb8
-                      : options.exrHalf && lowerExtension(path) == ".exr" ? Storage::Half
-                                                                           : Storage::Float;
+    if (!isFloatFormat(path)) {
+        file.channels = {"R", "G", "B"};
+        file.storage.assign(3, Storage::Srgb8);
+        file.srgb8.resize(size_t(file.width) * file.height * 3);
+        const float* rgba = image.rgba.data();
+        uint8_t* rgb = file.srgb8.data();
+        inRanges(size_t(file.width) * file.height, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i)
+                for (size_t c = 0; c < 3; ++c) rgb[i * 3 + c] = encodeSrgb8Fast(rgba[i * 4 + c]);
+        });
+        return file;
+    }
+    const Storage storage = options.exrHalf && lowerExtension(path) == ".exr" ? Storage::Half : Storage::Float;
     appendChannels(file, image, {"R", "G", "B"}, {0, 1, 2}, storage);
     return file;
 }
@@ -102,13 +127,19 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage) {
     const size_t pixels = size_t(file.width) * file.height;
-    const size_t oldCount = file.channels.size(), newCount = oldCount + names.size();
+    const size_t oldCount = file.channels.size(), added = names.size(), newCount = oldCount + added;
     std::vector<float> values(pixels * newCount);
-    for (size_t i = 0; i < pixels; ++i) {
-        for (size_t c = 0; c < oldCount; ++c) values[i * newCount + c] = file.values[i * oldCount + c];
-        for (size_t c = 0; c < names.size(); ++c)
-            values[i * newCount + oldCount + c] = source.rgba[i * 4 + size_t(components[c])];
-    }
+    const float* oldValues = file.values.data();
+    const float* rgba = source.rgba.data();
+    const int* from = components.data();
+    float* to = values.data();
+    inRanges(pixels, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            float* out = to + i * newCount;
+            for (size_t c = 0; c < oldCount; ++c) out[c] = oldValues[i * oldCount + c];
+            for (size_t c = 0; c < added; ++c) out[oldCount + c] = rgba[i * 4 + size_t(from[c])];
+        }
+    });
     file.values = std::move(values);
     file.channels.insert(file.channels.end(), names.begin(), names.end());
     file.storage.insert(file.storage.end(), names.size(), storage);
@@ -119,18 +150,15 @@ std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, con
     std::vector<FileBytes> encoded;
     for (const ImageFile& file : files) {
         if (!isSupportedOutputExtension(file.path)) throw ImageError(file.path.string() + ": unsupported output extension");
-        std::vector<uint8_t> srgb8;
-        if (!isFloatFormat(file.path)) {
-            srgb8.resize(file.values.size());
-            std::transform(file.values.begin(), file.values.end(), srgb8.begin(), encodeSrgb8Fast);
-        }
+        if (isFloatFormat(file.path) != file.srgb8.empty())
+            throw BugError(file.path.string() + ": an 8-bit format takes sRGB levels, a float format floats");
         FileBytes out{file.path, {}};
         if (isPng(file.path)) {
-            out.bytes = encodePng(file, srgb8, options);
+            out.bytes = encodePng(file, file.srgb8, options);
         } else {
             if (!module) throw ImageError(file.path.string() + ": the image writer module was not loaded");
             std::string error;
-            if (!module->encode(file, srgb8, options, out.bytes, error))
+            if (!module->encode(file, file.srgb8, options, out.bytes, error))
                 throw ImageError(file.path.string() + ": " + error);
         }
         encoded.push_back(std::move(out));

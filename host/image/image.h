@@ -46,22 +46,25 @@ struct WriteOptions {
 // How a channel is stored: 8-bit sRGB-encoded, or linear half / float32.
 enum class Storage { Srgb8, Half, Float };
 
-// One output file: named channels interleaved as linear floats, each with its
-// storage. 8-bit formats hold only Srgb8 channels.
+// One output file: named channels interleaved, each with its storage. Float
+// formats hold linear floats in `values`; 8-bit formats hold only Srgb8
+// channels, already encoded, in `srgb8` (the 25 MB of floats a 1080p image
+// would need in between cost more than the PNG encode).
 struct ImageFile {
     std::filesystem::path path;
     uint32_t width = 0, height = 0;
     std::vector<std::string> channels;
     std::vector<Storage> storage;  // one per channel
-    std::vector<float> values;     // width * height * channels.size()
+    std::vector<float> values;     // float formats: width * height * channels.size()
+    std::vector<uint8_t> srgb8;    // 8-bit formats: width * height * channels.size()
 };
 
-// The colour file for `path`: RGB, Srgb8 for 8-bit formats, else float32 (or
-// half for .exr with options.exrHalf).
+// The colour file for `path`: RGB, Srgb8 for 8-bit formats (encoded straight
+// from the image), else float32 (or half for .exr with options.exrHalf).
 ImageFile colorFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options);
 
-// Appends channels to `file`, taking `components` (indices into the RGBA of
-// `source`) from every pixel.
+// Appends float channels to `file` (of a float format), taking `components`
+// (indices into the RGBA of `source`) from every pixel.
 void appendChannels(ImageFile& file, const Image& source, const std::vector<std::string>& names,
                     const std::vector<int>& components, Storage storage);
 

@@ -17,7 +17,7 @@ namespace rt {
 
 // Encodes `file` in the format its extension names into `bytes`, in memory
 // (the caller writes them, checking every step). For 8-bit formats `srgb8`
-// holds file.values already sRGB-encoded (encodeSrgb8Fast); for float formats
+// is file.srgb8, the levels sRGB-encoded (encodeSrgb8Fast); for float formats
 // it is empty and file.values are written. Returns false and sets `error`
 // when the encoder refuses.
 using EncodeImageFunction = bool (*)(const ImageFile& file, const std::vector<uint8_t>& srgb8,
@@ -37,7 +37,7 @@ struct ImageModuleApi {
     EncodeImageFunction encode;
     DecodeImageFunction decode;
 };
-constexpr uint32_t kImageModuleVersion = 3;
+constexpr uint32_t kImageModuleVersion = 4;
 constexpr const char* kImageModuleEntry = "raytrace_image_module";
 constexpr const char* kImageModuleFile = "raytrace-image.so";
 

@@ -1,8 +1,12 @@
 // The libpng writer against OpenImageIO's PNG writer, which it replaces for
 // start-up's sake: the same pixels, options and metadata must give the same
-// bytes, or images would change with the writer.
+// chunks (header, colour space, offsets, time, text, in order), and
+// OpenImageIO must read back the very levels written. Only the compressed
+// pixel stream differs: ours filters every row with Paeth and run-length
+// codes it (encode_png.cpp), which OpenImageIO cannot be asked for.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -35,12 +39,6 @@ std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const std::vector
     return bytes;
 }
 
-// IEC 61966-2-1 sRGB decoding of an 8-bit level to linear light.
-float decodeSrgb8(uint8_t encoded) {
-    double v = encoded / 255.0;
-    return float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-}
-
 // Smooth gradients with a little hash noise, so every PNG row filter and
 // zlib's matcher get work like a rendered image gives them.
 rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::string>& channels,
@@ -52,20 +50,70 @@ rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::s
     file.channels = channels;
     file.storage.assign(channels.size(), rt::Storage::Srgb8);
     const size_t count = size_t(width) * height * channels.size();
-    file.values.resize(count);
     srgb8.resize(count);
     for (size_t i = 0; i < count; ++i) {
         size_t pixel = i / channels.size(), x = pixel % width, y = pixel / width;
         uint32_t hash = uint32_t(i * 2654435761u) >> 29;
         srgb8[i] = uint8_t((x * 255 / width + y * (i % channels.size() + 1) + hash) & 0xFF);
-        file.values[i] = decodeSrgb8(srgb8[i]);
     }
+    file.srgb8 = srgb8;
     return file;
+}
+
+struct Chunk {
+    std::string type;
+    std::vector<uint8_t> bytes;  // length, type, data and CRC as in the file
+    bool operator==(const Chunk&) const = default;
+};
+
+// The chunks of a PNG file (ISO/IEC 15948 §5.3), after its 8-byte signature;
+// a truncated chunk fails the test.
+std::vector<Chunk> pngChunks(const std::vector<uint8_t>& png) {
+    static const uint8_t signature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+    std::vector<Chunk> chunks;
+    EXPECT_TRUE(png.size() >= 8 && std::equal(signature, signature + 8, png.begin()));
+    for (size_t at = 8; at + 12 <= png.size();) {
+        const size_t length = size_t(png[at]) << 24 | size_t(png[at + 1]) << 16 | size_t(png[at + 2]) << 8 | png[at + 3];
+        const size_t end = at + 12 + length;
+        if (end > png.size()) {
+            ADD_FAILURE() << "chunk at byte " << at << " runs past the end";
+            break;
+        }
+        chunks.push_back({std::string(png.begin() + ptrdiff_t(at + 4), png.begin() + ptrdiff_t(at + 8)),
+                          std::vector<uint8_t>(png.begin() + ptrdiff_t(at), png.begin() + ptrdiff_t(end))});
+        at = end;
+    }
+    return chunks;
+}
+
+std::vector<Chunk> withoutPixelData(const std::vector<Chunk>& chunks) {
+    std::vector<Chunk> kept;
+    for (const Chunk& c : chunks)
+        if (c.type != "IDAT") kept.push_back(c);
+    return kept;
+}
+
+// The 8-bit levels OpenImageIO decodes from PNG bytes.
+std::vector<uint8_t> decodeWithOiio(const std::vector<uint8_t>& png, const rt::ImageFile& file) {
+    OIIO::Filesystem::IOMemReader memory(png.data(), png.size());
+    auto in = OIIO::ImageInput::open("x.png", nullptr, &memory);
+    std::vector<uint8_t> levels;
+    if (!in) {
+        ADD_FAILURE() << OIIO::geterror();
+        return levels;
+    }
+    EXPECT_EQ(in->spec().width, int(file.width));
+    EXPECT_EQ(in->spec().height, int(file.height));
+    EXPECT_EQ(in->spec().nchannels, int(file.channels.size()));
+    levels.resize(size_t(file.width) * file.height * file.channels.size());
+    EXPECT_TRUE(in->read_image(0, 0, 0, int(file.channels.size()), OIIO::TypeDesc::UINT8, levels.data()))
+        << in->geterror();
+    return levels;
 }
 
 }  // namespace
 
-TEST(PngEncode, SameBytesAsOpenImageIO) {
+TEST(PngEncode, SameChunksAndLevelsAsOpenImageIO) {
     rt::WriteOptions options;
     options.software = "raytrace 0.1.0";
     options.description = "raytrace render of scenes/showcase.json, 1920x1080, 1.234 s on llvmpipe";
@@ -78,8 +126,11 @@ TEST(PngEncode, SameBytesAsOpenImageIO) {
             rt::ImageFile file = testFile(width, height, channels, srgb8);
             std::vector<uint8_t> ours = rt::encodePng(file, srgb8, options);
             std::vector<uint8_t> theirs = encodeWithOiio(file, srgb8, options);
-            EXPECT_EQ(ours.size(), theirs.size()) << channels.size() << " channels, " << width << "x" << height;
-            EXPECT_TRUE(ours == theirs) << channels.size() << " channels, " << width << "x" << height;
+            const std::vector<Chunk> ourChunks = pngChunks(ours), theirChunks = pngChunks(theirs);
+            EXPECT_TRUE(withoutPixelData(ourChunks) == withoutPixelData(theirChunks))
+                << channels.size() << " channels, " << width << "x" << height;
+            EXPECT_EQ(ourChunks.back().type, "IEND");
+            EXPECT_TRUE(decodeWithOiio(ours, file) == srgb8) << channels.size() << " channels, " << width << "x" << height;
         }
     }
 }

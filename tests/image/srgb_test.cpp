@@ -1,8 +1,11 @@
 // The 8-bit sRGB encoding against IEC 61966-2-1 written out here: the
-// reference formula and the table-driven encoder the image writer uses.
+// reference formula, the table-driven encoder the image writer uses, and the
+// colour file it fills from an image.
 #include <bit>
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -62,6 +65,44 @@ TEST(Srgb8, TableEncoderEqualsTheFormulaAtEveryBucketEdge) {
             ASSERT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << x << " (bits " << bits << ")";
         }
     }
+}
+
+// The colour file of an 8-bit format holds the levels of the image's RGB,
+// the alpha dropped, in pixel order: checked against the IEC formula pixel by
+// pixel on an image large enough to be converted on several threads, with
+// values that vary along every row and column and cover (-inf, +inf) and NaN.
+TEST(Srgb8, ColourFileHoldsEveryPixelsLevels) {
+    Image image;
+    image.width = 1531;  // odd sizes: no range boundary falls on a row's start
+    image.height = 743;
+    image.rgba.resize(size_t(image.width) * image.height * 4);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<float> level(-0.1f, 1.1f);
+    for (float& v : image.rgba) v = level(random);
+    image.rgba[5] = std::nanf("");
+    image.rgba[10] = -INFINITY;
+    image.rgba[image.rgba.size() - 2] = INFINITY;
+    for (const char* name : {"x.png", "x.jpg", "x.tif", "x.ppm"}) {
+        const ImageFile file = colorFile(name, image, WriteOptions{});
+        ASSERT_EQ(file.channels, (std::vector<std::string>{"R", "G", "B"})) << name;
+        ASSERT_EQ(file.storage, std::vector<Storage>(3, Storage::Srgb8)) << name;
+        EXPECT_TRUE(file.values.empty()) << name;
+        ASSERT_EQ(file.srgb8.size(), size_t(image.width) * image.height * 3) << name;
+        for (size_t i = 0; i < size_t(image.width) * image.height; ++i)
+            for (size_t c = 0; c < 3; ++c) {
+                const float x = image.rgba[i * 4 + c];
+                const int expected = std::isnan(x) ? 0 : iecSrgb8(x);
+                ASSERT_EQ(int(file.srgb8[i * 3 + c]), expected) << name << " pixel " << i << " channel " << c;
+            }
+    }
+    // Float formats keep the linear values themselves.
+    const ImageFile exr = colorFile("x.exr", image, WriteOptions{});
+    EXPECT_TRUE(exr.srgb8.empty());
+    ASSERT_EQ(exr.values.size(), size_t(image.width) * image.height * 3);
+    for (size_t i = 0; i < size_t(image.width) * image.height; ++i)
+        for (size_t c = 0; c < 3; ++c)
+            ASSERT_TRUE(std::bit_cast<uint32_t>(exr.values[i * 3 + c]) == std::bit_cast<uint32_t>(image.rgba[i * 4 + c]))
+                << "pixel " << i << " channel " << c;
 }
 
 }  // namespace
