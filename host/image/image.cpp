@@ -32,7 +32,7 @@ namespace {
 // mantissa bits, a bucket 1/256 of an octave wide) index the level of the
 // bucket's first float, and the thresholds inside the bucket step it up. A
 // bucket spans under half a level where the curve is a power and under 0.04
-// on the linear segment, so the loop runs at most once or twice; a binary
+// on the linear segment, so it steps up at most once; a binary
 // search of the 255 thresholds per value took twice as long as the PNG
 // encode of a 1080p image.
 struct SrgbTable {
@@ -59,16 +59,27 @@ struct SrgbTable {
     }
 };
 
-}  // namespace
-
-uint8_t encodeSrgb8Fast(float linear) {
+const SrgbTable& srgbTable() {
     static const SrgbTable table;
+    return table;
+}
+
+// encodeSrgb8Fast with the table at hand. A bucket spans under half a level,
+// so its first float's level is at most one threshold short: one step without
+// a branch does it (the table tests check every bucket's edges), and the loop
+// after it, which never runs, keeps the answer exact should a bucket hold more.
+inline uint8_t encodeSrgb8With(const SrgbTable& table, float linear) {
     if (!(linear > 0.0f)) return 0;  // also NaN
     if (linear >= 1.0f) return 255;
     uint32_t level = table.bucketLevel[std::bit_cast<uint32_t>(linear) >> SrgbTable::kBucketShift];
+    level += uint32_t(linear >= table.thresholds[level]);
     while (linear >= table.thresholds[level]) ++level;
     return uint8_t(level);
 }
+
+}  // namespace
+
+uint8_t encodeSrgb8Fast(float linear) { return encodeSrgb8With(srgbTable(), linear); }
 
 namespace {
 
@@ -113,9 +124,10 @@ ImageFile colorFile(const std::filesystem::path& path, const Image& image, const
         file.srgb8.resize(size_t(file.width) * file.height * 3);
         const float* rgba = image.rgba.data();
         uint8_t* rgb = file.srgb8.data();
+        const SrgbTable& table = srgbTable();
         inRanges(size_t(file.width) * file.height, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i)
-                for (size_t c = 0; c < 3; ++c) rgb[i * 3 + c] = encodeSrgb8Fast(rgba[i * 4 + c]);
+                for (size_t c = 0; c < 3; ++c) rgb[i * 3 + c] = encodeSrgb8With(table, rgba[i * 4 + c]);
         });
         return file;
     }
