@@ -54,8 +54,8 @@ OIIO::ImageSpec specFor(const ImageFile& file, bool eightBit, const WriteOptions
     return spec;
 }
 
-bool encodeImage(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options,
-                 std::vector<uint8_t>& bytes, std::string& error) {
+bool encodeImage(const ImageFile& file, const WriteOptions& options, std::vector<uint8_t>& bytes, std::string& error) {
+    const std::vector<uint8_t>& srgb8 = file.srgb8;
     const std::string name = file.path.string();  // picks the format by its extension
     auto out = OIIO::ImageOutput::create(name);
     if (!out) {

@@ -96,7 +96,8 @@ bool writePng(PngWrite& w) {
 
 bool isPng(const std::filesystem::path& path) { return lowerExtension(path) == ".png"; }
 
-std::vector<uint8_t> encodePng(const ImageFile& file, const std::vector<uint8_t>& srgb8, const WriteOptions& options) {
+std::vector<uint8_t> encodePng(const ImageFile& file, const WriteOptions& options) {
+    const std::vector<uint8_t>& srgb8 = file.srgb8;
     if ((file.channels.size() != 1 && file.channels.size() != 3) ||
         srgb8.size() != size_t(file.width) * file.height * file.channels.size())
         throw ImageError(file.path.string() + ": this PNG writer takes 1 or 3 8-bit channels");

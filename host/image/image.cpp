@@ -166,11 +166,11 @@ std::vector<FileBytes> encodeImageFiles(const std::vector<ImageFile>& files, con
             throw BugError(file.path.string() + ": an 8-bit format takes sRGB levels, a float format floats");
         FileBytes out{file.path, {}};
         if (isPng(file.path)) {
-            out.bytes = encodePng(file, file.srgb8, options);
+            out.bytes = encodePng(file, options);
         } else {
             if (!module) throw ImageError(file.path.string() + ": the image writer module was not loaded");
             std::string error;
-            if (!module->encode(file, file.srgb8, options, out.bytes, error))
+            if (!module->encode(file, options, out.bytes, error))
                 throw ImageError(file.path.string() + ": " + error);
         }
         encoded.push_back(std::move(out));

@@ -16,12 +16,11 @@
 namespace rt {
 
 // Encodes `file` in the format its extension names into `bytes`, in memory
-// (the caller writes them, checking every step). For 8-bit formats `srgb8`
-// is file.srgb8, the levels sRGB-encoded (encodeSrgb8Fast); for float formats
-// it is empty and file.values are written. Returns false and sets `error`
-// when the encoder refuses.
-using EncodeImageFunction = bool (*)(const ImageFile& file, const std::vector<uint8_t>& srgb8,
-                                     const WriteOptions& options, std::vector<uint8_t>& bytes, std::string& error);
+// (the caller writes them, checking every step): for 8-bit formats its
+// sRGB levels, file.srgb8; for float formats file.values. Returns false and
+// sets `error` when the encoder refuses.
+using EncodeImageFunction = bool (*)(const ImageFile& file, const WriteOptions& options, std::vector<uint8_t>& bytes,
+                                     std::string& error);
 
 // Reads an image file into `file` (every channel as float, its storage as
 // written) and its string attributes whose names start with `prefix`. Returns

@@ -21,8 +21,7 @@ namespace {
 
 // What OpenImageIO was asked for before the switch (the project's old
 // writeTemporary): these attributes, in this order, and zlib level 1.
-std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const std::vector<uint8_t>& srgb8,
-                                    const rt::WriteOptions& options) {
+std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const rt::WriteOptions& options) {
     OIIO::ImageSpec spec(int(file.width), int(file.height), int(file.channels.size()), OIIO::TypeDesc::UINT8);
     spec.channelnames = file.channels;
     spec.attribute("Software", options.software);
@@ -34,15 +33,14 @@ std::vector<uint8_t> encodeWithOiio(const rt::ImageFile& file, const std::vector
     OIIO::Filesystem::IOVecOutput memory(bytes);
     auto out = OIIO::ImageOutput::create("x.png");
     EXPECT_TRUE(out && out->set_ioproxy(&memory) && out->open("x.png", spec)) << OIIO::geterror();
-    EXPECT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, srgb8.data())) << out->geterror();
+    EXPECT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, file.srgb8.data())) << out->geterror();
     EXPECT_TRUE(out->close()) << out->geterror();
     return bytes;
 }
 
 // Smooth gradients with a little hash noise, so every PNG row filter and
 // zlib's matcher get work like a rendered image gives them.
-rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::string>& channels,
-                       std::vector<uint8_t>& srgb8) {
+rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::string>& channels) {
     rt::ImageFile file;
     file.path = "y.png";
     file.width = width;
@@ -50,13 +48,13 @@ rt::ImageFile testFile(uint32_t width, uint32_t height, const std::vector<std::s
     file.channels = channels;
     file.storage.assign(channels.size(), rt::Storage::Srgb8);
     const size_t count = size_t(width) * height * channels.size();
+    std::vector<uint8_t>& srgb8 = file.srgb8;
     srgb8.resize(count);
     for (size_t i = 0; i < count; ++i) {
         size_t pixel = i / channels.size(), x = pixel % width, y = pixel / width;
         uint32_t hash = uint32_t(i * 2654435761u) >> 29;
         srgb8[i] = uint8_t((x * 255 / width + y * (i % channels.size() + 1) + hash) & 0xFF);
     }
-    file.srgb8 = srgb8;
     return file;
 }
 
@@ -122,24 +120,23 @@ TEST(PngEncode, SameChunksAndLevelsAsOpenImageIO) {
         // Without a date, and with one (the tIME chunk) on the RGB images.
         options.dateTime = channels.size() == 3 ? "2000:02:29 23:59:58" : "";
         for (auto [width, height] : {std::pair{64u, 36u}, std::pair{1920u, 1080u}}) {
-            std::vector<uint8_t> srgb8;
-            rt::ImageFile file = testFile(width, height, channels, srgb8);
-            std::vector<uint8_t> ours = rt::encodePng(file, srgb8, options);
-            std::vector<uint8_t> theirs = encodeWithOiio(file, srgb8, options);
+            const rt::ImageFile file = testFile(width, height, channels);
+            std::vector<uint8_t> ours = rt::encodePng(file, options);
+            std::vector<uint8_t> theirs = encodeWithOiio(file, options);
             const std::vector<Chunk> ourChunks = pngChunks(ours), theirChunks = pngChunks(theirs);
+            ASSERT_FALSE(ourChunks.empty());
             EXPECT_TRUE(withoutPixelData(ourChunks) == withoutPixelData(theirChunks))
                 << channels.size() << " channels, " << width << "x" << height;
             EXPECT_EQ(ourChunks.back().type, "IEND");
-            EXPECT_TRUE(decodeWithOiio(ours, file) == srgb8) << channels.size() << " channels, " << width << "x" << height;
+            EXPECT_TRUE(decodeWithOiio(ours, file) == file.srgb8) << channels.size() << " channels, " << width << "x" << height;
         }
     }
 }
 
 TEST(PngEncode, RefusesWhatPngCannotHold) {
-    std::vector<uint8_t> srgb8;
     // Alpha is not written: OpenImageIO would un-premultiply the colour by it.
     for (const std::vector<std::string>& channels : {std::vector<std::string>{"R", "G", "B", "A"}, {"Y", "A"}}) {
-        rt::ImageFile file = testFile(4, 4, channels, srgb8);
-        EXPECT_THROW(rt::encodePng(file, srgb8, rt::WriteOptions{}), rt::ImageError);
+        rt::ImageFile file = testFile(4, 4, channels);
+        EXPECT_THROW(rt::encodePng(file, rt::WriteOptions{}), rt::ImageError);
     }
 }
