@@ -171,6 +171,14 @@ vec4 decodePlane(uint codes, float origin, float scale) {
 // distance wins when it comes earlier in traceFlat's order, so both paths pick
 // the same primitive whatever order the leaves come in; shadow feelers end at
 // the first hit.
+//
+// A device that runs lanes in lockstep pays for every part of the loop's body
+// on every pass, whatever each lane needs. So each pass does one interior step
+// and one primitive test side by side: a leaf the walk reaches is set aside
+// as the pending leaf, tested one entry a pass while the walk goes on to the
+// next subtree (a lane stops walking only while a second leaf waits). The hit
+// is the same in any order; only culling by the best distance comes a little
+// later. On lavapipe this took a fifth off mesh renders (docs/bench/attempts.md).
 bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     hit = noHit(tMax);
     rvec3 invDir = safeInverseDirection(ray.dir);
@@ -179,9 +187,11 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
     uint stackLink[RT_BVH4_STACK_SIZE];
     real stackEnter[RT_BVH4_STACK_SIZE];
     uint stackSize = 0;
-    uint link = 0;  // the root, an interior node
+    uint link = 0;  // the walk's next node: the root, an interior node
+    bool walking = true;  // link holds a node still to visit
+    uint leafNext = 0, leafEnd = 0;  // the pending leaf's entries not yet tested
     while (true) {
-        if ((link & RT_BVH4_LEAF) == 0) {
+        if (walking && (link & RT_BVH4_LEAF) == 0) {
             vec4 originScaleX = bvh4Texel(link, 0);
             uvec4 planesMin = floatBitsToUint(bvh4Texel(link, 1));
             uvec4 planesMax = floatBitsToUint(bvh4Texel(link, 2));
@@ -221,55 +231,57 @@ bool traceBvh(Ray ray, real tMin, real tMax, bool anyHit, out SceneHit hit) {
                 stackEnter[stackSize] = d1;
                 ++stackSize;
             }
-            if (visits > 0) {
-                link = c0;
-                continue;
-            }
-        } else {
-            uint first = link & RT_BVH4_FIRST_MASK;
-            uint count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
+            link = c0;
+            walking = visits > 0;
+        }
+        // A leaf reached becomes the pending one once the last is done.
+        if (walking && (link & RT_BVH4_LEAF) != 0 && leafNext == leafEnd) {
+            leafNext = link & RT_BVH4_FIRST_MASK;
+            leafEnd = leafNext + ((link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK);
+            walking = false;
+        }
+        if (leafNext < leafEnd) {
+            // The entry holds the primitive itself: no fetch waits on an index.
+            uint k = leafNext++;
             real tLimit = nextUp(hit.t);
-            for (uint k = first; k < first + count; ++k) {
-                // The entry holds the primitive itself: no fetch waits on an index.
-                vec4 c = bvhLeafEntry(k, 2);
-                vec4 a = bvhLeafEntry(k, 0);
-                vec4 b = triangleCount() > 0 || cylinderCount() > 0 ? bvhLeafEntry(k, 1) : vec4(0.0);
-                uint ref = floatBitsToUint(c.w);
-                uint kind = ref >> RT_PRIM_KIND_SHIFT;
-                uint index = ref & RT_PRIM_INDEX_MASK;
-                SceneHit candidate = noHit(tLimit);
-                bool found;
-                // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
-                if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
-                    found = testSphereAt(ray, a, index, tMin, tLimit, candidate);
-                else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
-                    found = testTriangleAt(ray, wr, a, b, c, index, tMin, tLimit, candidate);
-                else if (cylinderCount() > 0)
-                    found = testCylinderAt(ray, a, b, index, tMin, tLimit, candidate);
-                else
-                    found = false;
-                if (!found) continue;
+            vec4 c = bvhLeafEntry(k, 2);
+            vec4 a = bvhLeafEntry(k, 0);
+            vec4 b = triangleCount() > 0 || cylinderCount() > 0 ? bvhLeafEntry(k, 1) : vec4(0.0);
+            uint ref = floatBitsToUint(c.w);
+            uint kind = ref >> RT_PRIM_KIND_SHIFT;
+            uint index = ref & RT_PRIM_INDEX_MASK;
+            SceneHit candidate = noHit(tLimit);
+            bool found;
+            // Kinds the scene lacks never occur; saying so lets the compiler drop their code.
+            if (sphereCount() > 0 && kind == RT_PRIM_SPHERE)
+                found = testSphereAt(ray, a, index, tMin, tLimit, candidate);
+            else if (triangleCount() > 0 && kind == RT_PRIM_TRIANGLE)
+                found = testTriangleAt(ray, wr, a, b, c, index, tMin, tLimit, candidate);
+            else if (cylinderCount() > 0)
+                found = testCylinderAt(ray, a, b, index, tMin, tLimit, candidate);
+            else
+                found = false;
+            if (found) {
                 if (anyHit && candidate.t < tMax) {
                     hit = candidate;
                     return true;
                 }
                 if (candidate.t < hit.t ||
-                    (hit.kind != RT_PRIM_NONE && candidate.t == hit.t && flatOrder(candidate) < flatOrder(hit))) {
+                    (hit.kind != RT_PRIM_NONE && candidate.t == hit.t && flatOrder(candidate) < flatOrder(hit)))
                     hit = candidate;
-                    tLimit = nextUp(hit.t);
+            }
+        }
+        if (!walking) {
+            // Pop the next subtree that can still hold a hit no farther than the best.
+            while (stackSize > 0 && !walking) {
+                --stackSize;
+                if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
+                    link = stackLink[stackSize];
+                    walking = true;
                 }
             }
+            if (!walking && leafNext == leafEnd) break;
         }
-        // Pop the next subtree that can still hold a hit no farther than the best.
-        bool resumed = false;
-        while (stackSize > 0 && !resumed) {
-            --stackSize;
-            if (stackEnter[stackSize] <= hit.t * BOX_DISTANCE_MARGIN) {
-                link = stackLink[stackSize];
-                resumed = true;
-            }
-        }
-        if (!resumed) break;
     }
     return hit.kind != RT_PRIM_NONE;
 }
