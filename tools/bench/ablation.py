@@ -44,6 +44,8 @@ VARIANTS = [
     ("texel-buffers", "1c0172d", None, "scene arrays read as uniform texel buffers"),
     ("spread-rows", "3475072", None, "workgroup rows spread over the tile, balancing llvmpipe's per-thread runs"),
     ("bvh4", "9c34ea1", None, "BVH walked 4-wide, collapsed from the binary tree"),
+    ("mesa25-tree", "bba892d", None,
+     "issue 19 on Mesa 25: quantized 4-wide nodes, leaf entries read in place, the kernel specialized by the host"),
     # The last row is the checkout itself (--binary): the kernel that ships, which the README quotes.
     (SHIPPING, None, None, "the kernel that ships: this checkout's build"),
 ]
