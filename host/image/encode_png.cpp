@@ -1,13 +1,17 @@
 #include "encode_png.h"
 
+#include <algorithm>
+#include <array>
 #include <csetjmp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <png.h>
 #include <zlib.h>
 
 #include "file_extension.h"
+#include "worker_threads.h"
 
 namespace rt {
 namespace {
@@ -51,17 +55,10 @@ bool writePng(PngWrite& w) {
     const ImageFile& f = *w.file;
     const size_t channels = f.channels.size();
     png_set_write_fn(png, w.bytes, appendBytes, flushNothing);
-    // What OpenImageIO 2.4 sets (pngoutput.cpp, png_pvt.h write_info), but
-    // compressed for speed: zlib level 1 (the default, 6, spends most of a
-    // 1080p write compressing), and every row Paeth-filtered and run-length
-    // coded (Z_RLE) instead of libpng trying all five filters on each row. On
-    // five 1080p renders that halved the encode again (0.070-0.122 s to
-    // 0.034-0.062 s) and made four of the files 16-47 % smaller, one 3 % larger
-    // (docs/bench/attempts.md, "Writing the image"). Then the sRGB chunk trio, a zero
-    // oFFs and one tEXt per attribute in the order they were added to its ImageSpec.
-    png_set_compression_level(png, 1);
-    png_set_compression_strategy(png, Z_RLE);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    // What OpenImageIO 2.4 sets (pngoutput.cpp, png_pvt.h write_info): the
+    // sRGB chunk trio, a zero oFFs and one tEXt per attribute in the order
+    // they were added to its ImageSpec. libpng writes those chunks, up to the
+    // pixel data; the IDAT chunks are written below (writeIdat).
     png_set_IHDR(png, info, f.width, f.height, 8, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
@@ -84,11 +81,128 @@ bool writePng(PngWrite& w) {
     if (!w.options->description.empty()) addText("Description", w.options->description);
     addText("oiio:ColorSpace", colorSpace);
     png_set_text(png, info, text, count);
+    // Every chunk before the pixels: png_write_end would write only IEND after
+    // them, the text and tIME being written here already.
     png_write_info(png, info);
-    const size_t rowBytes = size_t(f.width) * channels;
-    for (uint32_t y = 0; y < f.height; ++y) png_write_row(png, w.pixels + y * rowBytes);
-    png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+void appendBigEndian(std::vector<uint8_t>& out, uint32_t value) {
+    const uint8_t bytes[4] = {uint8_t(value >> 24), uint8_t(value >> 16), uint8_t(value >> 8), uint8_t(value)};
+    out.insert(out.end(), bytes, bytes + 4);
+}
+
+// One chunk: length, type, data, and the CRC of type and data.
+void appendChunk(std::vector<uint8_t>& out, const char (&type)[5], const uint8_t* data, size_t size) {
+    appendBigEndian(out, uint32_t(size));
+    out.insert(out.end(), type, type + 4);
+    if (size) out.insert(out.end(), data, data + size);
+    uLong crc = crc32(0, reinterpret_cast<const Bytef*>(type), 4);
+    if (size) crc = crc32_z(crc, data, size);
+    appendBigEndian(out, uint32_t(crc));
+}
+
+// One row with its filter byte in front: Paeth (PNG 1.2, section 6.6)
+// against the row above. With no row above (b = c = 0) the predictor is the
+// byte to the left; in the first pixel (a = c = 0) the byte above.
+void paethRow(const uint8_t* row, const uint8_t* up, size_t rowBytes, size_t bpp, uint8_t* out) {
+    *out++ = 4;
+    const size_t first = std::min(bpp, rowBytes);
+    for (size_t x = 0; x < first; ++x) out[x] = uint8_t(row[x] - (up ? up[x] : 0));
+    if (!up) {
+        for (size_t x = first; x < rowBytes; ++x) out[x] = uint8_t(row[x] - row[x - bpp]);
+        return;
+    }
+    for (size_t x = first; x < rowBytes; ++x) {
+        const int a = row[x - bpp], b = up[x], c = up[x - bpp];
+        const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+        out[x] = uint8_t(row[x] - (pa <= pb && pa <= pc ? a : pb <= pc ? b : c));
+    }
+}
+
+// zlib's deflate state, ended however its owner leaves.
+struct Deflater {
+    z_stream z{};
+    bool open = false;
+    Deflater() { open = deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) == Z_OK; }
+    ~Deflater() {
+        if (open) deflateEnd(&z);
+    }
+    Deflater(const Deflater&) = delete;
+    Deflater& operator=(const Deflater&) = delete;
+};
+
+// Rows [y0, y1), filtered, as raw deflate data (zlib level 1, run-length
+// coded) appended to out, ending on a byte boundary (Z_SYNC_FLUSH) unless they
+// end the image (Z_FINISH): parts compressed alone concatenate into one
+// stream. Row by row, so that no copy of the image is made. Sets adler to the
+// Adler-32 of the filtered rows.
+bool deflateRows(const uint8_t* pixels, size_t rowBytes, size_t bpp, uint32_t y0, uint32_t y1, bool last,
+                 std::vector<uint8_t>& out, uLong& adler) {
+    Deflater deflater;  // raw deflate (no zlib header: writeIdat writes one for all parts), level 1, Z_RLE
+    if (!deflater.open) return false;
+    z_stream& z = deflater.z;
+    std::vector<uint8_t> filtered(rowBytes + 1);
+    std::array<uint8_t, 1 << 16> chunk;
+    adler = adler32(0, nullptr, 0);
+    bool ok = true;
+    for (uint32_t y = y0; y < y1 && ok; ++y) {
+        const uint8_t* row = pixels + size_t(y) * rowBytes;
+        paethRow(row, y > 0 ? row - rowBytes : nullptr, rowBytes, bpp, filtered.data());
+        adler = adler32_z(adler, filtered.data(), filtered.size());
+        z.next_in = filtered.data();
+        z.avail_in = uInt(filtered.size());
+        const int flush = y + 1 < y1 ? Z_NO_FLUSH : last ? Z_FINISH : Z_SYNC_FLUSH;
+        int status;
+        do {  // until the row is taken and, at the end, everything is out
+            z.next_out = chunk.data();
+            z.avail_out = uInt(chunk.size());
+            status = deflate(&z, flush);
+            out.insert(out.end(), chunk.data(), chunk.data() + (chunk.size() - z.avail_out));
+        } while (status == Z_OK && (z.avail_in > 0 || z.avail_out == 0 || flush == Z_FINISH));
+        ok = flush == Z_FINISH ? status == Z_STREAM_END : status == Z_OK || status == Z_BUF_ERROR;
+    }
+    return ok;
+}
+
+// The pixels as IDAT chunks, one zlib stream cut into one part per core: each
+// part filtered and compressed on its own thread into a chunk of its own
+// (parts below 1 MB of rows stay together). A 1080p render's encode on 2
+// cores: docs/bench/attempts.md, "Writing the image".
+bool writeIdat(const ImageFile& f, const uint8_t* pixels, std::vector<uint8_t>& bytes) {
+    constexpr size_t kMinPartBytes = size_t(1) << 20;
+    constexpr size_t kMaxChunk = size_t(1) << 30;  // a chunk's length may not pass 2^31 - 1
+    const size_t bpp = f.channels.size(), rowBytes = size_t(f.width) * bpp;
+    const size_t parts = std::clamp<size_t>(size_t(f.height) * rowBytes / kMinPartBytes, 1,
+                                            std::min<size_t>(workerThreads(0), f.height));
+    std::vector<std::vector<uint8_t>> data(parts);
+    std::vector<uLong> adler(parts);
+    std::vector<char> ok(parts, 0);
+    forEachRange(parts, [&](size_t k) {
+        const uint32_t y0 = uint32_t(f.height * k / parts), y1 = uint32_t(f.height * (k + 1) / parts);
+        try {
+            data[k].reserve((y1 - y0) * rowBytes / 4 + 4096);
+            ok[k] = deflateRows(pixels, rowBytes, bpp, y0, y1, k + 1 == parts, data[k], adler[k]);
+        } catch (const std::bad_alloc&) {
+            ok[k] = 0;
+        }
+    });
+    if (std::count(ok.begin(), ok.end(), 0) != 0) return false;
+    // The zlib header (RFC 1950: deflate, 32 K window, the level flag zlib
+    // writes for level 1) before the first part, the Adler-32 of the whole
+    // filtered image after the last.
+    data.front().insert(data.front().begin(), {0x78, 0x01});
+    uLong whole = adler[0];
+    for (size_t k = 1; k < parts; ++k) {
+        const uint32_t y0 = uint32_t(f.height * k / parts), y1 = uint32_t(f.height * (k + 1) / parts);
+        whole = adler32_combine(whole, adler[k], z_off_t(size_t(y1 - y0) * (rowBytes + 1)));
+    }
+    appendBigEndian(data.back(), uint32_t(whole));
+    for (const std::vector<uint8_t>& part : data)
+        for (size_t at = 0; at < part.size(); at += kMaxChunk)
+            appendChunk(bytes, "IDAT", part.data() + at, std::min(kMaxChunk, part.size() - at));
+    appendChunk(bytes, "IEND", nullptr, 0);
     return true;
 }
 
@@ -105,6 +219,7 @@ std::vector<uint8_t> encodePng(const ImageFile& file, const WriteOptions& option
     bytes.reserve(srgb8.size() / 4 + 4096);  // most renders compress below a quarter: few regrowths
     PngWrite w{&file, srgb8.data(), &options, &bytes, {}};
     if (!writePng(w)) throw ImageError(file.path.string() + ": cannot encode: " + w.error);
+    if (!writeIdat(file, srgb8.data(), bytes)) throw ImageError(file.path.string() + ": cannot encode: out of memory");
     return bytes;
 }
 
