@@ -18,7 +18,6 @@ namespace {
 
 struct PngWrite {
     const ImageFile* file;
-    const uint8_t* pixels;
     const WriteOptions* options;
     std::vector<uint8_t>* bytes;
     char error[256];
@@ -179,8 +178,9 @@ bool writeIdat(const ImageFile& f, const uint8_t* pixels, std::vector<uint8_t>& 
     std::vector<std::vector<uint8_t>> data(parts);
     std::vector<uLong> adler(parts);
     std::vector<char> ok(parts, 0);
+    auto firstRow = [&](size_t k) { return uint32_t(f.height * k / parts); };  // of part k; part parts ends the image
     forEachRange(parts, [&](size_t k) {
-        const uint32_t y0 = uint32_t(f.height * k / parts), y1 = uint32_t(f.height * (k + 1) / parts);
+        const uint32_t y0 = firstRow(k), y1 = firstRow(k + 1);
         try {
             data[k].reserve((y1 - y0) * rowBytes / 4 + 4096);
             ok[k] = deflateRows(pixels, rowBytes, bpp, y0, y1, k + 1 == parts, data[k], adler[k]);
@@ -194,10 +194,8 @@ bool writeIdat(const ImageFile& f, const uint8_t* pixels, std::vector<uint8_t>& 
     // filtered image after the last.
     data.front().insert(data.front().begin(), {0x78, 0x01});
     uLong whole = adler[0];
-    for (size_t k = 1; k < parts; ++k) {
-        const uint32_t y0 = uint32_t(f.height * k / parts), y1 = uint32_t(f.height * (k + 1) / parts);
-        whole = adler32_combine(whole, adler[k], z_off_t(size_t(y1 - y0) * (rowBytes + 1)));
-    }
+    for (size_t k = 1; k < parts; ++k)
+        whole = adler32_combine(whole, adler[k], z_off_t(size_t(firstRow(k + 1) - firstRow(k)) * (rowBytes + 1)));
     appendBigEndian(data.back(), uint32_t(whole));
     for (const std::vector<uint8_t>& part : data)
         for (size_t at = 0; at < part.size(); at += kMaxChunk)
@@ -217,7 +215,7 @@ std::vector<uint8_t> encodePng(const ImageFile& file, const WriteOptions& option
         throw ImageError(file.path.string() + ": this PNG writer takes 1 or 3 8-bit channels");
     std::vector<uint8_t> bytes;
     bytes.reserve(srgb8.size() / 4 + 4096);  // most renders compress below a quarter: few regrowths
-    PngWrite w{&file, srgb8.data(), &options, &bytes, {}};
+    PngWrite w{&file, &options, &bytes, {}};
     if (!writePng(w)) throw ImageError(file.path.string() + ": cannot encode: " + w.error);
     if (!writeIdat(file, srgb8.data(), bytes)) throw ImageError(file.path.string() + ": cannot encode: out of memory");
     return bytes;
