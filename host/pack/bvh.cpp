@@ -376,6 +376,12 @@ Bvh buildOver(std::vector<BuildPrim>& prims, const BvhOptions& options);
 
 }  // namespace
 
+BvhOptions bvhOptionsFor(size_t primitives) {
+    BvhOptions options;
+    if (primitives <= kFineLeafPrimitives) options.maxLeafSize = kFineLeafSize;
+    return options;
+}
+
 Bvh buildBvh(const Scene& scene, const BvhOptions& options) {
     std::vector<BuildPrim> prims;
     prims.reserve(scene.spheres.size() + scene.triangles.size() + scene.cylinders.size());

@@ -3,6 +3,7 @@
 // the node array the kernel traverses.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -42,6 +43,19 @@ struct BvhOptions {
     uint32_t bins = 16;    // 2 to 64
     unsigned threads = 0;  // 0 = one per hardware thread; the tree is the same for any count
 };
+
+// Up to this many primitives the renderer's tree splits leaves down to
+// kFineLeafSize (bvhOptionsFor). Each pass of the kernel's walk tests one leaf
+// entry beside one interior step, so finer leaves cost the walk little: height
+// fields of 131 k and 250 k triangles render in 0.83-0.92 of the time, spheres
+// and the knot in 0.97-1.01. But the build takes a third to a half longer:
+// 0.19 s more at 1 M triangles, more than the render gains there; up to this
+// size, at most about 0.05 s more (docs/bench/attempts.md).
+constexpr size_t kFineLeafPrimitives = size_t(1) << 18;
+constexpr uint32_t kFineLeafSize = 2;
+
+// The options the renderer builds a tree of `primitives` with.
+BvhOptions bvhOptionsFor(size_t primitives);
 
 // Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies"
 // (IEEE RT 2007): binned SAH over primitive centroids. The top levels are

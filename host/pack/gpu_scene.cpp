@@ -214,7 +214,8 @@ void packArrays(const Scene& given, const Scene& settings, GpuScene& out) {
 // leaf entries; all of it timed as the build.
 void buildAcceleration(GpuScene& out) {
     const auto start = Clock::now();
-    Bvh bvh = buildBvh(out.spheres, out.triangles, out.cylinders);
+    Bvh bvh = buildBvh(out.spheres, out.triangles, out.cylinders,
+                       bvhOptionsFor(out.spheres.size() + out.triangles.size() + out.cylinders.size()));
     out.bvhNodes = std::move(bvh.nodes);
     out.bvhPrimitives = std::move(bvh.primitives);
     out.bvhDepth = bvh.depth;

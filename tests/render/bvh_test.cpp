@@ -65,36 +65,71 @@ void expectIdentical(const Image& a, const Image& b, const std::string& what) {
     EXPECT_EQ(differing, 0u) << what;
 }
 
-TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
-    Scene s = randomScene(3, 300, 300, 100);
-    Bvh bvh = buildBvh(s);
-    ASSERT_FALSE(bvh.nodes.empty());
-    EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
-    std::multiset<uint32_t> seen(bvh.primitives.begin(), bvh.primitives.end());
-    EXPECT_EQ(seen.size(), 700u);
-    EXPECT_EQ(std::set<uint32_t>(seen.begin(), seen.end()).size(), 700u);
+// Both leaf sizes the renderer builds with (bvhOptionsFor): the default, and
+// the finer leaves of scenes up to kFineLeafPrimitives.
+const uint32_t kLeafSizes[] = {BvhOptions{}.maxLeafSize, kFineLeafSize};
 
-    auto contains = [](const BvhNode& n, const Aabb& b) {
-        for (int k = 0; k < 3; ++k)
-            if (!(n.boundsMin[k] <= b.lo[k] && b.hi[k] <= n.boundsMax[k])) return false;
-        return true;
-    };
-    auto nodeBox = [](const BvhNode& n) {
-        return Aabb{{n.boundsMin.x, n.boundsMin.y, n.boundsMin.z}, {n.boundsMax.x, n.boundsMax.y, n.boundsMax.z}};
-    };
-    for (size_t i = 0; i < bvh.nodes.size(); ++i) {
-        const BvhNode& n = bvh.nodes[i];
-        if (n.count == 0) {
-            EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[i + 1]))) << "node " << i;
-            EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[n.childOrFirst]))) << "node " << i;
-            continue;
-        }
-        for (uint32_t k = n.childOrFirst; k < n.childOrFirst + n.count; ++k) {
-            uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
-            Aabb box = kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
-                       : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
-                                                  : bounds(s.cylinders[index]);
-            EXPECT_TRUE(contains(n, box)) << "leaf " << i << " primitive " << ref;
+BvhOptions withLeafSize(uint32_t leaf) {
+    BvhOptions options;
+    options.maxLeafSize = leaf;
+    return options;
+}
+
+TEST(BvhOptionsFor, FineLeavesUpToTheBoundAndTheDefaultAbove) {
+    EXPECT_EQ(bvhOptionsFor(1).maxLeafSize, kFineLeafSize);
+    EXPECT_EQ(bvhOptionsFor(kFineLeafPrimitives).maxLeafSize, kFineLeafSize);
+    EXPECT_EQ(bvhOptionsFor(kFineLeafPrimitives + 1).maxLeafSize, BvhOptions{}.maxLeafSize);
+}
+
+// The renderer's own tree (over the primitives packed relative to the eye)
+// is built with bvhOptionsFor its primitive count, and not with the default.
+TEST(BvhOptionsFor, PackedSceneHoldsTheTreeOfItsOptions) {
+    Scene s = randomScene(9, 300, 300, 100);
+    PackOptions options;
+    options.accel = Accel::Bvh;
+    const GpuScene g = packScene(s, options);
+    const Bvh expected = buildBvh(eyeRelative(s), bvhOptionsFor(700));
+    ASSERT_NE(expected.nodes.size(), buildBvh(eyeRelative(s)).nodes.size());
+    ASSERT_EQ(g.bvhNodes.size(), expected.nodes.size());
+    EXPECT_EQ(std::memcmp(g.bvhNodes.data(), expected.nodes.data(), expected.nodes.size() * sizeof(BvhNode)), 0);
+    EXPECT_EQ(g.bvhPrimitives, expected.primitives);
+}
+
+TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
+    for (uint32_t leaf : kLeafSizes) {
+        SCOPED_TRACE("leaves of " + std::to_string(leaf));
+        Scene s = randomScene(3, 300, 300, 100);
+        Bvh bvh = buildBvh(s, withLeafSize(leaf));
+        ASSERT_FALSE(bvh.nodes.empty());
+        // SAH may keep a leaf of up to four times the size when splitting costs more.
+        for (const BvhNode& n : bvh.nodes) EXPECT_LE(n.count, 4 * leaf);
+        EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
+        std::multiset<uint32_t> seen(bvh.primitives.begin(), bvh.primitives.end());
+        EXPECT_EQ(seen.size(), 700u);
+        EXPECT_EQ(std::set<uint32_t>(seen.begin(), seen.end()).size(), 700u);
+
+        auto contains = [](const BvhNode& n, const Aabb& b) {
+            for (int k = 0; k < 3; ++k)
+                if (!(n.boundsMin[k] <= b.lo[k] && b.hi[k] <= n.boundsMax[k])) return false;
+            return true;
+        };
+        auto nodeBox = [](const BvhNode& n) {
+            return Aabb{{n.boundsMin.x, n.boundsMin.y, n.boundsMin.z}, {n.boundsMax.x, n.boundsMax.y, n.boundsMax.z}};
+        };
+        for (size_t i = 0; i < bvh.nodes.size(); ++i) {
+            const BvhNode& n = bvh.nodes[i];
+            if (n.count == 0) {
+                EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[i + 1]))) << "node " << i;
+                EXPECT_TRUE(contains(n, nodeBox(bvh.nodes[n.childOrFirst]))) << "node " << i;
+                continue;
+            }
+            for (uint32_t k = n.childOrFirst; k < n.childOrFirst + n.count; ++k) {
+                uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
+                Aabb box = kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
+                           : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
+                                                      : bounds(s.cylinders[index]);
+                EXPECT_TRUE(contains(n, box)) << "leaf " << i << " primitive " << ref;
+            }
         }
     }
 }
@@ -103,41 +138,45 @@ TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
 // holding what its link leads to, and half the binary depth, so the kernel's
 // stack (three entries pushed per wide level at most) cannot overflow.
 TEST(BvhStructure, WideTreeKeepsEveryEntryOnceInsideItsBoxes) {
-    Scene s = randomScene(5, 300, 300, 100);
-    Bvh bvh = buildBvh(s);
-    Bvh4 wide = collapseToBvh4(bvh.nodes);
-    ASSERT_FALSE(wide.nodes.empty());
-    EXPECT_LE(wide.depth, (bvh.depth + 1) / 2);
-    EXPECT_LT(3 * wide.depth, uint32_t(RT_BVH4_STACK_SIZE));
+    for (uint32_t leaf : kLeafSizes) {
+        SCOPED_TRACE("leaves of " + std::to_string(leaf));
+        Scene s = randomScene(5, 300, 300, 100);
+        Bvh bvh = buildBvh(s, withLeafSize(leaf));
+        Bvh4 wide = collapseToBvh4(bvh.nodes);
+        ASSERT_FALSE(wide.nodes.empty());
+        EXPECT_LE(wide.depth, (bvh.depth + 1) / 2);
+        EXPECT_LT(3 * wide.depth, uint32_t(RT_BVH4_STACK_SIZE));
 
-    std::vector<int> reached(bvh.primitives.size(), 0);
-    // Box of everything below a link, from the primitives it reaches.
-    std::function<Aabb(uint32_t)> contents = [&](uint32_t link) {
-        Aabb box;
-        if (link & RT_BVH4_LEAF) {
-            uint32_t first = link & RT_BVH4_FIRST_MASK, count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
-            for (uint32_t k = first; k < first + count; ++k) {
-                ++reached.at(k);
-                uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
-                box.grow(kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
-                         : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
-                                                    : bounds(s.cylinders[index]));
+        std::vector<int> reached(bvh.primitives.size(), 0);
+        // Box of everything below a link, from the primitives it reaches.
+        std::function<Aabb(uint32_t)> contents = [&](uint32_t link) {
+            Aabb box;
+            if (link & RT_BVH4_LEAF) {
+                uint32_t first = link & RT_BVH4_FIRST_MASK, count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
+                for (uint32_t k = first; k < first + count; ++k) {
+                    ++reached.at(k);
+                    uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT;
+                    uint32_t index = ref & RT_PRIM_INDEX_MASK;
+                    box.grow(kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
+                             : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
+                                                        : bounds(s.cylinders[index]));
+                }
+                return box;
+            }
+            const Bvh4Node& n = wide.nodes.at(link);
+            for (int c = 0; c < 4; ++c) {
+                if (n.child[c] == RT_BVH4_EMPTY) continue;
+                Aabb inside = contents(n.child[c]);
+                EXPECT_TRUE(n.minX[c] <= inside.lo.x && n.minY[c] <= inside.lo.y && n.minZ[c] <= inside.lo.z &&
+                            inside.hi.x <= n.maxX[c] && inside.hi.y <= n.maxY[c] && inside.hi.z <= n.maxZ[c])
+                    << "node " << link << " child " << c;
+                box.grow(inside);
             }
             return box;
-        }
-        const Bvh4Node& n = wide.nodes.at(link);
-        for (int c = 0; c < 4; ++c) {
-            if (n.child[c] == RT_BVH4_EMPTY) continue;
-            Aabb inside = contents(n.child[c]);
-            EXPECT_TRUE(n.minX[c] <= inside.lo.x && n.minY[c] <= inside.lo.y && n.minZ[c] <= inside.lo.z &&
-                        inside.hi.x <= n.maxX[c] && inside.hi.y <= n.maxY[c] && inside.hi.z <= n.maxZ[c])
-                << "node " << link << " child " << c;
-            box.grow(inside);
-        }
-        return box;
-    };
-    contents(0);
-    for (size_t k = 0; k < reached.size(); ++k) EXPECT_EQ(reached[k], 1) << "entry " << k;
+        };
+        contents(0);
+        for (size_t k = 0; k < reached.size(); ++k) EXPECT_EQ(reached[k], 1) << "entry " << k;
+    }
 }
 
 // The kernel walks the quantized nodes: every child box they decode to (as the
@@ -219,9 +258,11 @@ TEST(BvhStructure, ParallelBuildIsTheSameTreeForAnyThreadCount) {
 TEST(BvhStructure, IdenticalPrimitivesStillGiveSmallLeavesAndBoundedDepth) {
     Scene s;
     for (int i = 0; i < 5000; ++i) s.spheres.push_back({{1, 2, 3}, 0.5f, 0});
-    Bvh bvh = buildBvh(s);
-    EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE));
-    for (const BvhNode& n : bvh.nodes) EXPECT_LE(n.count, 4u);
+    for (uint32_t leaf : kLeafSizes) {
+        Bvh bvh = buildBvh(s, withLeafSize(leaf));
+        EXPECT_LT(bvh.depth, uint32_t(RT_BVH_STACK_SIZE)) << "leaves of " << leaf;
+        for (const BvhNode& n : bvh.nodes) EXPECT_LE(n.count, leaf) << "leaves of " << leaf;
+    }
 }
 
 TEST(BvhStructure, CylinderBoundsHoldItsRimPoints) {
