@@ -65,6 +65,14 @@ void expectIdentical(const Image& a, const Image& b, const std::string& what) {
     EXPECT_EQ(differing, 0u) << what;
 }
 
+// The box of the primitive a BVH reference (kind << RT_PRIM_KIND_SHIFT | index) names.
+Aabb boundsOfRef(const Scene& s, uint32_t ref) {
+    const uint32_t kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
+    return kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
+           : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
+                                      : bounds(s.cylinders[index]);
+}
+
 // Both leaf sizes the renderer builds with (bvhOptionsFor): the default, and
 // the finer leaves of scenes up to kFineLeafPrimitives.
 const uint32_t kLeafSizes[] = {BvhOptions{}.maxLeafSize, kFineLeafSize};
@@ -124,11 +132,8 @@ TEST(BvhStructure, EveryPrimitiveOnceAndEveryBoxContainsItsContents) {
                 continue;
             }
             for (uint32_t k = n.childOrFirst; k < n.childOrFirst + n.count; ++k) {
-                uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT, index = ref & RT_PRIM_INDEX_MASK;
-                Aabb box = kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
-                           : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
-                                                      : bounds(s.cylinders[index]);
-                EXPECT_TRUE(contains(n, box)) << "leaf " << i << " primitive " << ref;
+                const uint32_t ref = bvh.primitives[k];
+                EXPECT_TRUE(contains(n, boundsOfRef(s, ref))) << "leaf " << i << " primitive " << ref;
             }
         }
     }
@@ -155,11 +160,7 @@ TEST(BvhStructure, WideTreeKeepsEveryEntryOnceInsideItsBoxes) {
                 uint32_t first = link & RT_BVH4_FIRST_MASK, count = (link >> RT_BVH4_COUNT_SHIFT) & RT_BVH4_COUNT_MASK;
                 for (uint32_t k = first; k < first + count; ++k) {
                     ++reached.at(k);
-                    uint32_t ref = bvh.primitives[k], kind = ref >> RT_PRIM_KIND_SHIFT;
-                    uint32_t index = ref & RT_PRIM_INDEX_MASK;
-                    box.grow(kind == RT_PRIM_SPHERE     ? bounds(s.spheres[index])
-                             : kind == RT_PRIM_TRIANGLE ? bounds(s.triangles[index])
-                                                        : bounds(s.cylinders[index]));
+                    box.grow(boundsOfRef(s, bvh.primitives[k]));
                 }
                 return box;
             }
