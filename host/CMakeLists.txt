@@ -47,7 +47,8 @@ set_target_properties(raytrace_image_module PROPERTIES OUTPUT_NAME raytrace-imag
 install(TARGETS raytrace_image_module LIBRARY DESTINATION lib/raytrace)
 
 add_library(rt_vk STATIC vk/check.cpp vk/context.cpp vk/driver_facts.cpp vk/buffer.cpp vk/kernel.cpp vk/renderer.cpp
-                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp vk/tile_loop.cpp vk/specialize_spirv.cpp)
+                   vk/antialias.cpp vk/work_tally.cpp vk/cpu_threads.cpp vk/tile_loop.cpp vk/specialize_spirv.cpp
+                   vk/kernel_cache.cpp)
 target_include_directories(rt_vk PUBLIC vk)
 # SPIRV-Tools' optimizer specializes the kernel before the driver sees it (vk/specialize_spirv.h).
 find_package(SPIRV-Tools-opt CONFIG REQUIRED)

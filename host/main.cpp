@@ -27,6 +27,7 @@
 #include "gpu_scene.h"
 #include "image.h"
 #include "image_module.h"
+#include "kernel_cache.h"
 #include "kept_tiles.h"
 #include "methods.h"
 #include "output_clash.h"
@@ -308,6 +309,7 @@ void runRender(const rt::RenderArgs& a) {
     // Under an address-space cap one step at a time, each with its room checked (preflight.h).
     checkOutputs(a, aovs);
     const std::optional<int64_t> sourceDate = rt::sourceDateEpoch();
+    const std::optional<std::filesystem::path> kernelCache = rt::vk::kernelCacheDirectory();
     // Before the device starts on its thread: lavapipe reads the count when it is created.
     const unsigned cpuThreads = rt::vk::setCpuDeviceThreads(a.threads);
     const bool capped = rt::addressSpaceCapped();
@@ -346,7 +348,8 @@ void runRender(const rt::RenderArgs& a) {
         capped ? rt::vk::SpecializedKernel()
                : rt::vk::SpecializedKernel(rt::vk::renderKernelModule(gpuScene.precision),
                                            rt::vk::firstPassSpecialization(
-                                               gpuScene, sampling, rt::ProgressDisplay::countsWithinTiles(progressMode), true));
+                                               gpuScene, sampling, rt::ProgressDisplay::countsWithinTiles(progressMode), true),
+                                           kernelCache);
 
     // Render.
     const rt::vk::Context& ctx = device.get();
@@ -372,6 +375,7 @@ void runRender(const rt::RenderArgs& a) {
         keepFinishedRows(a, identity, kept, finished);
     }
     if (kept) rt::putKeptRowsOnTop(*kept, image, aovImages);
+    report.kernelSource = rt::vk::kernelSourceName(specialized.source());
     // The device's work is over: a validation message from any of it fails
     // the run before a file is touched.
     const rt::vk::DeviceInfo deviceInfo = ctx.info;

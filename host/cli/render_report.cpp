@@ -65,6 +65,7 @@ std::string statsText(const RenderReport& r) {
        << r.device->driver << ")\n"
        << "threads        " << (r.cpuThreads ? std::to_string(*r.cpuThreads) : "none (not a CPU device)") << "\n"
        << "specialized    " << r.specialization << "\n"
+       << "kernel         " << r.kernelSource << "\n"
        << "rays           primary " << s.primaryRays << ", shadow " << s.shadowRays << ", reflection "
        << s.reflectionRays << ", refraction " << s.refractionRays << ", total " << s.totalRays() << "\n"
        << "time (s)       load " << format("%.4f", r.times.load) << ", pack " << format("%.4f", r.times.pack)
@@ -108,6 +109,7 @@ std::vector<uint8_t> statsJsonBytes(const RenderReport& r) {
                    {"loop_iteration_limit", loopLimitJson(d)}};
     j["threads"] = r.cpuThreads ? nlohmann::ordered_json(*r.cpuThreads) : nlohmann::ordered_json(nullptr);
     j["specialization"] = r.specialization;
+    j["kernel_source"] = r.kernelSource;
     j["rays"] = {{"primary", s.primaryRays},
                  {"shadow", s.shadowRays},
                  {"reflection", s.reflectionRays},

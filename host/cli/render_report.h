@@ -28,6 +28,7 @@ struct RenderReport {
     const vk::DeviceInfo* device = nullptr;
     std::optional<unsigned> cpuThreads;      // the threads of a CPU device; none on a GPU
     std::string specialization;
+    std::string kernelSource = "none";  // the first pass's kernel: kernelSourceName (specialize_spirv.h)
     vk::RenderStats stats;
     PhaseTimes times;
 };

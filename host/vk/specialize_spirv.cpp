@@ -4,9 +4,32 @@
 #include <system_error>
 #include <unordered_map>
 
+#include <spirv-tools/libspirv.h>
 #include <spirv-tools/optimizer.hpp>
 
+#include "kernel_cache.h"
+
 namespace rt::vk {
+namespace {
+// The passes specializeSpirv runs, in order: a change to them must change this.
+constexpr std::string_view kPasses = "set-spec-const-default,freeze-spec-const,fold-spec-const-op,dead-branch,dead-functions";
+}  // namespace
+
+std::string_view specializerIdentity() {
+    static const std::string identity = std::string(kPasses) + ";" + spvSoftwareVersionDetailsString();
+    return identity;
+}
+
+const char* kernelSourceName(KernelSource source) {
+    switch (source) {
+        case KernelSource::None: return "none";
+        case KernelSource::Made: return "made";
+        case KernelSource::Cached: return "cached";
+        case KernelSource::Stored: return "stored";
+        case KernelSource::NotStored: return "not_stored";
+    }
+    return "none";
+}
 
 std::optional<std::vector<uint32_t>> specializeSpirv(std::span<const uint32_t> module, const Specialization& values) {
     // constant_id i = values[i], as createKernel's map entries say; each a
@@ -28,14 +51,25 @@ std::optional<std::vector<uint32_t>> specializeSpirv(std::span<const uint32_t> m
     return out;
 }
 
-SpecializedKernel::SpecializedKernel(std::span<const uint32_t> module, const Specialization& values)
+SpecializedKernel::SpecializedKernel(std::span<const uint32_t> module, const Specialization& values,
+                                     std::optional<std::filesystem::path> cacheDir)
     : base_(module), values_(values) {
     try {
-        result_ = std::async(std::launch::async, [module, values]() -> std::optional<std::vector<uint32_t>> {
+        result_ = std::async(std::launch::async, [module, values, cacheDir = std::move(cacheDir)]() -> Result {
                       try {
-                          return specializeSpirv(module, values);
+                          if (cacheDir) {
+                              if (auto cached = loadCachedKernel(*cacheDir, module, values))
+                                  return {std::move(cached), KernelSource::Cached};
+                          }
+                          Result made{specializeSpirv(module, values), KernelSource::None};
+                          if (made.module)
+                              made.source = !cacheDir ? KernelSource::Made
+                                            : storeCachedKernel(*cacheDir, module, values, *made.module)
+                                                ? KernelSource::Stored
+                                                : KernelSource::NotStored;
+                          return made;
                       } catch (const std::exception&) {  // out of memory: the module as built does
-                          return std::nullopt;
+                          return {};
                       }
                   }).share();
     } catch (const std::system_error&) {  // no thread to be had: the module as built
@@ -46,8 +80,10 @@ std::span<const uint32_t> SpecializedKernel::moduleFor(std::span<const uint32_t>
                                                         const Specialization& values) const {
     if (!result_.valid() || module.data() != base_.data() || module.size() != base_.size() || values != values_)
         return module;
-    const std::optional<std::vector<uint32_t>>& specialized = result_.get();
+    const std::optional<std::vector<uint32_t>>& specialized = result_.get().module;
     return specialized ? std::span<const uint32_t>(*specialized) : module;
 }
+
+KernelSource SpecializedKernel::source() const { return result_.valid() ? result_.get().source : KernelSource::None; }
 
 }  // namespace rt::vk

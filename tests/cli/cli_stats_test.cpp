@@ -104,5 +104,40 @@ TEST(CliStats, TextReportNamesSizeDeviceSpecializationRaysAndPhases) {
     EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
 }
 
+// The kernel cache through the CLI: a first render stores the specialized
+// kernel, the next reads it back, a damaged file is made again, and a cache
+// that cannot be written costs only the store; every image has the pixels
+// of the render that uses no cache.
+TEST(CliStats, KernelSourceSaysWhereTheKernelCameFromAndThePixelsNeverDepend) {
+    TempDir dir;
+    const std::string scene = (scenesDir() / "showcase.json").string();
+    auto render = [&](const std::string& env, const std::string& out) {
+        CliResult r = runRaytrace({"render", scene, "--width", "48", "--height", "27", "-o", out, "--quiet",
+                                   "--stats-json", out + ".json"},
+                                  dir.path, env);
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_TRUE(r.err.empty()) << r.err;
+        return nlohmann::json::parse(std::ifstream(dir.path / (out + ".json")))["kernel_source"].get<std::string>();
+    };
+    const std::string cache = "RAYTRACE_CACHE_DIR=" + shellQuote((dir.path / "cache").string()) + " ";
+    EXPECT_EQ(render("RAYTRACE_CACHE_DISABLE=1 ", "none.png"), "made");
+    EXPECT_FALSE(std::filesystem::exists(dir.path / "cache"));
+    EXPECT_EQ(render(cache, "first.png"), "stored");
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path / "cache")) files.push_back(e.path());
+    ASSERT_EQ(files.size(), 1u);
+    EXPECT_EQ(render(cache, "second.png"), "cached");
+    std::filesystem::resize_file(files[0], std::filesystem::file_size(files[0]) / 2);
+    EXPECT_EQ(render(cache, "damaged.png"), "stored");
+    EXPECT_EQ(render(cache, "again.png"), "cached");
+    writeText(dir.path / "not-a-folder", "x");
+    EXPECT_EQ(render("RAYTRACE_CACHE_DIR=" + shellQuote((dir.path / "not-a-folder").string()) + " ", "unwritable.png"),
+              "not_stored");
+    const ReadImage expected = readImage(dir.path / "none.png");
+    ASSERT_EQ(expected.values.size(), size_t(48 * 27 * 3));
+    for (const char* name : {"first.png", "second.png", "damaged.png", "again.png", "unwritable.png"})
+        EXPECT_EQ(readImage(dir.path / name).values, expected.values) << name;
+}
+
 }  // namespace
 }  // namespace rt::test

@@ -6,6 +6,9 @@ the showcase, a 64x36 render of the showcase to PNG and the showcase at the
 benchmark size (1920x1080, depth 5) to PNG. Whole-process wall time, as a
 user's shell sees it; the 1080p row is dominated by the kernel, the others
 by loading libraries, creating the device and compiling the pipeline.
+The renderer's kernel cache (host/vk/kernel_cache.h) lives in a folder of
+this run's own: warm after the warm-up round, except in the row that gives
+each run of the new binary an empty one (its first render of a scene).
 Writes docs/bench/startup.csv and .md.
 
 The old binary is a build of the commit before the change, e.g.
@@ -31,17 +34,31 @@ PHASES = ["load", "device", "pipeline", "render", "write", "total"]
 COLUMNS = ["command", "old_s", "old_min_s", "old_max_s", "new_s", "new_min_s", "new_max_s", "new_over_old"]
 
 
+SMALL = "render showcase 64x36 png"
+
+
 def commands(args, out_dir):
-    """(label, argv after the binary) for every timed command."""
+    """(label, argv after the binary, whether the new binary's kernel cache starts empty) for every timed command."""
     big = size_flags(args.width, args.height, args.max_depth)
+    small = ["render", SHOWCASE, "--width", "64", "--height", "36", "--quiet", "-o", os.path.join(out_dir, "small.png")]
     return [
-        ("--version", ["--version"]),
-        ("validate showcase", ["validate", SHOWCASE]),
-        ("render showcase 64x36 png", ["render", SHOWCASE, "--width", "64", "--height", "36", "--quiet",
-                                       "-o", os.path.join(out_dir, "small.png")]),
+        ("--version", ["--version"], False),
+        ("validate showcase", ["validate", SHOWCASE], False),
+        (SMALL, small, False),
+        (SMALL + ", kernel cache empty", small, True),
         (f"render showcase {args.width}x{args.height} png", ["render", SHOWCASE, *big, "--quiet",
-                                                             "-o", os.path.join(out_dir, "big.png")]),
+                                                             "-o", os.path.join(out_dir, "big.png")], False),
     ]
+
+
+def run_with_empty_cache(argv, out_dir):
+    """run_timed with RAYTRACE_CACHE_DIR a new, empty folder for this run only."""
+    warm = os.environ["RAYTRACE_CACHE_DIR"]
+    os.environ["RAYTRACE_CACHE_DIR"] = tempfile.mkdtemp(dir=out_dir)
+    try:
+        return run_timed(argv)
+    finally:
+        os.environ["RAYTRACE_CACHE_DIR"] = warm
 
 
 def phase_medians(binaries, rounds, out_dir):
@@ -70,10 +87,13 @@ def main():
     rows = []
     load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as out_dir:
-        for label, argv in commands(args, out_dir):
+        os.environ["RAYTRACE_CACHE_DIR"] = os.path.join(out_dir, "kernel-cache")
+        os.environ.pop("RAYTRACE_CACHE_DISABLE", None)
+        for label, argv, empty_cache in commands(args, out_dir):
             print(label, flush=True)
-            results = interleave({"old": lambda: {"s": run_timed([args.old, *argv])},
-                                  "new": lambda: {"s": run_timed([args.binary, *argv])}},
+            new = (lambda: {"s": run_with_empty_cache([args.binary, *argv], out_dir)}) if empty_cache else \
+                (lambda: {"s": run_timed([args.binary, *argv])})
+            results = interleave({"old": lambda: {"s": run_timed([args.old, *argv])}, "new": new},
                                  rounds=args.rounds, warmup=args.warmup)
             old, new = Summary(results["old"]["s"]), Summary(results["new"]["s"])
             rows.append({"command": label, "old_s": old.median, "old_min_s": old.low, "old_max_s": old.high,
@@ -94,7 +114,7 @@ def main():
             + load + "\n\n"
             + table + "\n## Inside the 64x36 render\n\n"
             "Medians of `--stats-json` `time_s` over as many interleaved runs (ray counting on, so the kernel differs "
-            "slightly from the timed runs). `device` is the creation time itself (on a thread while the "
+            "slightly from the timed runs; the kernel cache warm). `device` is the creation time itself (on a thread while the "
             "scene loads); `pipeline` is lavapipe turning the kernel's SPIR-V into the specialized "
             "pipeline.\n\n"
             + report.markdown_table(["phase", "old s", "new s"],
@@ -120,7 +140,13 @@ def main():
             "spec-constant ops folded, dead branches and functions removed: the showcase's 125 KB -> 61 KB) "
             "on a thread while the device starts (`host/vk/specialize_spirv.cpp`); the pipeline phase "
             "0.077-0.113 -> 0.055-0.065 s, the whole 64x36 render 0.168 -> 0.159 s (medians of 20 "
-            "interleaved rounds), the same pixels ([attempts.md](attempts.md)).\n")
+            "interleaved rounds), the same pixels ([attempts.md](attempts.md)).\n"
+            "- Kept: that kernel kept in a cache on disk (`host/vk/kernel_cache.cpp`; `$XDG_CACHE_HOME/raytrace`, "
+            "[cli.md](../cli.md#environment)), so that a scene rendered before gives the driver its specialized "
+            "kernel as soon as the device is up, without the optimizer's 25-60 ms: the whole 64x36 render "
+            "0.203 -> 0.166 s, the median of the per-round ratios 0.82 (20 interleaved rounds against the "
+            "binary before it, in a slow stretch), the same pixels. The row with an empty cache is what a "
+            "scene's first render costs.\n")
     report.write_page(os.path.join(args.out_dir, "startup.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
