@@ -319,7 +319,6 @@ void runRender(const rt::RenderArgs& a) {
     const rt::Scene scene = loadScene(a, aovs);
     const rt::PixelRect window = renderWindow(a, scene);
     report.times.load = secondsSince(start);
-    device.waitForDeviceChoice();
 
     // Plan: the packed scene, the rows this run renders (the window, below
     // those a stopped run kept) and the host memory it needs.
@@ -350,6 +349,10 @@ void runRender(const rt::RenderArgs& a) {
                                            rt::vk::firstPassSpecialization(
                                                gpuScene, sampling, rt::ProgressDisplay::countsWithinTiles(progressMode), true),
                                            kernelCache);
+    // Only now: packing needs no device, and a kernel not in the cache is
+    // specialized while the driver loads rather than after (a scene's first
+    // 64x36 render 0.200 -> 0.171 s, docs/bench/attempts.md).
+    device.waitForDeviceChoice();
 
     // Render.
     const rt::vk::Context& ctx = device.get();

@@ -146,7 +146,11 @@ def main():
             "kernel as soon as the device is up, without the optimizer's 25-60 ms: the whole 64x36 render "
             "0.203 -> 0.166 s, the median of the per-round ratios 0.82 (20 interleaved rounds against the "
             "binary before it, in a slow stretch), the same pixels. The row with an empty cache is what a "
-            "scene's first render costs.\n")
+            "scene's first render costs.\n"
+            "- Kept: the scene packed and that kernel's specialization started before the wait for the "
+            "device choice (which waits for the Vulkan loader to open every driver), so that a kernel not in "
+            "the cache is made while the driver loads: a scene's first 64x36 render 199.5 -> 170.5 ms (ratio "
+            "0.85, 16 interleaved rounds, each with an empty cache), the warm one unchanged.\n")
     report.write_page(os.path.join(args.out_dir, "startup.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
