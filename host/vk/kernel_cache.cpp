@@ -72,6 +72,15 @@ std::string hex16(uint64_t v) {
     return text;
 }
 
+// The file of a kernel: its name is a hash of its identity.
+std::filesystem::path pathOf(const std::filesystem::path& dir, const Identity& id) {
+    ContentHash key;
+    key.addValue(id.module);
+    key.addValue(id.optimizer);
+    key.addValue(id.values);
+    return dir / ("kernel-" + hex16(key.state) + ".spv");
+}
+
 bool readAll(int fd, uint8_t* data, size_t size) {
     while (size > 0) {
         ssize_t n = ::read(fd, data, size);
@@ -140,22 +149,16 @@ std::optional<std::filesystem::path> kernelCacheDirectory() {
 
 std::filesystem::path cachedKernelPath(const std::filesystem::path& dir, std::span<const uint32_t> module,
                                        const Specialization& values) {
-    const Identity id = identityOf(module, values);
-    ContentHash key;
-    key.addValue(id.module);
-    key.addValue(id.optimizer);
-    key.addValue(id.values);
-    return dir / ("kernel-" + hex16(key.state) + ".spv");
+    return pathOf(dir, identityOf(module, values));
 }
 
 std::optional<std::vector<uint32_t>> loadCachedKernel(const std::filesystem::path& dir, std::span<const uint32_t> module,
                                                       const Specialization& values) {
-    const std::filesystem::path path = cachedKernelPath(dir, module, values);
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    const Identity id = identityOf(module, values);
+    const int fd = ::open(pathOf(dir, id).c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) return std::nullopt;
     std::optional<std::vector<uint32_t>> result;
     struct stat st {};
-    const Identity id = identityOf(module, values);
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && size_t(st.st_size) > kHeaderBytes &&
         (size_t(st.st_size) - kHeaderBytes) % 4 == 0 && (size_t(st.st_size) - kHeaderBytes) / 4 <= kMaxWords) {
         std::vector<uint8_t> header(kHeaderBytes);
@@ -178,10 +181,11 @@ bool storeCachedKernel(const std::filesystem::path& dir, std::span<const uint32_
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) return false;
-    const std::filesystem::path path = cachedKernelPath(dir, module, values);
+    const Identity id = identityOf(module, values);
+    const std::filesystem::path path = pathOf(dir, id);
     const std::filesystem::path temp = stagingPath(path, "tmp");
     const TempFileRegistration registered(temp.c_str());
-    const std::vector<uint8_t> header = headerOf(identityOf(module, values), specialized);
+    const std::vector<uint8_t> header = headerOf(id, specialized);
     ::unlink(temp.c_str());  // a stale temporary of a dead process with the same pid
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) return false;
