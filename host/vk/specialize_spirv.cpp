@@ -1,6 +1,8 @@
 #include "specialize_spirv.h"
 
+#include <array>
 #include <exception>
+#include <string>
 #include <system_error>
 #include <unordered_map>
 
@@ -11,12 +13,27 @@
 
 namespace rt::vk {
 namespace {
-// The passes specializeSpirv runs, in order: a change to them must change this.
+// The passes specializeSpirv runs first, in order: a change to them must change this.
 constexpr std::string_view kPasses = "set-spec-const-default,freeze-spec-const,fold-spec-const-op,dead-branch,dead-functions";
+
+// Then, over what the specialization left: private variables into SSA
+// values, constants propagated through them (conditional constant
+// propagation), the branches that makes constant removed, and the code left
+// dead. The showcase's kernel 60.8 -> 40.8 KB and lavapipe's pipeline 50 ->
+// 32 ms, for about 16 ms more of the optimizer; the 24 passes of -O up to its
+// first instruction simplification made a larger module in 40 ms and saved
+// no more (docs/bench/attempts.md). The pixels are the same.
+constexpr std::array<std::string_view, 5> kSimplifyFlags = {
+    "--private-to-local", "--ssa-rewrite", "--ccp", "--eliminate-dead-branches", "--eliminate-dead-code-aggressive",
+};
 }  // namespace
 
 std::string_view specializerIdentity() {
-    static const std::string identity = std::string(kPasses) + ";" + spvSoftwareVersionDetailsString();
+    static const std::string identity = [] {
+        std::string text(kPasses);
+        for (std::string_view flag : kSimplifyFlags) text.append(",").append(flag);
+        return text + ";" + spvSoftwareVersionDetailsString();
+    }();
     return identity;
 }
 
@@ -44,6 +61,8 @@ std::optional<std::vector<uint32_t>> specializeSpirv(std::span<const uint32_t> m
         .RegisterPass(spvtools::CreateFoldSpecConstantOpAndCompositePass())
         .RegisterPass(spvtools::CreateDeadBranchElimPass())
         .RegisterPass(spvtools::CreateEliminateDeadFunctionsPass());
+    if (!optimizer.RegisterPassesFromFlags(std::vector<std::string>(kSimplifyFlags.begin(), kSimplifyFlags.end())))
+        return std::nullopt;
     spvtools::OptimizerOptions options;
     options.set_run_validator(false);  // the module as built is valid; the driver gets it if this fails
     std::vector<uint32_t> out;

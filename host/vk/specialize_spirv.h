@@ -1,9 +1,10 @@
 // The render kernel's SPIR-V with a pass's specialization values written in
-// and frozen, and the code they make dead removed (SPIRV-Tools), so that
-// lavapipe's front end translates half the module: the showcase's pipeline
-// 0.066-0.104 -> 0.039-0.059 s, the same pixels (docs/bench/attempts.md). The
-// optimizer takes about as long as it saves, so it runs on a thread of its
-// own while the device is created, for the first pass only; every other
+// and frozen, and the code they make dead or constant removed (SPIRV-Tools),
+// so that lavapipe's front end translates a third of the module: the
+// showcase's 124 KB -> 41 KB, its pipeline 0.066-0.104 -> about 0.032 s, the
+// same pixels (docs/bench/attempts.md). The optimizer takes about as long as
+// it saves, so it runs on a thread of its own while the device is created,
+// for the first pass only; every other
 // pass, and any failure of the optimizer, takes the module as built. With a
 // cache directory (kernel_cache.h) a kernel made before is read back instead.
 #pragma once

@@ -75,7 +75,7 @@ TEST(SpecializedKernel, IsSmallerAndGivenOnlyForItsOwnValues) {
     const Specialization values = vk::firstPassSpecialization(packed, {1, std::nullopt}, false, false);
     const auto frozen = vk::specializeSpirv(module, values);
     ASSERT_TRUE(frozen);
-    EXPECT_LT(frozen->size(), module.size() * 3 / 4);  // the scene's dead code is gone
+    EXPECT_LT(frozen->size(), module.size() / 2);  // the scene's dead and constant code is gone (about a third is left)
     const vk::SpecializedKernel specialized(module, values);
     EXPECT_EQ(specialized.moduleFor(module, values).size(), frozen->size());
     Specialization other = values;

@@ -146,11 +146,19 @@ def main():
             "kernel as soon as the device is up, without the optimizer's 25-60 ms: the whole 64x36 render "
             "0.203 -> 0.166 s, the median of the per-round ratios 0.82 (20 interleaved rounds against the "
             "binary before it, in a slow stretch), the same pixels. The row with an empty cache is what a "
-            "scene's first render costs.\n"
+            "render costs whose kernel is not in this cache but is in lavapipe's own cache of machine code "
+            "(`MESA_SHADER_CACHE_DIR`); a kernel new to both also waits for LLVM, about 0.5 s more at 64x36.\n"
             "- Kept: the scene packed and that kernel's specialization started before the wait for the "
             "device choice (which waits for the Vulkan loader to open every driver), so that a kernel not in "
             "the cache is made while the driver loads: a scene's first 64x36 render 199.5 -> 170.5 ms (ratio "
-            "0.85, 16 interleaved rounds, each with an empty cache), the warm one unchanged.\n")
+            "0.85, 16 interleaved rounds, each with an empty cache), the warm one unchanged.\n"
+            "- Kept: five more SPIRV-Tools passes after the specialization (private variables to SSA values, "
+            "conditional constant propagation, dead branches, aggressive dead-code removal): the showcase's "
+            "kernel 61 KB -> 41 KB, the pipeline phase 0.050 -> 0.032 s for about 12 ms more of the "
+            "optimizer; the whole 64x36 render 128.4 -> 116.1 ms with the cache warm (ratio 0.92) and "
+            "113.9 -> 113.6 ms with it empty (0.94), 16 interleaved rounds each, the same pixels. The first 24 "
+            "passes of `spirv-opt -O` saved as much in 40 ms of optimizer "
+            "([attempts.md](attempts.md)).\n")
     report.write_page(os.path.join(args.out_dir, "startup.md"), text, Raytrace(args.binary), args.rounds)
     print(table)
 
