@@ -96,6 +96,38 @@ def measure_family(raytrace, family, args, series, embree, notes, work_dir):
     return rows
 
 
+def interleaved_growth(raytrace, family, args, series, embree, work_dir):
+    """The growth of render time from the smallest size to 100 000 primitives, with both sizes rendered in
+    every round (the size-by-size rows are measured minutes apart, and this machine's speed drifts by a
+    third within a run): the median of the per-round ratios, ours with the BVH and each Embree series."""
+    sizes = sorted(n for n in args.counts if n <= 100_000)
+    if len(sizes) < 2 or "bvh" not in series:
+        return None
+    counts, contenders = {}, {}
+    for label, requested in (("small", sizes[0]), ("large", sizes[-1])):
+        scene = os.path.join(work_dir, f"growth_{family}_{label}.json")
+        counts[label] = FAMILIES[family](requested, scene)
+        contenders[("bvh", label)] = ours_contender(raytrace, scene, series["bvh"], args, work_dir)
+        for name in embree:
+            contenders[(name, label)] = embree_cli.contender(args.embree, embree[name], scene,
+                                                             size_flags(*args.size, args.max_depth), work_dir)
+    print(f"{family}: growth from {counts['small']} to {counts['large']} primitives, both in every round")
+    named = {f"{name} {label}": run for (name, label), run in contenders.items()}
+    samples = interleave(named, args.growth_rounds, args.warmup)
+
+    def growth(name):
+        small, large = samples[f"{name} small"], samples[f"{name} large"]
+        key = "render" if "render" in small else "trace"
+        ratios = [b / a for a, b in zip(small[key], large[key])]
+        return f"{Summary(ratios).median:.2f}x [{min(ratios):.2f}..{max(ratios):.2f}]"
+
+    others = "; ".join(f"{name} {growth(name)}" for name in embree)
+    return (f"- {family}: with both sizes in every round ({args.growth_rounds} rounds, the median of the "
+            f"per-round ratios), bvh render time grows {growth('bvh')} from {counts['small']} to "
+            f"{counts['large']} primitives" + (" (issue 19's target: at most 2x)" if sizes[-1] == 100_000 else "")
+            + (f"; {others}." if others else "."))
+
+
 def povray_contender(scene, args, work_dir):
     width, height = args.size
     pov, png = os.path.join(work_dir, "scene.pov"), os.path.join(work_dir, "povray.png")
@@ -183,7 +215,7 @@ def against_embree(rows):
     return lines
 
 
-def markdown(rows, args, device, notes):
+def markdown(rows, args, device, notes, growths):
     table = report.markdown_table(
         ["family", "primitives", "method", "render s", "whole command s", "POV-Ray parse s", "Mrays/s"],
         [[r["family"], r["primitives"], r["method"],
@@ -201,7 +233,7 @@ def markdown(rows, args, device, notes):
         "process wall time including scene parsing and image writing. " + report.noisy_machine_note(args.rounds,
                                                                                                      args.warmup),
         "", "![time against primitive count](scaling.png)", "",
-        *[sentence + "\n" for sentence in crossovers(rows)], *targets(rows), "",
+        *[sentence + "\n" for sentence in crossovers(rows)], *targets(rows), *growths, "",
         *(["Throughput against Embree 3 on the same rays (rays / render time, medians):", "",
            *against_embree(rows), ""] if against_embree(rows) else []),
         *[f"- {note}" for note in notes], "", table])
@@ -220,6 +252,8 @@ def main():
     parser.add_argument("--counts", type=int, nargs="+", default=[10, 100, 1000, 10_000, 100_000, 1_000_000])
     parser.add_argument("--family", action="append", choices=sorted(FAMILIES), help="default: both")
     add_rounds_arguments(parser, rounds=3)
+    parser.add_argument("--growth-rounds", type=int, default=7,
+                        help="rounds of the growth measurement that renders both sizes in every round")
     parser.add_argument("--cap-s", type=float, default=60.0, help="skip a series once one run would take longer")
     parser.add_argument("--povray-threads", type=int, default=povray_export.DEFAULT_POVRAY_THREADS)
     add_out_dir_argument(parser)
@@ -227,7 +261,7 @@ def main():
     args = parser.parse_args()
 
     raytrace = Raytrace(args.binary)
-    notes, rows = [], []
+    notes, rows, growths = [], [], []
     series = ours_series(raytrace, notes)
     embree = embree_cli.series(args.embree, notes)
     families = args.family or sorted(FAMILIES)
@@ -239,15 +273,18 @@ def main():
     for family in families:
         with tempfile.TemporaryDirectory(prefix=f"bench_scaling_{family}_") as work_dir:
             rows += measure_family(raytrace, family, args, series, embree, notes, work_dir)
+        with tempfile.TemporaryDirectory(prefix=f"bench_growth_{family}_") as work_dir:
+            growths.append(interleaved_growth(raytrace, family, args, series, embree, work_dir))
+    growths = [line for line in growths if line]
     device = raytrace.device_name()
     report.write_csv(os.path.join(args.out_dir, "scaling.csv"), rows, COLUMNS)
     width, height = args.size
     draw_chart(rows, os.path.join(args.out_dir, "scaling.png"),
                f"Time against primitive count, {width}x{height}, depth {args.max_depth}\n{device}")
-    report.write_page(os.path.join(args.out_dir, "scaling.md"), markdown(rows, args, device, notes), raytrace,
+    report.write_page(os.path.join(args.out_dir, "scaling.md"), markdown(rows, args, device, notes, growths), raytrace,
                       args.rounds)
     print("\n".join(crossovers(rows)))
-    print("\n".join(targets(rows)))
+    print("\n".join(targets(rows) + growths))
     print("\n".join(against_embree(rows)))
     print(f"wrote {args.out_dir}/scaling.csv, .md, .png")
 
