@@ -20,7 +20,7 @@ constexpr std::string_view kPasses = "set-spec-const-default,freeze-spec-const,f
 // values, constants propagated through them (conditional constant
 // propagation), the branches that makes constant removed, and the code left
 // dead. The showcase's kernel 60.8 -> 40.8 KB and lavapipe's pipeline 50 ->
-// 32 ms, for about 16 ms more of the optimizer; the 24 passes of -O up to its
+// 32 ms, for 12-16 ms more of the optimizer; the 24 passes of -O up to its
 // first instruction simplification made a larger module in 40 ms and saved
 // no more (docs/bench/attempts.md). The pixels are the same.
 constexpr std::array<std::string_view, 5> kSimplifyFlags = {

@@ -4,9 +4,9 @@
 // showcase's 124 KB -> 41 KB, its pipeline 0.066-0.104 -> about 0.032 s, the
 // same pixels (docs/bench/attempts.md). The optimizer takes about as long as
 // it saves, so it runs on a thread of its own while the device is created,
-// for the first pass only; every other
-// pass, and any failure of the optimizer, takes the module as built. With a
-// cache directory (kernel_cache.h) a kernel made before is read back instead.
+// for the first pass only; every other pass, and any failure of the
+// optimizer, takes the module as built. With a cache directory
+// (kernel_cache.h) a kernel made before is read back instead.
 #pragma once
 
 #include <cstdint>
