@@ -83,7 +83,7 @@ def startup_line(rows):
     return (f"`raytrace --version` in {1e3 * new['--version']:.0f} ms, `validate` of the showcase in "
             f"{1e3 * new['validate showcase']:.0f} ms, a 64×36 render in {new['render showcase 64x36 png']:.2f} s "
             f"whole process ({new['render showcase 64x36 png, kernel cache empty']:.2f} s with the kernel cache "
-            "empty, as for a scene's first render)")
+            "empty; lavapipe's own cache of machine code is warm in both)")
 
 
 def loading_line(rows):

@@ -8,7 +8,9 @@ user's shell sees it; the 1080p row is dominated by the kernel, the others
 by loading libraries, creating the device and compiling the pipeline.
 The renderer's kernel cache (host/vk/kernel_cache.h) lives in a folder of
 this run's own: warm after the warm-up round, except in the row that gives
-each run of the new binary an empty one (its first render of a scene).
+each run of the new binary an empty one. lavapipe's own cache of machine code
+(MESA_SHADER_CACHE_DIR) stays warm in every row: a kernel new to it also waits
+about 0.5 s for LLVM.
 Writes docs/bench/startup.csv and .md.
 
 The old binary is a build of the commit before the change, e.g.
