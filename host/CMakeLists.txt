@@ -23,7 +23,7 @@ target_link_libraries(rt_pack PUBLIC rt_scene rt_host_device glm::glm PRIVATE rt
 # Files and temporaries, the lowest room that writes: the all-or-none writer
 # and the table of temporaries a signal handler can unlink. Image files, the
 # stats JSON and the command line all stand on it.
-add_library(rt_io STATIC io/atomic_write.cpp io/file_extension.cpp io/temp_files.cpp)
+add_library(rt_io STATIC io/atomic_write.cpp io/fd_io.cpp io/file_extension.cpp io/temp_files.cpp)
 target_include_directories(rt_io PUBLIC io)
 target_link_libraries(rt_io PUBLIC rt_error PRIVATE rt_warnings)
 

@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "fd_io.h"
 #include "file_extension.h"
 #include "temp_files.h"
 
@@ -21,27 +22,13 @@ namespace {
     throw FileError(path.string() + ": " + std::strerror(error));
 }
 
-// write() until done: a short write is not an error, the next call reports it.
-int writeAll(int fd, const uint8_t* data, size_t size) {
-    while (size > 0) {
-        ssize_t n = ::write(fd, data, size);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            return errno;
-        }
-        data += n;
-        size -= size_t(n);
-    }
-    return 0;
-}
-
 // The file's bytes on disk, synced, so that a crash after the rename cannot
 // leave the name pointing at unwritten blocks. Returns 0 or an errno value.
 int writeSynced(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
     ::unlink(path.c_str());  // a stale temporary of a dead process with the same pid
     int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) return errno;
-    int error = writeAll(fd, bytes.data(), bytes.size());
+    int error = writeFully(fd, bytes.data(), bytes.size());
     if (!error && ::fsync(fd) != 0) error = errno;
     if (::close(fd) != 0 && !error) error = errno;
     return error;

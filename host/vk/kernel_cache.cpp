@@ -18,6 +18,7 @@
 #include "atomic_write.h"
 #include "content_hash.h"
 #include "error.h"
+#include "fd_io.h"
 #include "specialize_spirv.h"
 #include "temp_files.h"
 
@@ -81,28 +82,6 @@ std::filesystem::path pathOf(const std::filesystem::path& dir, const Identity& i
     return dir / ("kernel-" + hex16(key.state) + ".spv");
 }
 
-bool readAll(int fd, uint8_t* data, size_t size) {
-    while (size > 0) {
-        ssize_t n = ::read(fd, data, size);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        data += n;
-        size -= size_t(n);
-    }
-    return true;
-}
-
-bool writeAll(int fd, const uint8_t* data, size_t size) {
-    while (size > 0) {
-        ssize_t n = ::write(fd, data, size);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        data += n;
-        size -= size_t(n);
-    }
-    return true;
-}
-
 bool isKernelFile(const std::string& name) {
     return name.size() == 7 + 16 + 4 && name.starts_with("kernel-") && name.ends_with(".spv");
 }
@@ -164,8 +143,8 @@ std::optional<std::vector<uint32_t>> loadCachedKernel(const std::filesystem::pat
         std::vector<uint8_t> header(kHeaderBytes);
         std::vector<uint32_t> words((size_t(st.st_size) - kHeaderBytes) / 4);
         uint8_t probe;
-        if (readAll(fd, header.data(), header.size()) &&
-            readAll(fd, reinterpret_cast<uint8_t*>(words.data()), words.size() * 4) &&
+        if (readFully(fd, header.data(), header.size()) &&
+            readFully(fd, words.data(), words.size() * 4) &&
             ::read(fd, &probe, 1) == 0 &&  // the file did not grow while read
             header == headerOf(id, words) && words[0] == kSpirvMagic) {
             result = std::move(words);
@@ -189,8 +168,8 @@ bool storeCachedKernel(const std::filesystem::path& dir, std::span<const uint32_
     ::unlink(temp.c_str());  // a stale temporary of a dead process with the same pid
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) return false;
-    bool ok = writeAll(fd, header.data(), header.size()) &&
-              writeAll(fd, reinterpret_cast<const uint8_t*>(specialized.data()), specialized.size_bytes());
+    bool ok = writeFully(fd, header.data(), header.size()) == 0 &&
+              writeFully(fd, specialized.data(), specialized.size_bytes()) == 0;
     ok = ::close(fd) == 0 && ok;
     ok = ok && ::rename(temp.c_str(), path.c_str()) == 0;
     if (!ok) {
