@@ -116,9 +116,8 @@ def interleaved_growth(raytrace, family, args, series, embree, work_dir):
     samples = interleave(named, args.growth_rounds, args.warmup)
 
     def growth(name):
-        small, large = samples[f"{name} small"], samples[f"{name} large"]
-        key = "render" if "render" in small else "trace"
-        ratios = [b / a for a, b in zip(small[key], large[key])]
+        small, large = samples[f"{name} small"]["render"], samples[f"{name} large"]["render"]
+        ratios = [b / a for a, b in zip(small, large)]
         return f"{Summary(ratios).median:.2f}x [{min(ratios):.2f}..{max(ratios):.2f}]"
 
     others = "; ".join(f"{name} {growth(name)}" for name in embree)
@@ -274,8 +273,8 @@ def main():
         with tempfile.TemporaryDirectory(prefix=f"bench_scaling_{family}_") as work_dir:
             rows += measure_family(raytrace, family, args, series, embree, notes, work_dir)
         with tempfile.TemporaryDirectory(prefix=f"bench_growth_{family}_") as work_dir:
-            growths.append(interleaved_growth(raytrace, family, args, series, embree, work_dir))
-    growths = [line for line in growths if line]
+            if line := interleaved_growth(raytrace, family, args, series, embree, work_dir):
+                growths.append(line)
     device = raytrace.device_name()
     report.write_csv(os.path.join(args.out_dir, "scaling.csv"), rows, COLUMNS)
     width, height = args.size
